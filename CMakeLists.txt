@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.18)
+project(plcbc VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PLCBC_WITH_TORCH "Build clone/, rl/, experiments/ (needs libtorch)" ON)
+option(PLCBC_BUILD_TESTS "Build GoogleTest tests" ON)
+option(PLCBC_BUILD_BENCH "Build Google Benchmark benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(TBB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+
+# Each folder is one stage of the data flow; sources are globbed so a new file needs no CMake edit.
+function(plcbc_folder_sources out folder)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${folder}/*.cpp)
+  set(${out} ${_srcs} PARENT_SCOPE)
+endfunction()
+
+# --- Explicit MPC library: control -> mpqp -> pwa (no libtorch) ---
+plcbc_folder_sources(COMMON_SRC common)
+plcbc_folder_sources(CONTROL_SRC control)
+plcbc_folder_sources(MPQP_SRC mpqp)
+plcbc_folder_sources(PWA_SRC pwa)
+add_library(plcbc_empc STATIC ${COMMON_SRC} ${CONTROL_SRC} ${MPQP_SRC} ${PWA_SRC})
+target_include_directories(plcbc_empc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(plcbc_empc PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+                                        TBB::tbb spdlog::spdlog PkgConfig::CLP)
+target_compile_options(plcbc_empc PRIVATE -Wall -Wextra)
+
+# --- Environments (no libtorch) ---
+plcbc_folder_sources(ENVS_SRC envs)
+add_library(plcbc_envs STATIC ${ENVS_SRC})
+target_link_libraries(plcbc_envs PUBLIC plcbc_empc)
+target_compile_options(plcbc_envs PRIVATE -Wall -Wextra)
+
+# --- Learning side: clone -> rl -> experiments (libtorch) ---
+add_library(plcbc INTERFACE)
+target_link_libraries(plcbc INTERFACE plcbc_empc plcbc_envs)
+if(PLCBC_WITH_TORCH)
+  find_package(Torch REQUIRED)
+  plcbc_folder_sources(CLONE_SRC clone)
+  plcbc_folder_sources(RL_SRC rl)
+  plcbc_folder_sources(EXP_SRC experiments)
+  add_library(plcbc_learn STATIC ${CLONE_SRC} ${RL_SRC} ${EXP_SRC})
+  target_link_libraries(plcbc_learn PUBLIC plcbc_empc plcbc_envs ${TORCH_LIBRARIES})
+  target_compile_definitions(plcbc_learn PUBLIC PLCBC_WITH_TORCH=1)
+  target_compile_options(plcbc_learn PRIVATE -Wall -Wextra)
+  target_link_libraries(plcbc INTERFACE plcbc_learn)
+endif()
+
+# --- The plcbc command-line program: one file per subcommand, self-registering ---
+file(GLOB APP_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+if(NOT PLCBC_WITH_TORCH)
+  file(GLOB APP_TORCH_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/torch_*.cpp)
+  if(APP_TORCH_SRC)
+    list(REMOVE_ITEM APP_SRC ${APP_TORCH_SRC})
+  endif()
+endif()
+add_executable(plcbc_cli ${APP_SRC})
+set_target_properties(plcbc_cli PROPERTIES OUTPUT_NAME plcbc)
+target_link_libraries(plcbc_cli PRIVATE plcbc CLI11::CLI11)
+target_include_directories(plcbc_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(plcbc_cli PRIVATE PLCBC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(PLCBC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PLCBC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+find_package(benchmark REQUIRED)
+# One benchmark binary per file in bench/; each prints its figures.
+file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${_benches})
+  get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "^torch_" AND NOT PLCBC_WITH_TORCH)
+    continue()
+  endif()
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE plcbc benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE PLCBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,26 @@
+#pragma once
+#include <Eigen/Dense>
+#include <vector>
+
+namespace plcbc {
+
+/// Result of a dense strictly convex QP  min 1/2 z'Hz + f'z  s.t.  A z <= b.
+enum class QpStatus { Optimal, Infeasible, MaxIterations };
+
+struct QpSolution {
+  QpStatus status = QpStatus::Infeasible;
+  Eigen::VectorXd z;           // primal solution
+  Eigen::VectorXd lambda;      // multipliers (>= 0), one per row of A
+  std::vector<int> active;     // indices of the active rows at the solution, sorted
+  int iterations = 0;
+  double objective = 0.0;      // 1/2 z'Hz + f'z
+};
+
+/// Goldfarb-Idnani dual active-set method (Math. Programming 27, 1983): starts from the
+/// unconstrained minimiser and adds violated constraints, dropping ones whose multiplier
+/// would go negative. Exact for strictly convex H; detects primal infeasibility.
+/// This is the online (implicit) MPC controller and the oracle for certification.
+QpSolution solve_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& f, const Eigen::MatrixXd& A,
+                    const Eigen::VectorXd& b, int max_iterations = 1000);
+
+}  // namespace plcbc

@@ -1,0 +1,37 @@
+#pragma once
+#include <Eigen/Dense>
+#include <string>
+
+namespace plcbc {
+
+/// Terminal cost choice: none (no x_N term), the LQR cost-to-go (DARE), or a given matrix.
+enum class TerminalKind { None, Lqr, Matrix };
+
+/// A linear MPC problem with box constraints, as in the paper's Section 3:
+///   min  sum_{k=0}^{N-1} (x_k' Q x_k + u_k' R u_k) + x_N' P x_N
+///   s.t. x_{k+1} = A x_k + B u_k,  x_min <= x_k <= x_max (k = 1..N),
+///        u_min <= u_k <= u_max (k = 0..N-1),
+/// solved for every parameter x_0 = x in the box [theta_min, theta_max].
+/// Bounds may be +-infinity (no bound).
+struct MpcProblem {
+  std::string name;
+  Eigen::MatrixXd A;  // n x n
+  Eigen::MatrixXd B;  // n x m
+  Eigen::MatrixXd Q;  // n x n, symmetric PSD
+  Eigen::MatrixXd R;  // m x m, symmetric PD
+  int horizon = 1;    // N >= 1
+  TerminalKind terminal = TerminalKind::None;
+  Eigen::MatrixXd P;  // n x n terminal weight (filled for Lqr/Matrix; empty for None)
+  Eigen::VectorXd x_min, x_max;          // n
+  Eigen::VectorXd u_min, u_max;          // m
+  Eigen::VectorXd theta_min, theta_max;  // n, the parameter box explored by the mpQP
+
+  int nx() const { return static_cast<int>(A.rows()); }
+  int nu() const { return static_cast<int>(B.cols()); }
+};
+
+/// Checks sizes, symmetry, Q PSD, R PD, P PSD, bound ordering, a finite non-empty parameter box.
+/// Throws InputError naming the field on the first problem found.
+void validate(const MpcProblem& p);
+
+}  // namespace plcbc

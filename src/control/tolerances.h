@@ -1,0 +1,23 @@
+#pragma once
+
+// Every numerical tolerance of the explicit-MPC side, named once. All in double precision.
+namespace plcbc::tol {
+
+/// |v| below this counts as zero (pivots, normalised row norms).
+inline constexpr double kZero = 1e-12;
+/// Primal feasibility of a constraint row G_i U <= W_i + E_i x (absolute, after row scaling).
+inline constexpr double kPrimalFeas = 1e-9;
+/// A Lagrange multiplier below this is treated as zero (weakly active constraint).
+inline constexpr double kDual = 1e-9;
+/// A critical region whose Chebyshev radius is below this is lower-dimensional and dropped.
+inline constexpr double kMinChebyshevRadius = 1e-7;
+/// Point-in-region test: H x <= k + kContainment (regions are closed; facets are shared).
+inline constexpr double kContainment = 1e-9;
+/// Largest |u_law - u_qp| accepted by certification.
+inline constexpr double kLawError = 1e-6;
+/// Symmetric-matrix eigenvalue tests (PSD / PD), relative to the largest |eigenvalue|.
+inline constexpr double kEigen = 1e-10;
+/// DARE fixed-point convergence (relative change of P).
+inline constexpr double kDare = 1e-12;
+
+}  // namespace plcbc::tol

@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per source folder: tests mirror src/.
+function(plcbc_add_test_folder folder)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT _srcs)
+    return()
+  endif()
+  add_executable(test_${folder} ${_srcs})
+  target_link_libraries(test_${folder} PRIVATE plcbc GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_${folder} PRIVATE
+    PLCBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PLCBC_BINARY="$<TARGET_FILE:plcbc_cli>")
+  add_dependencies(test_${folder} plcbc_cli)
+  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${folder})
+endfunction()
+
+foreach(folder common control mpqp pwa envs cli)
+  plcbc_add_test_folder(${folder})
+endforeach()
+if(PLCBC_WITH_TORCH)
+  foreach(folder clone rl experiments)
+    plcbc_add_test_folder(${folder})
+  endforeach()
+endif()
