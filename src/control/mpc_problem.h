@@ -9,7 +9,7 @@ enum class TerminalKind { None, Lqr, Matrix };
 
 /// A linear MPC problem with box constraints, as in the paper's Section 3:
 ///   min  sum_{k=0}^{N-1} (x_k' Q x_k + u_k' R u_k) + x_N' P x_N
-///   s.t. x_{k+1} = A x_k + B u_k,  x_min <= x_k <= x_max (k = 1..N),
+///   s.t. x_{k+1} = A x_k + B u_k + c,  x_min <= x_k <= x_max (k = 1..N),
 ///        u_min <= u_k <= u_max (k = 0..N-1),
 /// solved for every parameter x_0 = x in the box [theta_min, theta_max].
 /// Bounds may be +-infinity (no bound).
@@ -17,6 +17,7 @@ struct MpcProblem {
   std::string name;
   Eigen::MatrixXd A;  // n x n
   Eigen::MatrixXd B;  // n x m
+  Eigen::VectorXd c;  // n, constant drift of the dynamics (zero unless given; e.g. traffic demand)
   Eigen::MatrixXd Q;  // n x n, symmetric PSD
   Eigen::MatrixXd R;  // m x m, symmetric PD
   int horizon = 1;    // N >= 1
