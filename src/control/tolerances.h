@@ -20,4 +20,12 @@ inline constexpr double kEigen = 1e-10;
 /// DARE fixed-point convergence (relative change of P).
 inline constexpr double kDare = 1e-12;
 
+/// mpQP redundancy removal: row i of a region is redundant if max of its left-hand side over the
+/// other rows is <= k_i + kRedundancy (parameters normalised to [-1,1]^n, rows of unit norm).
+inline constexpr double kRedundancy = 1e-8;
+/// mpQP exploration: a neighbour across a facet is found at a point this far (normalised units)
+/// beyond a point of the facet's relative interior (capped at half that point's slack to the
+/// region's other rows): far above round-off, yet small enough not to step over thin regions.
+inline constexpr double kFacetStep = 1e-6;
+
 }  // namespace plcbc::tol
