@@ -9,11 +9,11 @@ enum class QpStatus { Optimal, Infeasible, MaxIterations };
 
 struct QpSolution {
   QpStatus status = QpStatus::Infeasible;
-  Eigen::VectorXd z;           // primal solution
-  Eigen::VectorXd lambda;      // multipliers (>= 0), one per row of A
-  std::vector<int> active;     // indices of the active rows at the solution, sorted
+  Eigen::VectorXd z;        // primal solution
+  Eigen::VectorXd lambda;   // multipliers (>= 0), one per row of A
+  std::vector<int> active;  // indices of the active rows at the solution, sorted
   int iterations = 0;
-  double objective = 0.0;      // 1/2 z'Hz + f'z
+  double objective = 0.0;  // 1/2 z'Hz + f'z
 };
 
 /// Goldfarb-Idnani dual active-set method (Math. Programming 27, 1983): starts from the

@@ -22,9 +22,9 @@ struct MpcProblem {
   Eigen::MatrixXd R;  // m x m, symmetric PD
   int horizon = 1;    // N >= 1
   TerminalKind terminal = TerminalKind::None;
-  Eigen::MatrixXd P;  // n x n terminal weight (filled for Lqr/Matrix; empty for None)
-  Eigen::VectorXd x_min, x_max;          // n
-  Eigen::VectorXd u_min, u_max;          // m
+  Eigen::MatrixXd P;             // n x n terminal weight (filled for Lqr/Matrix; empty for None)
+  Eigen::VectorXd x_min, x_max;  // n
+  Eigen::VectorXd u_min, u_max;  // m
   Eigen::VectorXd theta_min, theta_max;  // n, the parameter box explored by the mpQP
 
   int nx() const { return static_cast<int>(A.rows()); }

@@ -1,0 +1,167 @@
+#include "control/problem_yaml.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "control/dare.h"
+
+namespace plcbc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Reader {
+  std::string origin;
+
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+    throw InputError(origin + ": field '" + field + "': " + what);
+  }
+
+  double scalar(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(field, "expected a number");
+    const std::string s = node.Scalar();
+    // yaml-cpp accepts .inf/-.inf; also allow the spelled-out forms.
+    if (s == "inf" || s == "+inf" || s == "Inf") return kInf;
+    if (s == "-inf" || s == "-Inf") return -kInf;
+    try {
+      return node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(field, "'" + s + "' is not a number");
+    }
+  }
+
+  Eigen::VectorXd vector(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsSequence()) fail(field, "expected a list of numbers");
+    Eigen::VectorXd v(static_cast<Eigen::Index>(node.size()));
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      v[static_cast<Eigen::Index>(i)] = scalar(node[i], field + "[" + std::to_string(i) + "]");
+    }
+    return v;
+  }
+
+  Eigen::MatrixXd matrix(const YAML::Node& node, const std::string& field) const {
+    if (node.IsScalar()) return Eigen::MatrixXd::Constant(1, 1, scalar(node, field));
+    if (!node.IsSequence() || node.size() == 0) fail(field, "expected a list of rows");
+    const std::size_t rows = node.size();
+    if (!node[0].IsSequence()) fail(field, "expected a list of rows (lists of numbers)");
+    const std::size_t cols = node[0].size();
+    Eigen::MatrixXd M(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+    for (std::size_t i = 0; i < rows; ++i) {
+      const std::string rf = field + " row " + std::to_string(i);
+      if (!node[i].IsSequence()) fail(field, "row " + std::to_string(i) + " is not a list");
+      if (node[i].size() != cols) {
+        fail(field, "row " + std::to_string(i) + " has " + std::to_string(node[i].size()) +
+                        " entries, row 0 has " + std::to_string(cols));
+      }
+      for (std::size_t j = 0; j < cols; ++j) {
+        M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = scalar(node[i][j], rf);
+      }
+    }
+    return M;
+  }
+
+  // A weight: a matrix (list of rows), a list (the diagonal) or a scalar (1x1).
+  Eigen::MatrixXd weight(const YAML::Node& node, const std::string& field) const {
+    if (node.IsSequence() && node.size() > 0 && node[0].IsScalar()) {
+      return vector(node, field).asDiagonal();
+    }
+    return matrix(node, field);
+  }
+
+  const YAML::Node required(const YAML::Node& root, const std::string& key) const {
+    const YAML::Node n = root[key];
+    if (!n) throw InputError(origin + ": missing required field '" + key + "'");
+    return n;
+  }
+};
+
+}  // namespace
+
+MpcProblem parse_problem(const std::string& yaml_text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(origin + ": malformed YAML: " + e.what());
+  }
+  if (!root.IsMap()) throw InputError(origin + ": expected a YAML mapping of problem fields");
+  const Reader r{origin};
+  static const std::set<std::string> known = {
+      "name",         "A",        "B",     "c",     "Q",     "R",
+      "horizon",      "terminal", "x_min", "x_max", "u_min", "u_max",
+      "parameter_box"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (!known.count(key)) throw InputError(origin + ": unknown field '" + key + "'");
+  }
+
+  MpcProblem p;
+  p.name = root["name"] ? root["name"].as<std::string>() : std::string("unnamed");
+  p.A = r.matrix(r.required(root, "A"), "A");
+  p.B = r.matrix(r.required(root, "B"), "B");
+  const Eigen::Index n = p.A.rows();
+  p.c = root["c"] ? r.vector(root["c"], "c") : Eigen::VectorXd::Zero(n);
+  p.Q = r.weight(r.required(root, "Q"), "Q");
+  p.R = r.weight(r.required(root, "R"), "R");
+  const YAML::Node hz = r.required(root, "horizon");
+  try {
+    p.horizon = hz.as<int>();
+  } catch (const YAML::Exception&) {
+    r.fail("horizon", "expected an integer");
+  }
+  p.x_min = r.vector(r.required(root, "x_min"), "x_min");
+  p.x_max = r.vector(r.required(root, "x_max"), "x_max");
+  p.u_min = r.vector(r.required(root, "u_min"), "u_min");
+  p.u_max = r.vector(r.required(root, "u_max"), "u_max");
+  if (const YAML::Node box = root["parameter_box"]) {
+    if (!box.IsMap() || !box["min"] || !box["max"]) {
+      r.fail("parameter_box", "expected {min: [...], max: [...]}");
+    }
+    p.theta_min = r.vector(box["min"], "parameter_box.min");
+    p.theta_max = r.vector(box["max"], "parameter_box.max");
+  } else {
+    p.theta_min = p.x_min;
+    p.theta_max = p.x_max;
+    if (!p.theta_min.allFinite() || !p.theta_max.allFinite()) {
+      throw InputError(origin +
+                       ": the x bounds are not all finite, so 'parameter_box' is required");
+    }
+  }
+
+  p.terminal = TerminalKind::None;
+  if (const YAML::Node t = root["terminal"]) {
+    if (t.IsScalar() && t.Scalar() == "none") {
+      p.terminal = TerminalKind::None;
+    } else if (t.IsScalar() && t.Scalar() == "lqr") {
+      p.terminal = TerminalKind::Lqr;
+    } else if (t.IsSequence()) {
+      p.terminal = TerminalKind::Matrix;
+      p.P = r.weight(t, "terminal");
+    } else {
+      r.fail("terminal", "expected none, lqr or a matrix");
+    }
+  }
+  try {
+    if (p.terminal == TerminalKind::Lqr) {
+      validate([&] {  // validate sizes before the Riccati equation sees them
+        MpcProblem q = p;
+        q.terminal = TerminalKind::None;
+        return q;
+      }());
+      p.P = solve_dare(p.A, p.B, p.Q, p.R).P;
+    }
+    validate(p);
+  } catch (const InputError& e) {
+    throw InputError(origin + ": " + e.what());
+  }
+  return p;
+}
+
+MpcProblem load_problem(const std::string& path) { return parse_problem(read_file(path), path); }
+
+}  // namespace plcbc
