@@ -1,0 +1,67 @@
+#include "pwa/locate.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "common/errors.h"
+#include "test_laws.h"
+
+namespace plcbc {
+namespace {
+
+Eigen::VectorXd vec(std::initializer_list<double> v) {
+  Eigen::VectorXd x(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double d : v) x(i++) = d;
+  return x;
+}
+
+TEST(Locate, OneDimensionalThreeRegions) {
+  const PwaLaw law = testing::separable_law(1);  // 0: [-4,-2], 1: [-2,2], 2: [2,4]
+  EXPECT_EQ(locate_sequential(law, vec({-3.0})), 0);
+  EXPECT_EQ(locate_sequential(law, vec({0.5})), 1);
+  EXPECT_EQ(locate_sequential(law, vec({3.9})), 2);
+  EXPECT_NEAR(region_u0(law, 1, vec({0.5}))(0), -0.25, 1e-15);
+  EXPECT_EQ(region_u0(law, 2, vec({3.0}))(0), -1.0);
+}
+
+TEST(Locate, SharedFacetGoesToLowestIndex) {
+  const PwaLaw law = testing::separable_law(1);
+  EXPECT_EQ(locate_sequential(law, vec({-2.0})), 0);
+  EXPECT_EQ(locate_sequential(law, vec({2.0})), 1);
+  // Within the containment tolerance still counts as inside; beyond it does not.
+  EXPECT_EQ(locate_sequential(law, vec({-2.0 + 0.5e-9})), 0);
+  EXPECT_EQ(locate_sequential(law, vec({-2.0 + 2e-9})), 1);
+  // 2-D corners: (-2,-2) is shared by boxes 0, 1, 3, 4 and (2,2) by boxes 4, 5, 7, 8.
+  const PwaLaw law2 = testing::separable_law(2);
+  EXPECT_EQ(locate_sequential(law2, vec({-2.0, -2.0})), 0);
+  EXPECT_EQ(locate_sequential(law2, vec({2.0, 2.0})), 4);
+}
+
+TEST(Locate, OutsideTheDomain) {
+  const PwaLaw law = testing::separable_law(2);
+  EXPECT_EQ(locate_sequential(law, vec({4.1, 0.0})), kOutside);
+  EXPECT_EQ(locate_sequential(law, vec({0.0, -std::numeric_limits<double>::infinity()})), kOutside);
+}
+
+TEST(Locate, NanAndWrongSizeAreInputErrors) {
+  const PwaLaw law = testing::separable_law(2);
+  EXPECT_THROW(locate_sequential(law, vec({0.0, std::nan("")})), InputError);
+  EXPECT_THROW(locate_sequential(law, vec({0.0})), InputError);
+  EXPECT_THROW(least_violation_region(law, vec({std::nan(""), 0.0})), InputError);
+}
+
+TEST(Locate, LeastViolationRegion) {
+  const PwaLaw law = testing::separable_law(1);
+  EXPECT_EQ(least_violation_region(law, vec({5.0})), 2);  // 1 beyond region 2
+  EXPECT_EQ(least_violation_region(law, vec({-4.5})), 0);
+  EXPECT_EQ(least_violation_region(law, vec({0.0})), 1);  // inside: deepest region
+  // Equal violations tie to the lowest index.
+  PwaLaw twin = law;
+  twin.regions.push_back(twin.regions[2]);
+  EXPECT_EQ(least_violation_region(twin, vec({5.0})), 2);
+}
+
+}  // namespace
+}  // namespace plcbc
