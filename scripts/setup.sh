@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs plcbc's Debian packages (idempotent: apt only runs when one is missing),
+# then configures and builds into build/. Usage: bash scripts/setup.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(build-essential cmake pkg-config libeigen3-dev libtorch-dev coinor-libclp-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libtbb-dev libgtest-dev
+  libbenchmark-dev python3-matplotlib python3-numpy python3-scipy libopenblas0-pthread)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  echo "setup: installing ${missing[*]}"
+  $SUDO apt-get update
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+JOBS=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$JOBS"
