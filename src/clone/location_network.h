@@ -1,0 +1,65 @@
+#pragma once
+#include <torch/nn/module.h>
+#include <torch/nn/pimpl.h>
+#include <torch/types.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace plcbc {
+
+/// Result of exact point location for a batch of states.
+struct Location {
+  torch::Tensor region;  // long [B]: the containing region (lowest index), else least violation
+  torch::Tensor inside;  // bool [B]: some region contains the state (H_r x <= k_r + kContainment)
+};
+
+/// The location network of the paper's Section 4.2.1, for N_p regions {x : H_r x <= k_r}.
+///   hidden 1:  z1 = W1 x + b1 with W1 = [-H_1; ...; -H_Np], b1 = [k_1; ...; k_Np] (one neuron per
+///              region inequality), a1 = step(z1) with step(z) = 1 iff z >= -tol::kContainment;
+///   hidden 2:  z2_r = sum_{i in block r} a1_i - n_c^r (weights 1 on the region's own block,
+///              done as a segment sum, never as a dense N_p x N_c matrix), a2_r = [z2_r >= 0];
+///   output:    the one-hot of the LOWEST r with a2_r = 1 (the tie rule of pwa/locate.h).
+/// A state no region contains gets the region of least violation argmin_r max_i (H_r x - k_r)_i,
+/// ties to the lowest index (pwa/locate.h least_violation_region).
+/// Relaxed mode (for gradients): p = softmax_r( sum_{i in block r} log sigmoid(z1_i / T) ),
+/// i.e. region r's logit is the log of the product of its soft constraint indicators.
+/// All tensors are float64.
+class LocationNetworkImpl : public torch::nn::Module {
+ public:
+  /// H: [N_c, n] all regions' rows stacked in region order; k: [N_c];
+  /// rows_per_region: n_c^r for r = 0..N_p-1, summing to N_c.
+  LocationNetworkImpl(const torch::Tensor& H, const torch::Tensor& k,
+                      const std::vector<int64_t>& rows_per_region);
+
+  /// One-hot [B, N_p] (float64) of region(x).
+  torch::Tensor forward(const torch::Tensor& x);
+  /// Exact location with the least-violation fallback for states outside every region.
+  Location locate(const torch::Tensor& x);
+  /// locate(x).region.
+  torch::Tensor region_index(const torch::Tensor& x);
+  /// argmin_r max_i (H_r x - k_r)_i, ties to the lowest index; long [B].
+  torch::Tensor least_violation(const torch::Tensor& x);
+  /// Relaxed softmax output [B, N_p] at temperature T > 0 (differentiable in x, W1, b1).
+  torch::Tensor forward_relaxed(const torch::Tensor& x, double temperature);
+
+  int64_t n_regions() const { return n_regions_; }
+  int64_t n_inputs() const { return weight1.size(1); }
+  int64_t n_rows() const { return weight1.size(0); }
+  const std::vector<int64_t>& rows_per_region() const { return rows_per_region_; }
+
+  torch::Tensor weight1;     // parameter [N_c, n] = -H
+  torch::Tensor bias1;       // parameter [N_c] = k
+  torch::Tensor row_region;  // buffer long [N_c]: region of each row (the block structure)
+  torch::Tensor bias2;       // buffer [N_p] = -n_c^r
+
+ private:
+  torch::Tensor layer1(const torch::Tensor& x) const;           // z1 [B, N_c]
+  torch::Tensor lowest_index(const torch::Tensor& mask) const;  // first true per row, N_p if none
+
+  int64_t n_regions_ = 0;
+  std::vector<int64_t> rows_per_region_;
+};
+TORCH_MODULE(LocationNetwork);
+
+}  // namespace plcbc
