@@ -1,0 +1,78 @@
+#include "pwa/bst.h"
+
+#include <climits>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "common/errors.h"
+#include "control/tolerances.h"
+
+namespace plcbc {
+
+namespace {
+
+bool region_contains(const BstTree& t, int r, const double* x) {
+  const int n = t.nx;
+  for (std::int32_t i = t.row_start[r]; i < t.row_start[r + 1]; ++i) {
+    const double* h = &t.rows[static_cast<std::size_t>(i) * (n + 1)];
+    double s = 0.0;
+    for (int j = 0; j < n; ++j) s += h[j] * x[j];
+    if (s > h[n] + tol::kContainment) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int BstTree::locate(const double* x) const {
+  const int n = nx;
+  std::int32_t pending[64];  // right children of slab nodes still to visit (<= one per depth)
+  int n_pending = 0;
+  int best = INT_MAX;
+  std::int32_t ref = root;
+  for (;;) {
+    while (ref >= 0) {
+      const double* p = &plane[static_cast<std::size_t>(ref) * (n + 1)];
+      double s = -p[n];
+      for (int j = 0; j < n; ++j) s += p[j] * x[j];
+      if (s < -band) {
+        ref = left[ref];
+      } else if (s > band) {
+        ref = right[ref];
+      } else {
+        pending[n_pending++] = right[ref];
+        ref = left[ref];
+      }
+    }
+    const std::int32_t leaf = -(ref + 1);
+    for (std::int32_t i = leaf_start[leaf]; i < leaf_start[leaf + 1]; ++i) {
+      const int r = leaf_regions[i];
+      if (r >= best) break;
+      if (region_contains(*this, r, x)) {
+        best = r;
+        break;
+      }
+    }
+    if (n_pending == 0) break;
+    ref = pending[--n_pending];
+  }
+  return best == INT_MAX ? kOutside : best;
+}
+
+int BstTree::locate(const Eigen::VectorXd& x) const {
+  if (x.size() != nx)
+    throw InputError("state has " + std::to_string(x.size()) + " components, the law expects " +
+                     std::to_string(nx));
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    if (std::isnan(x(i))) throw InputError("state component " + std::to_string(i) + " is NaN");
+  return locate(x.data());
+}
+
+int locate(const PwaLaw& law, const BstTree* tree, const Eigen::VectorXd& x, Locator locator) {
+  if (locator == Locator::Sequential) return locate_sequential(law, x);
+  if (tree == nullptr) throw std::invalid_argument("locate: Locator::Bst needs a built tree");
+  return tree->locate(x);
+}
+
+}  // namespace plcbc
