@@ -22,8 +22,8 @@ struct MpqpInfo {
   MpqpStatus status = MpqpStatus::Solved;
   double solve_time_s = 0.0;
   std::size_t n_regions = 0;
-  std::size_t n_lps = 0;          // LPs solved (Chebyshev, redundancy, feasibility)
-  std::size_t n_explored = 0;     // candidate active sets examined
+  std::size_t n_lps = 0;       // LPs solved (Chebyshev, redundancy, feasibility)
+  std::size_t n_explored = 0;  // candidate active sets examined
   int threads = 1;
 };
 

@@ -1,0 +1,132 @@
+#include "mpqp/lp.h"
+
+#include <cmath>
+#include <coin/ClpSimplex.hpp>
+#include <vector>
+
+namespace plcbc::lp {
+namespace {
+
+// CLP's stopping tolerances (defaults 1e-7) are tightened: region facets are decided at 1e-8.
+constexpr double kClpTolerance = 1e-10;
+
+double to_clp(double v) {
+  if (v == std::numeric_limits<double>::infinity()) return COIN_DBL_MAX;
+  if (v == -std::numeric_limits<double>::infinity()) return -COIN_DBL_MAX;
+  return v;
+}
+
+void configure(ClpSimplex& model) {
+  model.setLogLevel(0);
+  model.messageHandler()->setLogLevel(0);
+  model.setPrimalTolerance(kClpTolerance);
+  model.setDualTolerance(kClpTolerance);
+}
+
+// Loads A (dense) column-wise, skipping exact zeros.
+void load(ClpSimplex& model, const Eigen::MatrixXd& A, const std::vector<double>& collb,
+          const std::vector<double>& colub, const std::vector<double>& obj,
+          const std::vector<double>& rowub) {
+  const int m = static_cast<int>(A.rows()), n = static_cast<int>(A.cols());
+  std::vector<CoinBigIndex> start(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<int> index;
+  std::vector<double> value;
+  index.reserve(static_cast<std::size_t>(m) * n);
+  value.reserve(static_cast<std::size_t>(m) * n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < m; ++i) {
+      if (A(i, j) != 0.0) {
+        index.push_back(i);
+        value.push_back(A(i, j));
+      }
+    }
+    start[static_cast<std::size_t>(j) + 1] = static_cast<CoinBigIndex>(index.size());
+  }
+  const std::vector<double> rowlb(static_cast<std::size_t>(m), -COIN_DBL_MAX);
+  model.loadProblem(n, m, start.data(), index.data(), value.data(), collb.data(), colub.data(),
+                    obj.data(), rowlb.data(), rowub.data());
+}
+
+LpResult read_result(ClpSimplex& model, double sign) {
+  LpResult r;
+  if (model.isProvenOptimal()) {
+    r.status = LpStatus::Optimal;
+    const int n = model.numberColumns();
+    r.x = Eigen::Map<const Eigen::VectorXd>(model.primalColumnSolution(), n);
+    r.objective = sign * model.objectiveValue();
+  } else if (model.isProvenPrimalInfeasible()) {
+    r.status = LpStatus::Infeasible;
+  } else if (model.isProvenDualInfeasible()) {
+    r.status = LpStatus::Unbounded;
+  } else {
+    r.status = LpStatus::Error;
+  }
+  return r;
+}
+
+std::vector<double> to_vec(const Eigen::VectorXd& v) {
+  std::vector<double> out(static_cast<std::size_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out[static_cast<std::size_t>(i)] = to_clp(v[i]);
+  return out;
+}
+
+}  // namespace
+
+const char* to_string(LpStatus s) {
+  switch (s) {
+    case LpStatus::Optimal:
+      return "optimal";
+    case LpStatus::Infeasible:
+      return "infeasible";
+    case LpStatus::Unbounded:
+      return "unbounded";
+    case LpStatus::Error:
+      return "error";
+  }
+  return "unknown";
+}
+
+LpResult solve_lp(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                  const Eigen::VectorXd& lb, const Eigen::VectorXd& ub) {
+  const Eigen::Index n = c.size();
+  if (A.cols() != n || A.rows() != b.size() || lb.size() != n || ub.size() != n) {
+    return LpResult{};  // Error: inconsistent sizes
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (lb[j] > ub[j]) return LpResult{LpStatus::Infeasible, {}, 0.0};
+  }
+  ClpSimplex model;
+  configure(model);
+  load(model, A, to_vec(lb), to_vec(ub), to_vec(c), to_vec(b));
+  model.dual();
+  return read_result(model, 1.0);
+}
+
+struct PolytopeLp::Impl {
+  ClpSimplex model;
+  int n = 0;
+};
+
+PolytopeLp::PolytopeLp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->n = static_cast<int>(H.cols());
+  configure(impl_->model);
+  const std::size_t n = static_cast<std::size_t>(H.cols());
+  load(impl_->model, H, std::vector<double>(n, -COIN_DBL_MAX), std::vector<double>(n, COIN_DBL_MAX),
+       std::vector<double>(n, 0.0), to_vec(k));
+}
+
+PolytopeLp::~PolytopeLp() = default;
+
+void PolytopeLp::set_rhs(int i, double rhs) { impl_->model.setRowUpper(i, to_clp(rhs)); }
+
+LpResult PolytopeLp::maximise(const Eigen::VectorXd& d) {
+  ClpSimplex& model = impl_->model;
+  for (int j = 0; j < impl_->n; ++j) model.setObjectiveCoefficient(j, -d[j]);
+  // The basis of the previous solve stays primal feasible when only the objective changed, so
+  // primal simplex warm-starts; a changed right-hand side is repaired by CLP itself.
+  model.primal();
+  return read_result(model, -1.0);
+}
+
+}  // namespace plcbc::lp

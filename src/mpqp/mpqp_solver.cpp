@@ -1,0 +1,245 @@
+#include "mpqp/mpqp_solver.h"
+
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "control/tolerances.h"
+#include "mpqp/lp.h"
+#include "mpqp/neighbours.h"
+#include "mpqp/polytope.h"
+#include "mpqp/region_builder.h"
+#include "mpqp/scaled_mpqp.h"
+
+namespace plcbc {
+
+const char* to_string(MpqpStatus s) {
+  switch (s) {
+    case MpqpStatus::Solved:
+      return "solved";
+    case MpqpStatus::TimeLimit:
+      return "time limit";
+    case MpqpStatus::RegionLimit:
+      return "region limit";
+    case MpqpStatus::EmptyParameterSet:
+      return "empty parameter set";
+    case MpqpStatus::Infeasible:
+      return "infeasible";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using ActiveSet = std::vector<int>;
+using Clock = std::chrono::steady_clock;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Deterministic extra starting points tried when the Chebyshev centre of the feasible
+// parameter set lies on a region boundary (its region is lower-dimensional).
+constexpr int kSeedTries = 16;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Centre and radius of a ball of parameters that one U serves: max r s.t.
+// G z - S theta + |S_i| r <= w, |theta_j| + r <= 1. Infeasible -> no parameter in the box has a
+// feasible U.
+lp::ChebyshevBall feasible_parameter_ball(const ScaledMpqp& sp, std::size_t& n_lps) {
+  const Eigen::Index nv = sp.n_vars(), n = sp.n_params(), nc = sp.n_rows();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nc + 2 * n, nv + n + 1);
+  Eigen::VectorXd b(nc + 2 * n);
+  A.topLeftCorner(nc, nv) = sp.G;
+  A.block(0, nv, nc, n) = -sp.S;
+  A.col(nv + n).head(nc) = sp.S.rowwise().norm();
+  b.head(nc) = sp.w;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    A(nc + 2 * j, nv + j) = 1.0;
+    A(nc + 2 * j + 1, nv + j) = -1.0;
+    A(nc + 2 * j, nv + n) = A(nc + 2 * j + 1, nv + n) = 1.0;
+    b[nc + 2 * j] = b[nc + 2 * j + 1] = 1.0;
+  }
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(nv + n + 1);
+  c[nv + n] = -1.0;
+  Eigen::VectorXd lb = Eigen::VectorXd::Constant(nv + n + 1, -kInf);
+  const Eigen::VectorXd ub = Eigen::VectorXd::Constant(nv + n + 1, kInf);
+  lb[nv + n] = 0.0;
+  ++n_lps;
+  const lp::LpResult r = lp::solve_lp(c, A, b, lb, ub);
+  lp::ChebyshevBall ball;
+  if (r.status != lp::LpStatus::Optimal) return ball;
+  ball.feasible = true;
+  ball.center = r.x.segment(nv, n);
+  ball.radius = r.x[nv + n];
+  return ball;
+}
+
+// Region in the user's parameters: theta = (x - center) ./ scale.
+CriticalRegion to_user(const ScaledMpqp& sp, const MpQp& qp, const ThetaRegion& t,
+                       std::size_t& n_lps) {
+  const Eigen::Index n = sp.n_params();
+  const Eigen::VectorXd inv_scale = sp.scale.cwiseInverse();
+  CriticalRegion r;
+  r.H = t.A * inv_scale.asDiagonal();
+  r.k = t.b + r.H * sp.center;
+  for (Eigen::Index i = 0; i < r.H.rows(); ++i) {
+    const double norm = r.H.row(i).norm();
+    r.H.row(i) /= norm;
+    r.k[i] /= norm;
+  }
+  const Eigen::MatrixXd Zx = t.Z * inv_scale.asDiagonal();
+  r.F = Zx - sp.Hinv_Ft;
+  r.g = t.z0 - Zx * sp.center - sp.Hinv_f;
+  for (int i : t.active) {
+    for (int orig : sp.original_rows[static_cast<std::size_t>(i)]) r.active_set.push_back(orig);
+  }
+  std::sort(r.active_set.begin(), r.active_set.end());
+  const Eigen::VectorXd unbounded = Eigen::VectorXd::Constant(n, kInf);
+  const lp::ChebyshevBall ball = lp::chebyshev_ball(r.H, r.k, -unbounded, unbounded, n_lps);
+  if (ball.feasible && std::isfinite(ball.radius)) {
+    r.chebyshev_center = ball.center;
+    r.chebyshev_radius = ball.radius;
+  } else {  // cannot happen for a region found full-dimensional; keep a valid interior point
+    r.chebyshev_center = sp.center + sp.scale.cwiseProduct(t.center);
+    r.chebyshev_radius = t.radius * sp.scale.minCoeff();
+  }
+  (void)qp;
+  return r;
+}
+
+// Deterministic point near the centre for seed attempt `k` (k = 0 is the centre itself).
+Eigen::VectorXd seed_point(const lp::ChebyshevBall& ball, int k) {
+  Eigen::VectorXd p = ball.center;
+  if (k == 0) return p;
+  std::uint64_t state = 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(k);
+  for (Eigen::Index j = 0; j < p.size(); ++j) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    const double u = static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+    p[j] += (2.0 * u - 1.0) * 0.5 * ball.radius / std::sqrt(static_cast<double>(p.size()));
+  }
+  return p;
+}
+
+class Explorer {
+ public:
+  Explorer(const ScaledMpqp& sp, const MpqpSettings& settings, Clock::time_point t0,
+           tbb::task_arena& arena)
+      : sp_(sp), settings_(settings), t0_(t0), arena_(arena) {}
+
+  // Explores from `start`; returns the status (Solved, TimeLimit or RegionLimit).
+  MpqpStatus run(const ActiveSet& start) {
+    std::vector<ActiveSet> level;
+    if (visited_.insert(start).second) level.push_back(start);
+    while (!level.empty()) {
+      if (out_of_time()) return MpqpStatus::TimeLimit;
+      n_explored_ += level.size();
+      std::vector<BuildResult> built(level.size());
+      arena_.execute([&] {
+        tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
+          if (!out_of_time()) built[i] = build_region(sp_, level[i]);
+        });
+      });
+      std::vector<ActiveSet> next;
+      const std::size_t first_new = regions_.size();
+      for (BuildResult& b : built) {  // merge in level order: deterministic
+        n_lps_ += b.n_lps;
+        if (b.status == BuildStatus::Ok) regions_.push_back(std::move(b.region));
+        if (b.status == BuildStatus::Redirect) next.push_back(std::move(b.redirect));
+      }
+      if (regions_.size() > settings_.region_limit) {
+        regions_.resize(settings_.region_limit);
+        return MpqpStatus::RegionLimit;
+      }
+      if (out_of_time()) return MpqpStatus::TimeLimit;
+      std::vector<std::vector<ActiveSet>> neighbours(regions_.size() - first_new);
+      arena_.execute([&] {
+        tbb::parallel_for(std::size_t{0}, neighbours.size(), [&](std::size_t i) {
+          neighbours[i] = neighbour_active_sets(sp_, regions_[first_new + i]);
+        });
+      });
+      for (auto& list : neighbours) {
+        for (auto& a : list) next.push_back(std::move(a));
+      }
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      level.clear();
+      for (auto& a : next) {
+        if (visited_.insert(a).second) level.push_back(std::move(a));
+      }
+    }
+    return MpqpStatus::Solved;
+  }
+
+  std::vector<ThetaRegion>& regions() { return regions_; }
+  std::size_t n_lps() const { return n_lps_; }
+  std::size_t n_explored() const { return n_explored_; }
+
+ private:
+  bool out_of_time() const { return seconds_since(t0_) > settings_.time_limit_s; }
+
+  const ScaledMpqp& sp_;
+  const MpqpSettings& settings_;
+  Clock::time_point t0_;
+  tbb::task_arena& arena_;
+  std::set<ActiveSet> visited_;
+  std::vector<ThetaRegion> regions_;
+  std::size_t n_lps_ = 0, n_explored_ = 0;
+};
+
+}  // namespace
+
+MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
+  const Clock::time_point t0 = Clock::now();
+  const ScaledMpqp sp = scale_mpqp(qp);
+  const int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
+  tbb::task_arena arena(threads);
+
+  MpqpSolution sol;
+  std::size_t n_lps = 0;
+  // The one place the info record is filled.
+  auto finish = [&](MpqpStatus status, std::size_t explored) {
+    sol.info.status = status;
+    sol.info.n_regions = sol.regions.size();
+    sol.info.n_lps = n_lps;
+    sol.info.n_explored = explored;
+    sol.info.threads = threads;
+    sol.info.solve_time_s = seconds_since(t0);
+    return sol;
+  };
+
+  const lp::ChebyshevBall ball = feasible_parameter_ball(sp, n_lps);
+  if (!ball.feasible) return finish(MpqpStatus::EmptyParameterSet, 0);
+
+  Explorer explorer(sp, settings, t0, arena);
+  MpqpStatus status = MpqpStatus::Infeasible;  // until a full-dimensional region is found
+  for (int k = 0; k < kSeedTries && explorer.regions().empty(); ++k) {
+    ActiveSet start;
+    if (!active_set_at(sp, seed_point(ball, k), start)) continue;
+    status = explorer.run(start);
+    if (status != MpqpStatus::Solved) break;
+  }
+  if (explorer.regions().empty() && status == MpqpStatus::Solved) status = MpqpStatus::Infeasible;
+  n_lps += explorer.n_lps();
+
+  std::vector<ThetaRegion>& found = explorer.regions();
+  sol.regions.resize(found.size());
+  std::vector<std::size_t> lps(found.size(), 0);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, found.size(),
+                      [&](std::size_t i) { sol.regions[i] = to_user(sp, qp, found[i], lps[i]); });
+  });
+  for (std::size_t c : lps) n_lps += c;
+  std::sort(
+      sol.regions.begin(), sol.regions.end(),
+      [](const CriticalRegion& a, const CriticalRegion& b) { return a.active_set < b.active_set; });
+  return finish(status, explorer.n_explored());
+}
+
+}  // namespace plcbc

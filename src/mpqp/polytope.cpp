@@ -1,0 +1,202 @@
+#include "mpqp/polytope.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "control/tolerances.h"
+#include "mpqp/lp.h"
+
+namespace plcbc::lp {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Row j is hit first, alone, by the ray c + t d (t > 0): returns j, or -1 if the first hit is
+// shared by several rows (a lower-dimensional face) or no row is hit. `slack` = k - H c,
+// `rate` = H d.
+int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double& t_hit) {
+  double t1 = kInf, t2 = kInf;
+  int j1 = -1;
+  for (Eigen::Index j = 0; j < rate.size(); ++j) {
+    if (rate[j] <= tol::kZero) continue;
+    const double t = slack[j] / rate[j];
+    if (t < t1) {
+      t2 = t1;
+      t1 = t;
+      j1 = static_cast<int>(j);
+    } else if (t < t2) {
+      t2 = t;
+    }
+  }
+  // Unique first hit with a margin, so that the hit point is strictly inside the other rows.
+  if (j1 < 0 || !(t2 > t1 * (1.0 + 1e-6) + tol::kRedundancy)) return -1;
+  t_hit = t1;
+  return j1;
+}
+
+}  // namespace
+
+ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                             const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                             std::size_t& n_lps) {
+  const Eigen::Index n = H.cols(), m = H.rows();
+  int n_box = 0;
+  for (Eigen::Index j = 0; j < n; ++j) n_box += std::isfinite(lo[j]) + std::isfinite(hi[j]);
+  // Variables [x; r]: H_i x + |H_i| r <= k_i, x_j + r <= hi_j, -x_j + r <= -lo_j; max r, r >= 0.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m + n_box, n + 1);
+  Eigen::VectorXd b(m + n_box);
+  A.topLeftCorner(m, n) = H;
+  A.col(n).head(m) = H.rowwise().norm();
+  b.head(m) = k;
+  Eigen::Index row = m;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (std::isfinite(hi[j])) {
+      A(row, j) = 1.0;
+      A(row, n) = 1.0;
+      b[row++] = hi[j];
+    }
+    if (std::isfinite(lo[j])) {
+      A(row, j) = -1.0;
+      A(row, n) = 1.0;
+      b[row++] = -lo[j];
+    }
+  }
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(n + 1), lb(n + 1), ub(n + 1);
+  c[n] = -1.0;
+  lb.setConstant(-kInf);
+  ub.setConstant(kInf);
+  lb[n] = 0.0;
+  ++n_lps;
+  const LpResult r = solve_lp(c, A, b, lb, ub);
+  ChebyshevBall ball;
+  if (r.status == LpStatus::Optimal) {
+    ball.feasible = true;
+    ball.center = r.x.head(n);
+    ball.radius = r.x[n];
+  } else if (r.status == LpStatus::Unbounded) {
+    ball.feasible = true;
+    ball.center = Eigen::VectorXd::Zero(n);
+    ball.radius = kInf;
+  }
+  return ball;
+}
+
+Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                   const Eigen::VectorXd& center, std::size_t& n_lps) {
+  const Eigen::Index m = H.rows();
+  const Eigen::VectorXd slack = k - H * center;
+  const Eigen::MatrixXd rates = H * H.transpose();  // column i: H d for the ray d = H_i'
+  enum : char { kUnknown, kFacet, kRedundant };
+  std::vector<char> state(static_cast<std::size_t>(m), kUnknown);
+  std::vector<Eigen::VectorXd> point(static_cast<std::size_t>(m));
+
+  // Free certificates: the ray along each row's outward normal.
+  for (Eigen::Index i = 0; i < m; ++i) {
+    double t = 0.0;
+    const int j = first_hit(slack, rates.col(i), t);
+    if (j >= 0 && state[static_cast<std::size_t>(j)] == kUnknown) {
+      state[static_cast<std::size_t>(j)] = kFacet;
+      point[static_cast<std::size_t>(j)] = center + t * H.row(i).transpose();
+    }
+  }
+  // The rest: one LP each over the rows not yet found redundant, row i relaxed by 1 so the LP
+  // stays bounded. The maximiser x* lies beyond row i and inside the others, so the segment
+  // from the centre to x* crosses row i in the relative interior of its facet.
+  bool any_unknown = false;
+  for (char s : state) any_unknown |= (s == kUnknown);
+  if (any_unknown) {
+    PolytopeLp lp(H, k);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const std::size_t si = static_cast<std::size_t>(i);
+      if (state[si] != kUnknown) continue;
+      lp.set_rhs(static_cast<int>(i), k[i] + 1.0);
+      ++n_lps;
+      const LpResult r = lp.maximise(H.row(i).transpose());
+      if (r.status == LpStatus::Optimal && r.objective <= k[i] + tol::kRedundancy) {
+        state[si] = kRedundant;
+        lp.set_rhs(static_cast<int>(i), kInf);
+        continue;
+      }
+      state[si] = kFacet;
+      lp.set_rhs(static_cast<int>(i), k[i]);
+      if (r.status == LpStatus::Optimal) {
+        const double alpha = slack[i] / (r.objective - H.row(i).dot(center));
+        point[si] = center + alpha * (r.x - center);
+      } else {  // LP failure: keep the row (safe) with the foot of the normal as its point
+        point[si] = center + slack[i] * H.row(i).transpose();
+      }
+    }
+  }
+  Facets out;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    if (state[static_cast<std::size_t>(i)] != kFacet) continue;
+    out.rows.push_back(static_cast<int>(i));
+    out.points.push_back(point[static_cast<std::size_t>(i)]);
+  }
+  return out;
+}
+
+std::vector<int> nonredundant_rows(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                                   const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                                   std::size_t& n_lps) {
+  const Eigen::Index n = H.cols(), m = H.rows();
+  // Unit rows, zero rows dropped, duplicates merged into the tightest; the box appended.
+  std::vector<Eigen::VectorXd> rows;
+  std::vector<double> rhs;
+  std::vector<int> origin;  // index into H, or -1 for a box row
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double s = H.row(i).norm();
+    if (s < tol::kZero) {
+      if (k[i] < -tol::kPrimalFeas) return {};
+      continue;
+    }
+    const Eigen::VectorXd h = H.row(i).transpose() / s;
+    const double ki = k[i] / s;
+    bool merged = false;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      if ((rows[r] - h).lpNorm<Eigen::Infinity>() < tol::kZero * 1e3) {
+        if (ki < rhs[r]) {
+          rhs[r] = ki;
+          origin[r] = static_cast<int>(i);
+        }
+        merged = true;
+        break;
+      }
+    }
+    if (merged) continue;
+    rows.push_back(h);
+    rhs.push_back(ki);
+    origin.push_back(static_cast<int>(i));
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (int sign : {1, -1}) {
+      const double bound = sign > 0 ? hi[j] : -lo[j];
+      if (!std::isfinite(bound)) continue;
+      rows.push_back(sign * Eigen::VectorXd::Unit(n, j));
+      rhs.push_back(bound);
+      origin.push_back(-1);
+    }
+  }
+  Eigen::MatrixXd Hn(static_cast<Eigen::Index>(rows.size()), n);
+  Eigen::VectorXd kn(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    Hn.row(static_cast<Eigen::Index>(r)) = rows[r].transpose();
+    kn[static_cast<Eigen::Index>(r)] = rhs[r];
+  }
+  const Eigen::VectorXd inf_box = Eigen::VectorXd::Constant(n, kInf);
+  const ChebyshevBall ball = chebyshev_ball(Hn, kn, -inf_box, inf_box, n_lps);
+  if (!ball.feasible || !(ball.radius > tol::kMinChebyshevRadius) || !std::isfinite(ball.radius)) {
+    return {};
+  }
+  const Facets facets = find_facets(Hn, kn, ball.center, n_lps);
+  std::vector<int> out;
+  for (int r : facets.rows) {
+    if (origin[static_cast<std::size_t>(r)] >= 0)
+      out.push_back(origin[static_cast<std::size_t>(r)]);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace plcbc::lp

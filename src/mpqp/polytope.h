@@ -1,0 +1,39 @@
+#pragma once
+#include <Eigen/Dense>
+#include <cstddef>
+#include <vector>
+
+// Polytope helpers over the LP layer: Chebyshev ball and redundancy removal. Each counts the
+// LPs it solves into `n_lps` (MpqpInfo::n_lps).
+namespace plcbc::lp {
+
+/// Largest ball inside {x : H x <= k, lo <= x <= hi} (lo/hi entries may be +-inf; rows of H need
+/// not be normalised). feasible = false if the set is empty; radius may be +inf if unbounded.
+struct ChebyshevBall {
+  bool feasible = false;
+  Eigen::VectorXd center;
+  double radius = 0.0;
+};
+ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                             const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                             std::size_t& n_lps);
+
+/// The facets of P = {x : H x <= k}, for P bounded with a known interior point `center` whose
+/// ball of radius `radius` lies in P, and rows of H of unit norm with no duplicates. Row i is
+/// redundant iff max { H_i x : x in P without row i } <= k_i + tol::kRedundancy. Rows are
+/// first certified as facets for free by shooting rays from the centre (a row that a ray hits
+/// first, alone, is a facet); the rest take one warm-started LP each.
+struct Facets {
+  std::vector<int> rows;                // indices of the non-redundant rows, ascending
+  std::vector<Eigen::VectorXd> points;  // per row: a point in the relative interior of the facet
+};
+Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                   const Eigen::VectorXd& center, std::size_t& n_lps);
+
+/// Indices of the rows of H that are not redundant in {x : H x <= k, lo <= x <= hi}; empty if
+/// the set has no interior. Rows may have any norm (zero rows are redundant or make P empty).
+std::vector<int> nonredundant_rows(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                                   const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                                   std::size_t& n_lps);
+
+}  // namespace plcbc::lp

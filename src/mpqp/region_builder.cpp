@@ -1,0 +1,193 @@
+#include "mpqp/region_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "control/tolerances.h"
+#include "mpqp/polytope.h"
+
+namespace plcbc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Relative pivot threshold of the LICQ rank test on the active rows of Ghat.
+constexpr double kRankThreshold = 1e-9;
+// A region row with a smaller norm is constant in theta (0 <= k).
+constexpr double kZeroRow = 1e-10;
+
+// The affine KKT maps of an active set, as functions of [1; theta]:
+//   y(theta) = Y [1; theta]  (z = L^{-T} y),   lambda_A(theta) = Lam [1; theta].
+// With Ghat_A' = Q1 R: lambda = -(R'R)^{-1} b_A(theta) and y = Q1 R^{-T} b_A(theta).
+struct ActiveMaps {
+  bool independent = false;
+  Eigen::MatrixXd Y, Lam;
+};
+
+ActiveMaps active_maps(const ScaledMpqp& sp, const std::vector<int>& active) {
+  const Eigen::Index nv = sp.n_vars(), n = sp.n_params(),
+                     a = static_cast<Eigen::Index>(active.size());
+  ActiveMaps m;
+  if (a == 0) {
+    m.independent = true;
+    m.Y = Eigen::MatrixXd::Zero(nv, 1 + n);
+    m.Lam.resize(0, 1 + n);
+    return m;
+  }
+  if (a > nv) return m;
+  Eigen::MatrixXd GAt(nv, a), Bw(a, 1 + n);
+  for (Eigen::Index r = 0; r < a; ++r) {
+    const int i = active[static_cast<std::size_t>(r)];
+    GAt.col(r) = sp.Ghat.row(i).transpose();
+    Bw(r, 0) = sp.w[i];
+    Bw.row(r).tail(n) = sp.S.row(i);
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> rank_qr(GAt);
+  rank_qr.setThreshold(kRankThreshold);
+  if (rank_qr.rank() < a) return m;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(GAt);
+  const auto R = qr.matrixQR().topLeftCorner(a, a).triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd X = R.transpose().solve(Bw);
+  m.Y = qr.householderQ() *
+        (Eigen::MatrixXd(nv, 1 + n) << X, Eigen::MatrixXd::Zero(nv - a, 1 + n)).finished();
+  m.Lam = -R.solve(X);
+  m.independent = true;
+  return m;
+}
+
+struct RawRows {
+  std::vector<Eigen::VectorXd> h;
+  std::vector<double> k;
+  std::vector<RowTag> tags;
+};
+
+// Adds h theta <= k unless it is constant; returns false if it is a constant violated row.
+bool add_row(RawRows& rows, const Eigen::VectorXd& h, double k, RowTag tag) {
+  const double norm = h.norm();
+  if (norm < kZeroRow) return k >= -tol::kPrimalFeas;
+  const Eigen::VectorXd u = h / norm;
+  const double ku = k / norm;
+  const double reach = u.lpNorm<1>();                        // max of u'theta over the box
+  if (tag.kind != RowKind::Box && reach <= ku) return true;  // never binding inside the box
+  if (-reach > ku + tol::kPrimalFeas) return false;          // excludes the whole box
+  for (std::size_t r = 0; r < rows.h.size(); ++r) {          // merge duplicates: keep tightest
+    if ((rows.h[r] - u).cwiseAbs().maxCoeff() <= 1e-11) {
+      if (ku < rows.k[r]) {
+        rows.k[r] = ku;
+        rows.tags[r] = tag;
+      }
+      return true;
+    }
+  }
+  rows.h.push_back(u);
+  rows.k.push_back(ku);
+  rows.tags.push_back(tag);
+  return true;
+}
+
+}  // namespace
+
+BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active) {
+  BuildResult out;
+  const ActiveMaps maps = active_maps(sp, active);
+  if (!maps.independent) {
+    out.status = BuildStatus::Dependent;
+    return out;
+  }
+  const Eigen::Index n = sp.n_params(), nc = sp.n_rows();
+  // Weakly active rows: a multiplier that is identically zero means the same region (and law)
+  // belongs to the active set without that row; redirect there so each region has one name.
+  const double dual_scale = std::max(1.0, sp.H.cwiseAbs().maxCoeff());
+  std::vector<int> strong;
+  for (std::size_t r = 0; r < active.size(); ++r) {
+    if (maps.Lam.row(static_cast<Eigen::Index>(r)).norm() > tol::kDual * dual_scale) {
+      strong.push_back(active[r]);
+    }
+  }
+  if (strong.size() < active.size()) {
+    out.status = BuildStatus::Redirect;
+    out.redirect = strong;
+    return out;
+  }
+
+  RawRows rows;
+  bool feasible = true;
+  for (std::size_t r = 0; r < active.size() && feasible; ++r) {
+    const Eigen::Index ri = static_cast<Eigen::Index>(r);
+    feasible = add_row(rows, -maps.Lam.row(ri).tail(n).transpose(), maps.Lam(ri, 0),
+                       {RowKind::Dual, active[r]});
+  }
+  const Eigen::MatrixXd GY = sp.Ghat * maps.Y;  // row j: G_j z(theta) as [1; theta] coefficients
+  std::vector<char> is_active(static_cast<std::size_t>(nc), 0);
+  for (int i : active) is_active[static_cast<std::size_t>(i)] = 1;
+  for (Eigen::Index j = 0; j < nc && feasible; ++j) {
+    if (is_active[static_cast<std::size_t>(j)]) continue;
+    feasible = add_row(rows, (GY.row(j).tail(n) - sp.S.row(j)).transpose(), sp.w[j] - GY(j, 0),
+                       {RowKind::Primal, static_cast<int>(j)});
+  }
+  for (Eigen::Index j = 0; j < n && feasible; ++j) {
+    add_row(rows, Eigen::VectorXd::Unit(n, j), 1.0, {RowKind::Box, static_cast<int>(2 * j)});
+    add_row(rows, -Eigen::VectorXd::Unit(n, j), 1.0, {RowKind::Box, static_cast<int>(2 * j + 1)});
+  }
+  if (!feasible) {
+    out.status = BuildStatus::Empty;
+    return out;
+  }
+
+  const Eigen::Index m = static_cast<Eigen::Index>(rows.h.size());
+  Eigen::MatrixXd A(m, n);
+  Eigen::VectorXd b(m);
+  for (Eigen::Index r = 0; r < m; ++r) {
+    A.row(r) = rows.h[static_cast<std::size_t>(r)].transpose();
+    b[r] = rows.k[static_cast<std::size_t>(r)];
+  }
+  const Eigen::VectorXd unbounded = Eigen::VectorXd::Constant(n, kInf);
+  const lp::ChebyshevBall ball = lp::chebyshev_ball(A, b, -unbounded, unbounded, out.n_lps);
+  if (!ball.feasible) {
+    out.status = BuildStatus::Empty;
+    return out;
+  }
+  if (!(ball.radius >= tol::kMinChebyshevRadius)) {
+    out.status = BuildStatus::LowerDimensional;
+    return out;
+  }
+  const lp::Facets facets = lp::find_facets(A, b, ball.center, out.n_lps);
+
+  ThetaRegion& reg = out.region;
+  reg.active = active;
+  const Eigen::Index nf = static_cast<Eigen::Index>(facets.rows.size());
+  reg.A.resize(nf, n);
+  reg.b.resize(nf);
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const int r = facets.rows[static_cast<std::size_t>(f)];
+    reg.A.row(f) = A.row(r);
+    reg.b[f] = b[r];
+    reg.tags.push_back(rows.tags[static_cast<std::size_t>(r)]);
+  }
+  reg.facet_points = facets.points;
+  reg.Z = sp.L_inv_t * maps.Y.rightCols(n);
+  reg.z0 = sp.L_inv_t * maps.Y.col(0);
+  reg.center = ball.center;
+  reg.radius = ball.radius;
+  out.status = BuildStatus::Ok;
+  return out;
+}
+
+KktPoint kkt_at(const ScaledMpqp& sp, const std::vector<int>& active,
+                const Eigen::VectorXd& theta) {
+  KktPoint out;
+  const ActiveMaps maps = active_maps(sp, active);
+  if (!maps.independent) return out;
+  out.independent = true;
+  Eigen::VectorXd one_theta(theta.size() + 1);
+  one_theta << 1.0, theta;
+  out.z = sp.L_inv_t * (maps.Y * one_theta);
+  out.lambda = maps.Lam * one_theta;
+  const double dual_scale = std::max(1.0, sp.H.cwiseAbs().maxCoeff());
+  const bool dual_ok = out.lambda.size() == 0 || out.lambda.minCoeff() >= -tol::kDual * dual_scale;
+  const Eigen::VectorXd viol = sp.G * out.z - sp.w - sp.S * theta;
+  out.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= tol::kPrimalFeas);
+  return out;
+}
+
+}  // namespace plcbc

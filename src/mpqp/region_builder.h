@@ -1,0 +1,57 @@
+#pragma once
+#include <Eigen/Dense>
+#include <cstddef>
+#include <vector>
+
+#include "mpqp/scaled_mpqp.h"
+
+namespace plcbc {
+
+/// Where a region row comes from: the multiplier of active row `index` (lambda_index >= 0),
+/// the primal feasibility of inactive row `index`, or the box (index = 2 j + {0: theta_j <= 1,
+/// 1: -theta_j <= 1}).
+enum class RowKind : char { Dual, Primal, Box };
+struct RowTag {
+  RowKind kind;
+  int index;
+};
+
+/// A critical region in the scaled coordinates theta of a ScaledMpqp:
+///   on { theta : A theta <= b }  (facets only, unit rows)   z*(theta) = Z theta + z0.
+struct ThetaRegion {
+  std::vector<int> active;  // rows of the ScaledMpqp active on the region, ascending
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  std::vector<RowTag> tags;                   // per row of A
+  std::vector<Eigen::VectorXd> facet_points;  // per row of A: a point in its facet's interior
+  Eigen::MatrixXd Z;
+  Eigen::VectorXd z0;
+  Eigen::VectorXd center;  // Chebyshev centre in theta
+  double radius = 0.0;
+};
+
+/// Dependent: the active rows are linearly dependent (LICQ fails) or more than nv.
+/// Empty / LowerDimensional: no region (radius < tol::kMinChebyshevRadius).
+/// Redirect: some active row has a multiplier that is zero on the whole region (weakly active);
+/// the region is that of `redirect` (the active set without those rows), which is canonical.
+enum class BuildStatus { Ok, Dependent, Empty, LowerDimensional, Redirect };
+
+struct BuildResult {
+  BuildStatus status = BuildStatus::Empty;
+  ThetaRegion region;         // Ok only
+  std::vector<int> redirect;  // Redirect only
+  std::size_t n_lps = 0;
+};
+
+BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active);
+
+/// The KKT solution of active set `active` at the point theta: z, the multipliers, and whether
+/// it is optimal there (independent rows, lambda >= -kDual, every row primal feasible).
+struct KktPoint {
+  bool independent = false;
+  bool optimal = false;
+  Eigen::VectorXd z, lambda;
+};
+KktPoint kkt_at(const ScaledMpqp& sp, const std::vector<int>& active, const Eigen::VectorXd& theta);
+
+}  // namespace plcbc

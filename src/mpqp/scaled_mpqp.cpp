@@ -1,0 +1,104 @@
+#include "mpqp/scaled_mpqp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "common/errors.h"
+#include "control/tolerances.h"
+
+namespace plcbc {
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InputError("mpQP: " + what);
+}
+
+void check_sizes(const MpQp& qp) {
+  const Eigen::Index nv = qp.H.rows(), n = qp.F.rows(), nc = qp.G.rows();
+  require(nv > 0 && qp.H.cols() == nv, "H must be square and non-empty");
+  require(n > 0, "F must have one row per parameter (n > 0)");
+  require(qp.F.cols() == nv, "F must be n x " + std::to_string(nv));
+  require(qp.f.size() == 0 || qp.f.size() == nv, "f must have " + std::to_string(nv) + " entries");
+  require(qp.G.cols() == nv || nc == 0, "G must have " + std::to_string(nv) + " columns");
+  require(qp.W.size() == nc, "W must have one entry per row of G");
+  require(qp.E.rows() == nc && (qp.E.cols() == n || nc == 0), "E must be nc x n");
+  require(qp.theta_min.size() == n && qp.theta_max.size() == n,
+          "theta_min/theta_max must have n entries");
+  require(qp.H.allFinite() && qp.F.allFinite() && qp.f.allFinite() && qp.G.allFinite() &&
+              qp.W.allFinite() && qp.E.allFinite(),
+          "H, F, f, G, W, E must be finite");
+  for (Eigen::Index j = 0; j < n; ++j) {
+    require(std::isfinite(qp.theta_min[j]) && std::isfinite(qp.theta_max[j]) &&
+                qp.theta_min[j] < qp.theta_max[j],
+            "parameter box [theta_min, theta_max] must be finite with theta_min < theta_max "
+            "(component " +
+                std::to_string(j) + ")");
+  }
+}
+
+}  // namespace
+
+ScaledMpqp scale_mpqp(const MpQp& qp) {
+  check_sizes(qp);
+  const Eigen::Index nv = qp.H.rows(), n = qp.F.rows(), nc = qp.G.rows();
+  const Eigen::MatrixXd Hs = 0.5 * (qp.H + qp.H.transpose());
+  require((Hs - qp.H).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + qp.H.cwiseAbs().maxCoeff()),
+          "H must be symmetric");
+  const Eigen::LLT<Eigen::MatrixXd> llt(Hs);
+  require(llt.info() == Eigen::Success, "H must be positive definite");
+  const Eigen::VectorXd f = qp.f.size() == nv ? qp.f : Eigen::VectorXd::Zero(nv);
+
+  ScaledMpqp s;
+  s.H = Hs;
+  s.center = 0.5 * (qp.theta_max + qp.theta_min);
+  s.scale = 0.5 * (qp.theta_max - qp.theta_min);
+  s.Hinv_Ft = llt.solve(qp.F.transpose());
+  s.Hinv_f = llt.solve(f);
+  s.L_inv_t = llt.matrixU().solve(Eigen::MatrixXd::Identity(nv, nv));
+
+  // Gz <= W + G H^{-1} f + (E + G H^{-1} F') x, then x = center + scale .* theta.
+  Eigen::MatrixXd G = qp.G,
+                  Ex = nc ? Eigen::MatrixXd(qp.E + qp.G * s.Hinv_Ft) : Eigen::MatrixXd(0, n);
+  Eigen::VectorXd w =
+      nc ? Eigen::VectorXd(qp.W + qp.G * s.Hinv_f + Ex * s.center) : Eigen::VectorXd(0);
+  Eigen::MatrixXd S = Ex * s.scale.asDiagonal();
+  for (Eigen::Index i = 0; i < nc; ++i) {
+    const double norm = G.row(i).norm();
+    const double by = norm > tol::kZero ? norm : std::max(S.row(i).norm(), tol::kZero);
+    G.row(i) /= by;
+    S.row(i) /= by;
+    w[i] /= by;
+  }
+  // Merge duplicate rows (same G, S, w after scaling); keep the first as representative.
+  std::vector<int> keep;
+  for (Eigen::Index i = 0; i < nc; ++i) {
+    bool dup = false;
+    for (std::size_t r = 0; r < keep.size() && !dup; ++r) {
+      const int j = keep[r];
+      const double d =
+          std::max({(G.row(i) - G.row(j)).cwiseAbs().maxCoeff(),
+                    (S.row(i) - S.row(j)).cwiseAbs().maxCoeff(), std::abs(w[i] - w[j])});
+      if (d <= 1e-12 * (1.0 + std::abs(w[j]) + S.row(j).cwiseAbs().maxCoeff())) {
+        s.original_rows[r].push_back(static_cast<int>(i));
+        dup = true;
+      }
+    }
+    if (dup) continue;
+    keep.push_back(static_cast<int>(i));
+    s.original_rows.push_back({static_cast<int>(i)});
+  }
+  const Eigen::Index m = static_cast<Eigen::Index>(keep.size());
+  s.G.resize(m, nv);
+  s.S.resize(m, n);
+  s.w.resize(m);
+  for (Eigen::Index r = 0; r < m; ++r) {
+    s.G.row(r) = G.row(keep[static_cast<std::size_t>(r)]);
+    s.S.row(r) = S.row(keep[static_cast<std::size_t>(r)]);
+    s.w[r] = w[keep[static_cast<std::size_t>(r)]];
+  }
+  s.Ghat = s.G * s.L_inv_t;
+  return s;
+}
+
+}  // namespace plcbc

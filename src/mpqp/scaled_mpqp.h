@@ -1,0 +1,36 @@
+#pragma once
+#include <Eigen/Dense>
+#include <vector>
+
+#include "control/condense.h"
+
+namespace plcbc {
+
+/// The mpQP in the coordinates the solver works in (internal to mpqp/). With
+/// z = U + H^{-1}(F'x + f) and x = center + diag(scale) theta:
+///   min_z 1/2 z'Hz   s.t.   G z <= w + S theta,   theta in [-1, 1]^n.
+/// Constraint rows that are positive multiples of each other in (G, S, w) are merged into one
+/// (duplicates make every active set that holds both linearly dependent).
+struct ScaledMpqp {
+  Eigen::MatrixXd H;              // nv x nv
+  Eigen::MatrixXd G;              // nc' x nv, rows of unit norm (or zero for pure parameter rows)
+  Eigen::MatrixXd S;              // nc' x n
+  Eigen::VectorXd w;              // nc'
+  Eigen::MatrixXd Ghat;           // G L^{-T} with H = L L', so G H^{-1} G' = Ghat Ghat'
+  Eigen::MatrixXd L_inv_t;        // L^{-T}: z = L^{-T} y
+  Eigen::VectorXd center, scale;  // x = center + scale .* theta
+  Eigen::MatrixXd Hinv_Ft;        // H^{-1} F' (nv x n): U = z - Hinv_Ft x - Hinv_f
+  Eigen::VectorXd Hinv_f;
+  /// Row r stands for these rows of the MpQp's G (ascending; the first is the representative).
+  std::vector<std::vector<int>> original_rows;
+
+  int n_params() const { return static_cast<int>(S.cols()); }
+  int n_vars() const { return static_cast<int>(H.rows()); }
+  int n_rows() const { return static_cast<int>(G.rows()); }
+};
+
+/// Checks sizes, finiteness, H positive definite and a finite non-empty box (InputError naming
+/// the field otherwise) and builds the scaled problem.
+ScaledMpqp scale_mpqp(const MpQp& qp);
+
+}  // namespace plcbc
