@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "control/mpc_problem.h"
 
@@ -46,6 +47,18 @@ class Env {
   virtual int last_step_violations() const = 0;
 
   virtual std::unique_ptr<Env> clone() const = 0;
+
+  // --- Additive refinements (defaults keep older implementations valid) ---
+
+  /// Starts an episode from a given true state (e.g. `rollout --init`). Throws InputError if
+  /// the env does not support it or the state has the wrong size / is not finite.
+  virtual Eigen::VectorXd reset_to(const Eigen::VectorXd& state);
+  /// Column names of state() and of the action (CSV headers). Defaults: x0.., a0...
+  virtual std::vector<std::string> state_names() const;
+  virtual std::vector<std::string> action_names() const;
+  /// Extra per-step diagnostics (e.g. traffic occupancy x / x_max), named by info_names().
+  virtual std::vector<std::string> info_names() const { return {}; }
+  virtual Eigen::VectorXd info() const { return Eigen::VectorXd(0); }
 };
 
 }  // namespace plcbc

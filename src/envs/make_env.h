@@ -1,0 +1,23 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "envs/env.h"
+
+namespace plcbc {
+
+/// Options shared by the env factory (each env reads the ones that concern it; setting one an
+/// env does not use is an InputError, so a typo'd experiment does not silently run without it).
+struct EnvOptions {
+  double mass_error = 0.0;    // quadcopter: true mass = (1 - eps) m0, eps in [0, 1)
+  double demand_noise = 0.0;  // traffic: relative std of the per-cycle demand
+};
+
+/// The names make_env accepts: pendulum, quadcopter, traffic.
+std::vector<std::string> env_names();
+
+/// Builds an env by name; unknown name or an option the env does not use -> InputError.
+std::unique_ptr<Env> make_env(const std::string& name, const EnvOptions& options = {});
+
+}  // namespace plcbc

@@ -1,0 +1,144 @@
+#include "envs/rollout.h"
+
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "envs/action_check.h"
+#include "envs/mpc_policy.h"
+#include "pwa/law_io.h"
+#include "pwa/locate.h"
+
+namespace plcbc {
+
+namespace {
+RolloutRow take_step(Env& env, const Eigen::VectorXd& action) {
+  RolloutRow row;
+  row.state = env.state();
+  row.info = env.info();
+  row.action = checked_clipped_action(env.name(), action, env.action_low(), env.action_high());
+  const StepResult r = env.step(action);
+  row.reward = r.reward;
+  row.terminated = r.terminated;
+  row.truncated = r.truncated;
+  row.violations = env.last_step_violations();
+  return row;
+}
+
+void add(RolloutResult& result, RolloutRow row) {
+  result.total_reward += row.reward;
+  result.total_violations += row.violations;
+  result.rows.push_back(std::move(row));
+}
+}  // namespace
+
+RolloutResult run_episode(Env& env, const EnvPolicy& policy, int max_steps) {
+  const int limit = max_steps > 0 ? max_steps : env.max_steps();
+  RolloutResult result;
+  for (int k = 0; k < limit; ++k) {
+    add(result, take_step(env, policy(env)));
+    if (result.rows.back().terminated || result.rows.back().truncated) break;
+  }
+  return result;
+}
+
+RolloutResult run_actions(Env& env, const std::vector<Eigen::VectorXd>& actions) {
+  RolloutResult result;
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    try {
+      add(result, take_step(env, actions[k]));
+    } catch (const InputError& e) {
+      throw InputError("action " + std::to_string(k + 1) + ": " + e.what());
+    }
+  }
+  return result;
+}
+
+EnvPolicy zero_policy(const Env& env) {
+  const Eigen::VectorXd a = env.action_from_mpc(Eigen::VectorXd::Zero(env.mpc_problem().nu()));
+  return [a](const Env&) { return a; };
+}
+
+EnvPolicy implicit_mpc_policy(const Env& env) {
+  auto mpc = std::make_shared<MpcPolicy>(env.mpc_problem());
+  return [mpc](const Env& e) { return e.action_from_mpc(mpc->u0(e.mpc_parameter())); };
+}
+
+EnvPolicy explicit_law_policy(const std::string& law_path) {
+  auto law = std::make_shared<PwaLaw>(load_law(law_path));
+  return [law, law_path](const Env& e) {
+    const Eigen::VectorXd x = e.mpc_parameter();
+    if (x.size() != law->nx()) {
+      throw InputError(law_path + ": the law has " + std::to_string(law->nx()) +
+                       " parameters, env '" + e.name() + "' has " + std::to_string(x.size()));
+    }
+    const int r = locate_sequential(*law, x);
+    if (r == kOutside) {
+      std::ostringstream msg;
+      msg << law_path << ": state [" << x.transpose() << "] is in no region of the law";
+      throw InputError(msg.str());
+    }
+    return e.action_from_mpc(region_u0(*law, r, x));
+  };
+}
+
+std::string rollout_csv(const Env& env, const RolloutResult& result) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  out << "step";
+  for (const auto& n : env.state_names()) out << "," << n;
+  for (const auto& n : env.action_names()) out << "," << n;
+  out << ",reward,terminated,truncated,violations";
+  for (const auto& n : env.info_names()) out << "," << n;
+  out << "\n";
+  for (std::size_t k = 0; k < result.rows.size(); ++k) {
+    const RolloutRow& r = result.rows[k];
+    out << k;
+    for (Eigen::Index i = 0; i < r.state.size(); ++i) out << "," << r.state[i];
+    for (Eigen::Index i = 0; i < r.action.size(); ++i) out << "," << r.action[i];
+    out << "," << r.reward << "," << r.terminated << "," << r.truncated << "," << r.violations;
+    for (Eigen::Index i = 0; i < r.info.size(); ++i) out << "," << r.info[i];
+    out << "\n";
+  }
+  return out.str();
+}
+
+Eigen::VectorXd parse_number_list(const std::string& text, const std::string& what) {
+  std::string s = text;
+  for (char& ch : s) {
+    if (ch == ',' || ch == '\t' || ch == ';') ch = ' ';
+  }
+  std::istringstream in(s);
+  std::vector<double> v;
+  for (std::string tok; in >> tok;) {
+    std::size_t used = 0;
+    double d = 0;
+    try {
+      d = std::stod(tok, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != tok.size()) throw InputError(what + ": '" + tok + "' is not a number");
+    v.push_back(d);
+  }
+  if (v.empty()) throw InputError(what + ": no numbers given");
+  return Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+std::vector<Eigen::VectorXd> read_actions(const std::string& path) {
+  std::istringstream in(read_file(path));
+  std::vector<Eigen::VectorXd> actions;
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    actions.push_back(parse_number_list(line, path + " line " + std::to_string(line_no)));
+  }
+  if (actions.empty()) throw InputError(path + ": no actions");
+  return actions;
+}
+
+}  // namespace plcbc
