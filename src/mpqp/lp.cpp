@@ -125,7 +125,7 @@ LpResult PolytopeLp::maximise(const Eigen::VectorXd& d) {
   for (int j = 0; j < impl_->n; ++j) model.setObjectiveCoefficient(j, -d[j]);
   // The basis of the previous solve stays primal feasible when only the objective changed, so
   // primal simplex warm-starts; a changed right-hand side is repaired by CLP itself.
-  model.primal();
+  model.dual();
   return read_result(model, -1.0);
 }
 
