@@ -36,14 +36,10 @@ int BstTree::locate(const double* x) const {
       const double* p = &plane[static_cast<std::size_t>(ref) * (n + 1)];
       double s = -p[n];
       for (int j = 0; j < n; ++j) s += p[j] * x[j];
-      if (s < -band) {
-        ref = left[ref];
-      } else if (s > band) {
-        ref = right[ref];
-      } else {
-        pending[n_pending++] = right[ref];
-        ref = left[ref];
-      }
+      // Rare case first: inside the slab search both children (right one later).
+      if (std::abs(s) <= band) pending[n_pending++] = child[2 * ref + 1];
+      // Branch-free descent: with the slab handled, the sign picks the child.
+      ref = child[2 * ref + (s > band ? 1 : 0)];
     }
     const std::int32_t leaf = -(ref + 1);
     for (std::int32_t i = leaf_start[leaf]; i < leaf_start[leaf + 1]; ++i) {

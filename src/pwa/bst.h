@@ -44,8 +44,8 @@ class BstTree {
   int nx = 0;
   /// Child reference: >= 0 an internal node, < 0 the leaf -(ref + 1).
   std::int32_t root = -1;
-  std::vector<double> plane;  // per internal node: a (nx) then b
-  std::vector<std::int32_t> left, right;
+  std::vector<double> plane;               // per internal node: a (nx) then b
+  std::vector<std::int32_t> child;         // per internal node: left then right child reference
   std::vector<std::int32_t> leaf_start;    // n_leaves + 1 offsets into leaf_regions
   std::vector<std::int32_t> leaf_regions;  // candidates per leaf, ascending
   std::vector<std::int32_t> row_start;     // per region: n_regions + 1 offsets into rows

@@ -26,7 +26,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct RegionGeometry {
   Eigen::VectorXd box_lo, box_hi;  // outer bound
   Eigen::MatrixXd inner;           // columns: points inside (Chebyshev centre, LP vertices)
-  double radius = 0.0;             // ball around inner.col(0) inside the region
+  double radius = -1.0;            // ball around inner.col(0) inside the region; < 0: none
   std::unique_ptr<lp::PolytopeLp> lp;
 };
 
@@ -41,6 +41,7 @@ class Builder {
 
   void run() {
     for (std::size_t r = 0; r < law_.regions.size(); ++r) geometry_.push_back(measure(r));
+    index_planes();
     std::vector<int> all(law_.regions.size());
     for (std::size_t r = 0; r < all.size(); ++r) all[r] = static_cast<int>(r);
     t_.root = build(all, 0);
@@ -53,9 +54,22 @@ class Builder {
     g.box_lo = Eigen::VectorXd::Constant(n_, -kInf);
     g.box_hi = Eigen::VectorXd::Constant(n_, kInf);
     std::vector<Eigen::VectorXd> pts;
-    pts.push_back(cr.chebyshev_center.size() == n_ ? cr.chebyshev_center
-                                                   : Eigen::VectorXd::Zero(n_));
-    g.radius = cr.chebyshev_center.size() == n_ ? std::max(0.0, cr.chebyshev_radius) : 0.0;
+    // The stored Chebyshev data are not trusted: the ball used is the centre's own distance to
+    // the nearest (enlarged) hyperplane, and a centre outside the region is not used at all.
+    g.radius = -1.0;
+    if (cr.chebyshev_center.size() == n_ && cr.chebyshev_center.allFinite()) {
+      double slack = kInf;
+      for (Eigen::Index i = 0; i < cr.H.rows(); ++i) {
+        const double norm = cr.H.row(i).norm();
+        if (norm > tol::kZero)
+          slack = std::min(
+              slack, (cr.k(i) + tol::kContainment - cr.H.row(i).dot(cr.chebyshev_center)) / norm);
+      }
+      if (slack >= 0.0 && slack < kInf) {
+        pts.push_back(cr.chebyshev_center);
+        g.radius = slack;
+      }
+    }
     if (cr.H.rows() > 0) {
       const Eigen::VectorXd k = cr.k.array() + tol::kContainment;
       g.lp = std::make_unique<lp::PolytopeLp>(cr.H, k);
@@ -82,11 +96,21 @@ class Builder {
   // Sides that the inner points (and the inscribed ball) prove the region reaches.
   Sides proven(int r, const Eigen::VectorXd& a, double b) const {
     const RegionGeometry& g = geometry_[static_cast<std::size_t>(r)];
-    const Eigen::RowVectorXd s = (a.transpose() * g.inner).array() - b;
-    const double ball = g.radius * a.norm();
+    // min / max of s = a'p - b over the inner points p, without temporaries (hot loop).
+    double lo = kInf, hi = -kInf;
+    for (Eigen::Index c = 0; c < g.inner.cols(); ++c) {
+      const double s = a.dot(g.inner.col(c)) - b;
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+    if (g.radius > 0.0) {  // the ball around column 0 (a has unit norm)
+      const double s0 = a.dot(g.inner.col(0)) - b;
+      lo = std::min(lo, s0 - g.radius);
+      hi = std::max(hi, s0 + g.radius);
+    }
     Sides out;
-    out.left = s.minCoeff() < -half_band_ || s(0) - ball < -half_band_;
-    out.right = s.maxCoeff() > half_band_ || s(0) + ball > half_band_;
+    out.left = lo < -half_band_;
+    out.right = hi > half_band_;
     return out;
   }
 
@@ -129,35 +153,56 @@ class Builder {
     return sign > 0 ? extreme > half_band_ : extreme < -half_band_;
   }
 
-  // Distinct facet hyperplanes of the candidates (sign-normalised), an even stride of them.
-  std::vector<Eigen::VectorXd> split_candidates(const std::vector<int>& cand) const {
-    std::vector<Eigen::VectorXd> planes;  // (a, b) stacked
-    for (int r : cand) {
-      const CriticalRegion& cr = law_.regions[static_cast<std::size_t>(r)];
+  // Every distinct facet hyperplane of the law, once: unit normal, sign-normalised (first
+  // non-zero component positive), as a column (a; b) of planes_; region_planes_[r] lists the
+  // columns of region r's rows.
+  void index_planes() {
+    std::vector<std::pair<std::vector<double>, std::pair<int, int>>> rows;  // (a; b), (r, i)
+    region_planes_.assign(law_.regions.size(), {});
+    for (std::size_t r = 0; r < law_.regions.size(); ++r) {
+      const CriticalRegion& cr = law_.regions[r];
       for (Eigen::Index i = 0; i < cr.H.rows(); ++i) {
-        Eigen::VectorXd p(n_ + 1);
-        p.head(n_) = cr.H.row(i).transpose();
-        p(n_) = cr.k(i);
-        int lead = 0;
-        while (lead < n_ && std::abs(p(lead)) <= tol::kZero) ++lead;
-        if (lead == n_) continue;  // zero row: no hyperplane
-        if (p(lead) < 0) p = -p;
-        planes.push_back(p);
+        const double norm = cr.H.row(i).norm();
+        if (norm <= tol::kZero) continue;  // zero row: no hyperplane
+        std::vector<double> p(static_cast<std::size_t>(n_) + 1);
+        for (int j = 0; j < n_; ++j) p[static_cast<std::size_t>(j)] = cr.H(i, j) / norm;
+        p[static_cast<std::size_t>(n_)] = cr.k(i) / norm;
+        std::size_t lead = 0;
+        while (std::abs(p[lead]) <= tol::kZero) ++lead;
+        if (p[lead] < 0)
+          for (double& v : p) v = -v;
+        rows.push_back({std::move(p), {static_cast<int>(r), static_cast<int>(i)}});
       }
     }
-    auto less = [](const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
-      return std::lexicographical_compare(x.data(), x.data() + x.size(), y.data(),
-                                          y.data() + y.size());
-    };
-    auto same = [](const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
-      return (x - y).cwiseAbs().maxCoeff() <= 1e-12;
-    };
-    std::sort(planes.begin(), planes.end(), less);
-    planes.erase(std::unique(planes.begin(), planes.end(), same), planes.end());
+    std::sort(rows.begin(), rows.end());
+    std::vector<std::vector<double>> unique;
+    for (const auto& row : rows) {
+      bool same = !unique.empty();
+      for (std::size_t j = 0; same && j < row.first.size(); ++j)
+        same = std::abs(row.first[j] - unique.back()[j]) <= 1e-12;
+      if (!same) unique.push_back(row.first);
+      region_planes_[static_cast<std::size_t>(row.second.first)].push_back(
+          static_cast<int>(unique.size()) - 1);
+    }
+    planes_.resize(n_ + 1, static_cast<Eigen::Index>(unique.size()));
+    for (std::size_t c = 0; c < unique.size(); ++c)
+      for (int j = 0; j <= n_; ++j)
+        planes_(j, static_cast<Eigen::Index>(c)) = unique[c][static_cast<std::size_t>(j)];
+  }
+
+  // The distinct facet hyperplanes of the candidates, an even stride of them (column ids).
+  std::vector<int> split_candidates(const std::vector<int>& cand) const {
+    std::vector<int> ids;
+    for (int r : cand) {
+      const auto& own = region_planes_[static_cast<std::size_t>(r)];
+      ids.insert(ids.end(), own.begin(), own.end());
+    }
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     const std::size_t want = static_cast<std::size_t>(std::max(1, s_.split_candidates));
-    if (planes.size() <= want) return planes;
-    std::vector<Eigen::VectorXd> out;
-    for (std::size_t i = 0; i < want; ++i) out.push_back(planes[i * planes.size() / want]);
+    if (ids.size() <= want) return ids;
+    std::vector<int> out;
+    for (std::size_t i = 0; i < want; ++i) out.push_back(ids[i * ids.size() / want]);
     return out;
   }
 
@@ -173,11 +218,11 @@ class Builder {
     if (static_cast<int>(cand.size()) <= s_.leaf_size || depth >= t_.max_depth)
       return make_leaf(cand, depth);
     // Score every sampled hyperplane by the larger child it would give (optimistic guess).
-    const std::vector<Eigen::VectorXd> planes = split_candidates(cand);
-    std::vector<std::pair<std::pair<int, int>, std::size_t>> scored;
-    for (std::size_t p = 0; p < planes.size(); ++p) {
-      const Eigen::VectorXd a = planes[p].head(n_);
-      const double b = planes[p](n_);
+    const std::vector<int> planes = split_candidates(cand);
+    std::vector<std::pair<std::pair<int, int>, int>> scored;
+    for (int p : planes) {
+      const Eigen::VectorXd a = planes_.col(p).head(n_);
+      const double b = planes_(n_, p);
       int nl = 0, nr = 0;
       for (int r : cand) {
         const Sides sd = guess(r, a, b);
@@ -191,7 +236,7 @@ class Builder {
          ++attempt) {
       if (scored[static_cast<std::size_t>(attempt)].first.first >= static_cast<int>(cand.size()))
         break;  // even the guess does not shrink the larger side
-      const Eigen::VectorXd& p = planes[scored[static_cast<std::size_t>(attempt)].second];
+      const Eigen::VectorXd p = planes_.col(scored[static_cast<std::size_t>(attempt)].second);
       const Eigen::VectorXd a = p.head(n_);
       const double b = p(n_);
       std::vector<int> lc, rc;
@@ -201,14 +246,14 @@ class Builder {
         if (sd.right) rc.push_back(r);
       }
       if (std::max(lc.size(), rc.size()) >= cand.size()) continue;
-      const auto node = static_cast<std::int32_t>(t_.left.size());
+      const auto node = static_cast<std::int32_t>(t_.child.size() / 2);
       t_.plane.insert(t_.plane.end(), p.data(), p.data() + p.size());
-      t_.left.push_back(0);
-      t_.right.push_back(0);
+      t_.child.push_back(0);
+      t_.child.push_back(0);
       const std::int32_t l = build(lc, depth + 1);
       const std::int32_t rr = build(rc, depth + 1);
-      t_.left[static_cast<std::size_t>(node)] = l;
-      t_.right[static_cast<std::size_t>(node)] = rr;
+      t_.child[2 * static_cast<std::size_t>(node)] = l;
+      t_.child[2 * static_cast<std::size_t>(node) + 1] = rr;
       return node;
     }
     return make_leaf(cand, depth);
@@ -220,6 +265,8 @@ class Builder {
   int n_;
   double half_band_;
   std::vector<RegionGeometry> geometry_;
+  Eigen::MatrixXd planes_;                       // (n + 1) x distinct hyperplanes
+  std::vector<std::vector<int>> region_planes_;  // per region: its columns of planes_
 };
 
 }  // namespace
@@ -244,7 +291,7 @@ BstTree build_bst(const PwaLaw& law, const BstSettings& settings) {
   t.leaf_start.push_back(0);
   Builder(law, settings, t).run();
   BstStats& st = t.stats;
-  st.n_nodes = t.left.size();
+  st.n_nodes = t.child.size() / 2;
   st.n_leaves = t.leaf_start.size() - 1;
   st.leaf_entries = t.leaf_regions.size();
   for (std::size_t l = 0; l < st.n_leaves; ++l)

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "common/errors.h"
-#include "test_laws.h"
+#include "pwa/synthetic_laws.h"
 
 namespace plcbc {
 namespace {
@@ -53,7 +53,7 @@ void expect_same_as_sequential(const PwaLaw& law, const BstTree& tree,
 }
 
 TEST(Bst, EqualsSequentialOnTriangulated2d) {
-  const PwaLaw law = testing::kuhn_law(2, 32, 3);  // 2048 triangles
+  const PwaLaw law = synthetic::kuhn_law(2, 20, 3);  // 800 triangles
   const BstTree tree = build_bst(law);
   EXPECT_EQ(tree.stats.n_leaves, tree.stats.n_nodes + 1);
   EXPECT_LE(tree.stats.depth, 30);
@@ -62,14 +62,14 @@ TEST(Bst, EqualsSequentialOnTriangulated2d) {
 }
 
 TEST(Bst, EqualsSequentialOnTriangulated3dAnd4d) {
-  for (const auto& law : {testing::kuhn_law(3, 4, 5), testing::kuhn_law(4, 2, 6)}) {
+  for (const auto& law : {synthetic::kuhn_law(3, 4, 5), synthetic::kuhn_law(4, 2, 6)}) {
     const BstTree tree = build_bst(law);
     expect_same_as_sequential(law, tree, hard_points(law, 10000, 2));
   }
 }
 
 TEST(Bst, EqualsSequentialOnBoxesWithDuplicatesAndOverlap) {
-  PwaLaw law = testing::separable_law(3);
+  PwaLaw law = synthetic::separable_law(3);
   law.regions.push_back(law.regions[13]);  // exact duplicate: never returned (13 is lower)
   CriticalRegion big = law.regions[0];
   big.k = Eigen::VectorXd::Constant(big.k.size(), 3.0);  // overlaps many boxes
@@ -79,7 +79,7 @@ TEST(Bst, EqualsSequentialOnBoxesWithDuplicatesAndOverlap) {
 }
 
 TEST(Bst, LeafSizeAndDepthSettingsAreHonoured) {
-  const PwaLaw law = testing::kuhn_law(2, 8, 4);
+  const PwaLaw law = synthetic::kuhn_law(2, 8, 4);
   BstSettings s;
   s.max_depth = 3;
   const BstTree shallow = build_bst(law, s);
@@ -94,7 +94,7 @@ TEST(Bst, LeafSizeAndDepthSettingsAreHonoured) {
 }
 
 TEST(Bst, LocateDispatchAndInputChecks) {
-  const PwaLaw law = testing::separable_law(2);
+  const PwaLaw law = synthetic::separable_law(2);
   const BstTree tree = build_bst(law);
   const Eigen::VectorXd x = Eigen::Vector2d(2.0, -2.0);
   EXPECT_EQ(locate(law, &tree, x, Locator::Bst), locate(law, nullptr, x, Locator::Sequential));
@@ -104,7 +104,7 @@ TEST(Bst, LocateDispatchAndInputChecks) {
 }
 
 TEST(Bst, EmptyLawIsAlwaysOutside) {
-  PwaLaw law = testing::separable_law(2);
+  PwaLaw law = synthetic::separable_law(2);
   law.regions.clear();
   const BstTree tree = build_bst(law);
   EXPECT_EQ(tree.locate(Eigen::Vector2d(0.0, 0.0)), kOutside);

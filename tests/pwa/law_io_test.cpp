@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "common/errors.h"
-#include "test_laws.h"
+#include "pwa/synthetic_laws.h"
 
 namespace plcbc {
 namespace {
@@ -41,7 +41,7 @@ void expect_input_error(F f, std::initializer_list<std::string> parts) {
 }
 
 TEST(LawIo, RoundTripIsBitExactIncludingInfinities) {
-  PwaLaw law = testing::kuhn_law(3, 2, 7);  // random doubles with full mantissas
+  PwaLaw law = synthetic::kuhn_law(3, 2, 7);  // random doubles with full mantissas
   law.problem.x_min(1) = -std::numeric_limits<double>::infinity();
   law.problem.c(0) = 0.1 + 1e-17;
   law.regions[0].g(0) = 1.0 / 3.0;
@@ -81,7 +81,7 @@ TEST(LawIo, RoundTripIsBitExactIncludingInfinities) {
 }
 
 TEST(LawIo, InfinityIsWrittenAsString) {
-  const nlohmann::json j = problem_to_json(testing::separable_problem(2));
+  const nlohmann::json j = problem_to_json(synthetic::separable_problem(2));
   EXPECT_EQ(j["x_max"][0], "inf");
   EXPECT_EQ(j["x_min"][1], "-inf");
   EXPECT_EQ(j["parameter_box"]["min"][0], -4.0);
@@ -99,7 +99,7 @@ TEST(LawIo, MalformedJsonNamesPath) {
 }
 
 TEST(LawIo, WrongRegionWidthNamesRegionAndField) {
-  nlohmann::json j = law_to_json(testing::separable_law(3));
+  nlohmann::json j = law_to_json(synthetic::separable_law(3));
   j["regions"][3]["H"] = nlohmann::json::array({{1.0, 0.0}, {0.0, 1.0}});
   j["regions"][3]["k"] = nlohmann::json::array({1.0, 1.0});
   const std::string path = temp_path("narrow.json");
@@ -109,7 +109,7 @@ TEST(LawIo, WrongRegionWidthNamesRegionAndField) {
 }
 
 TEST(LawIo, OtherBadFieldsAreNamed) {
-  const nlohmann::json good = law_to_json(testing::separable_law(2));
+  const nlohmann::json good = law_to_json(synthetic::separable_law(2));
   nlohmann::json j = good;
   j["regions"][1]["g"] = nlohmann::json::array({1.0});
   expect_input_error([&] { law_from_json(j, "x.json"); }, {"x.json", "regions[1].g", "expected 2"});
@@ -134,7 +134,7 @@ TEST(LawIo, OtherBadFieldsAreNamed) {
 }
 
 TEST(LawIo, SaveIntoMissingDirectoryIsInputError) {
-  EXPECT_THROW(save_law(testing::separable_law(1), "/nonexistent/dir/law.json"), InputError);
+  EXPECT_THROW(save_law(synthetic::separable_law(1), "/nonexistent/dir/law.json"), InputError);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "common/errors.h"
-#include "test_laws.h"
+#include "pwa/synthetic_laws.h"
 
 namespace plcbc {
 namespace {
@@ -18,7 +18,7 @@ Eigen::VectorXd vec(std::initializer_list<double> v) {
 }
 
 TEST(Locate, OneDimensionalThreeRegions) {
-  const PwaLaw law = testing::separable_law(1);  // 0: [-4,-2], 1: [-2,2], 2: [2,4]
+  const PwaLaw law = synthetic::separable_law(1);  // 0: [-4,-2], 1: [-2,2], 2: [2,4]
   EXPECT_EQ(locate_sequential(law, vec({-3.0})), 0);
   EXPECT_EQ(locate_sequential(law, vec({0.5})), 1);
   EXPECT_EQ(locate_sequential(law, vec({3.9})), 2);
@@ -27,33 +27,33 @@ TEST(Locate, OneDimensionalThreeRegions) {
 }
 
 TEST(Locate, SharedFacetGoesToLowestIndex) {
-  const PwaLaw law = testing::separable_law(1);
+  const PwaLaw law = synthetic::separable_law(1);
   EXPECT_EQ(locate_sequential(law, vec({-2.0})), 0);
   EXPECT_EQ(locate_sequential(law, vec({2.0})), 1);
   // Within the containment tolerance still counts as inside; beyond it does not.
   EXPECT_EQ(locate_sequential(law, vec({-2.0 + 0.5e-9})), 0);
   EXPECT_EQ(locate_sequential(law, vec({-2.0 + 2e-9})), 1);
   // 2-D corners: (-2,-2) is shared by boxes 0, 1, 3, 4 and (2,2) by boxes 4, 5, 7, 8.
-  const PwaLaw law2 = testing::separable_law(2);
+  const PwaLaw law2 = synthetic::separable_law(2);
   EXPECT_EQ(locate_sequential(law2, vec({-2.0, -2.0})), 0);
   EXPECT_EQ(locate_sequential(law2, vec({2.0, 2.0})), 4);
 }
 
 TEST(Locate, OutsideTheDomain) {
-  const PwaLaw law = testing::separable_law(2);
+  const PwaLaw law = synthetic::separable_law(2);
   EXPECT_EQ(locate_sequential(law, vec({4.1, 0.0})), kOutside);
   EXPECT_EQ(locate_sequential(law, vec({0.0, -std::numeric_limits<double>::infinity()})), kOutside);
 }
 
 TEST(Locate, NanAndWrongSizeAreInputErrors) {
-  const PwaLaw law = testing::separable_law(2);
+  const PwaLaw law = synthetic::separable_law(2);
   EXPECT_THROW(locate_sequential(law, vec({0.0, std::nan("")})), InputError);
   EXPECT_THROW(locate_sequential(law, vec({0.0})), InputError);
   EXPECT_THROW(least_violation_region(law, vec({std::nan(""), 0.0})), InputError);
 }
 
 TEST(Locate, LeastViolationRegion) {
-  const PwaLaw law = testing::separable_law(1);
+  const PwaLaw law = synthetic::separable_law(1);
   EXPECT_EQ(least_violation_region(law, vec({5.0})), 2);  // 1 beyond region 2
   EXPECT_EQ(least_violation_region(law, vec({-4.5})), 0);
   EXPECT_EQ(least_violation_region(law, vec({0.0})), 1);  // inside: deepest region

@@ -1,5 +1,5 @@
 #pragma once
-// Hand-built explicit laws for the pwa tests (no solver needed).
+// Hand-built explicit laws with known structure, for tests and benchmarks (no solver needed).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <limits>
@@ -9,7 +9,7 @@
 
 #include "pwa/pwa_law.h"
 
-namespace plcbc::testing {
+namespace plcbc::synthetic {
 
 /// The problem min sum x'x + u'u + x_1'x_1 with x_1 = x + u, N = 1, |u_i| <= 1, no state bounds,
 /// parameter box [-4, 4]^n. Condensed: H = 4 I, F = 2 I, so u_i = -x_i / 2 clipped to [-1, 1].
@@ -123,4 +123,4 @@ inline PwaLaw kuhn_law(int n, int cells, unsigned seed = 1) {
   return law;
 }
 
-}  // namespace plcbc::testing
+}  // namespace plcbc::synthetic

@@ -1,0 +1,97 @@
+#pragma once
+// The C header written by export_c: {{KEY}} placeholders are filled in by render_template.
+namespace plcbc::templates {
+inline constexpr const char* kCLawHeader = R"TEMPLATE(
+/* {{PREFIX}}: explicit MPC law exported by `plcbc export` (do not edit).
+ * Problem "{{NAME}}": {{NX}} states, {{NU}} inputs, {{N_REGIONS}} regions, locator: {{LOCATOR}}.
+ *
+ *   int {{PREFIX}}_eval(const double *x, double *u);
+ *     writes u0 (the first optimal input, {{NU}} values) for the state x ({{NX}} values) and
+ *     returns the region index (0-based, as in the law file), or {{PREFIX_UPPER}}_OUTSIDE (-1)
+ *     when no region contains x (u is then left untouched).
+ *   int {{PREFIX}}_locate(const double *x);   the region index only.
+ *
+ * Tie rule: the lowest index r with H_r x <= k_r + {{PREFIX_UPPER}}_CONTAINMENT. Pure C99, no
+ * allocation, no library calls; all tables are static const. */
+#ifndef {{GUARD}}
+#define {{GUARD}}
+
+#define {{PREFIX_UPPER}}_NX {{NX}}
+#define {{PREFIX_UPPER}}_NU {{NU}}
+#define {{PREFIX_UPPER}}_N_REGIONS {{N_REGIONS}}
+#define {{PREFIX_UPPER}}_N_NODES {{N_NODES}}
+#define {{PREFIX_UPPER}}_N_LEAVES {{N_LEAVES}}
+#define {{PREFIX_UPPER}}_OUTSIDE (-1)
+#define {{PREFIX_UPPER}}_CONTAINMENT {{CONTAINMENT}}
+#define {{PREFIX_UPPER}}_BAND {{BAND}}
+#define {{PREFIX_UPPER}}_ROOT {{ROOT}}
+#define {{PREFIX_UPPER}}_MAX_PENDING 64
+
+/* Region r: rows row_start[r] .. row_start[r+1]-1 of rows[], each (h_1..h_NX, k). */
+static const int {{PREFIX}}_row_start[] = {{{ROW_START}}};
+static const double {{PREFIX}}_rows[] = {{{ROWS}}};
+/* Region r: u0 = F0_r x + g0_r, F0_r row-major NU x NX. */
+static const double {{PREFIX}}_f0[] = {{{F0}}};
+static const double {{PREFIX}}_g0[] = {{{G0}}};
+/* Tree node i: plane (a_1..a_NX, b); child[2i], child[2i+1] (>= 0 node, < 0 leaf -(c+1)). */
+static const double {{PREFIX}}_plane[] = {{{PLANE}}};
+static const int {{PREFIX}}_child[] = {{{CHILD}}};
+/* Leaf l: candidate regions leaf_regions[leaf_start[l] .. leaf_start[l+1]-1], ascending. */
+static const int {{PREFIX}}_leaf_start[] = {{{LEAF_START}}};
+static const int {{PREFIX}}_leaf_regions[] = {{{LEAF_REGIONS}}};
+
+static inline int {{PREFIX}}_contains(int r, const double *x) {
+  int i, j;
+  for (i = {{PREFIX}}_row_start[r]; i < {{PREFIX}}_row_start[r + 1]; ++i) {
+    const double *h = &{{PREFIX}}_rows[i * ({{PREFIX_UPPER}}_NX + 1)];
+    double s = 0.0;
+    for (j = 0; j < {{PREFIX_UPPER}}_NX; ++j) s += h[j] * x[j];
+    if (s > h[{{PREFIX_UPPER}}_NX] + {{PREFIX_UPPER}}_CONTAINMENT) return 0;
+  }
+  return 1;
+}
+
+static inline int {{PREFIX}}_locate(const double *x) {
+  int pending[{{PREFIX_UPPER}}_MAX_PENDING];
+  int n_pending = 0, best = {{PREFIX_UPPER}}_N_REGIONS, ref = {{PREFIX_UPPER}}_ROOT, i, j;
+  for (;;) {
+    while (ref >= 0) {
+      const double *p = &{{PREFIX}}_plane[ref * ({{PREFIX_UPPER}}_NX + 1)];
+      double s = -p[{{PREFIX_UPPER}}_NX];
+      for (j = 0; j < {{PREFIX_UPPER}}_NX; ++j) s += p[j] * x[j];
+      /* Within the slab |s| <= BAND both children are searched. */
+      if (s <= {{PREFIX_UPPER}}_BAND && s >= -{{PREFIX_UPPER}}_BAND)
+        pending[n_pending++] = {{PREFIX}}_child[2 * ref + 1];
+      ref = {{PREFIX}}_child[2 * ref + (s > {{PREFIX_UPPER}}_BAND ? 1 : 0)];
+    }
+    ref = -(ref + 1);
+    for (i = {{PREFIX}}_leaf_start[ref]; i < {{PREFIX}}_leaf_start[ref + 1]; ++i) {
+      const int r = {{PREFIX}}_leaf_regions[i];
+      if (r >= best) break;
+      if ({{PREFIX}}_contains(r, x)) {
+        best = r;
+        break;
+      }
+    }
+    if (n_pending == 0) break;
+    ref = pending[--n_pending];
+  }
+  return best == {{PREFIX_UPPER}}_N_REGIONS ? {{PREFIX_UPPER}}_OUTSIDE : best;
+}
+
+static inline int {{PREFIX}}_eval(const double *x, double *u) {
+  const int r = {{PREFIX}}_locate(x);
+  int i, j;
+  if (r < 0) return r;
+  for (i = 0; i < {{PREFIX_UPPER}}_NU; ++i) {
+    const double *f = &{{PREFIX}}_f0[(r * {{PREFIX_UPPER}}_NU + i) * {{PREFIX_UPPER}}_NX];
+    double v = {{PREFIX}}_g0[r * {{PREFIX_UPPER}}_NU + i];
+    for (j = 0; j < {{PREFIX_UPPER}}_NX; ++j) v += f[j] * x[j];
+    u[i] = v;
+  }
+  return r;
+}
+
+#endif /* {{GUARD}} */
+)TEMPLATE";
+}  // namespace plcbc::templates
