@@ -20,6 +20,13 @@ double floored_mod(double a, double b) {
   }
   return mod;
 }
+// float32 rounding, forced through memory: GCC 12 at -O2/-O3 fuses cos and sin into sincos
+// and then stores the double results without the float conversion (seen in the generated
+// code of `v << static_cast<float>(std::cos(t)), static_cast<float>(std::sin(t))`).
+double to_float32(double v) {
+  volatile float f = static_cast<float>(v);
+  return f;
+}
 }  // namespace
 
 double gym_angle_normalize(double x) { return floored_mod(x + M_PI, 2 * M_PI) - M_PI; }
@@ -75,15 +82,14 @@ StepResult PendulumEnv::step(const Eigen::VectorXd& action) {
 
 Eigen::VectorXd PendulumEnv::observation() const {
   Eigen::VectorXd o(3);
-  o << static_cast<float>(std::cos(theta_)), static_cast<float>(std::sin(theta_)),
-      static_cast<float>(thetadot_);
+  o << to_float32(std::cos(theta_)), to_float32(std::sin(theta_)), to_float32(thetadot_);
   return o;
 }
 
 Eigen::VectorXd PendulumEnv::observation_low() const { return -observation_high(); }
 Eigen::VectorXd PendulumEnv::observation_high() const {
   Eigen::VectorXd h(3);
-  h << 1.0, 1.0, static_cast<float>(params_.max_speed);
+  h << 1.0, 1.0, to_float32(params_.max_speed);
   return h;
 }
 Eigen::VectorXd PendulumEnv::action_low() const {
