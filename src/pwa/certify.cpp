@@ -1,0 +1,121 @@
+#include "pwa/certify.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <random>
+
+#include "control/active_set_qp.h"
+#include "control/condense.h"
+#include "control/tolerances.h"
+#include "pwa/locate.h"
+
+namespace plcbc {
+
+namespace {
+
+enum class Outcome { Covered, Hole, Infeasible, QpFailure };
+
+struct SampleResult {
+  Outcome outcome = Outcome::Covered;
+  bool overlap = false;
+  double error = 0.0;
+};
+
+// Uniform states in the box; 53-bit mantissas from mt19937_64 so the sample is the same on
+// every platform (std::uniform_real_distribution is implementation-defined).
+std::vector<Eigen::VectorXd> sample_box(const MpcProblem& p, std::size_t count,
+                                        std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::vector<Eigen::VectorXd> xs(count, Eigen::VectorXd(p.nx()));
+  for (auto& x : xs)
+    for (int j = 0; j < p.nx(); ++j) {
+      const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
+      x(j) = p.theta_min(j) + u * (p.theta_max(j) - p.theta_min(j));
+    }
+  return xs;
+}
+
+int strictly_containing(const PwaLaw& law, const Eigen::VectorXd& x) {
+  int count = 0;
+  for (const CriticalRegion& r : law.regions)
+    if (r.H.rows() > 0 && (r.H * x - r.k).maxCoeff() < -tol::kContainment) ++count;
+  return count;
+}
+
+SampleResult check(const PwaLaw& law, const MpQp& qp, const Eigen::VectorXd& x) {
+  SampleResult res;
+  res.overlap = strictly_containing(law, x) >= 2;
+  const QpSolution sol = solve_qp(qp.H, qp.F.transpose() * x + qp.f, qp.G, qp.W + qp.E * x);
+  if (sol.status == QpStatus::Infeasible) {
+    res.outcome = Outcome::Infeasible;
+    return res;
+  }
+  if (sol.status != QpStatus::Optimal) {
+    res.outcome = Outcome::QpFailure;
+    return res;
+  }
+  const int r = locate_sequential(law, x);
+  if (r == kOutside) {
+    res.outcome = Outcome::Hole;
+    return res;
+  }
+  res.error = (region_u0(law, r, x) - sol.z.head(law.nu())).cwiseAbs().maxCoeff();
+  return res;
+}
+
+}  // namespace
+
+bool Certificate::passed() const {
+  return holes == 0 && overlaps == 0 && qp_failures == 0 && max_error <= tol::kLawError;
+}
+
+Certificate certify(const PwaLaw& law, const CertifySettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  const MpQp qp = condense(law.problem);
+  const std::vector<Eigen::VectorXd> xs = sample_box(law.problem, settings.samples, settings.seed);
+  std::vector<SampleResult> results(xs.size());
+  tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, xs.size(), 64),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t i = range.begin(); i < range.end(); ++i)
+                          results[i] = check(law, qp, xs[i]);
+                      });
+  });
+  // Reduce in sample order: the certificate does not depend on the thread count.
+  Certificate c;
+  c.samples = xs.size();
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const SampleResult& r = results[i];
+    if (r.overlap) {
+      ++c.overlaps;
+      if (c.overlap_examples.size() < settings.max_examples) c.overlap_examples.push_back(xs[i]);
+    }
+    switch (r.outcome) {
+      case Outcome::Infeasible:
+        ++c.infeasible;
+        break;
+      case Outcome::QpFailure:
+        ++c.qp_failures;
+        break;
+      case Outcome::Hole:
+        ++c.holes;
+        if (c.hole_examples.size() < settings.max_examples) c.hole_examples.push_back(xs[i]);
+        break;
+      case Outcome::Covered:
+        if (c.worst_state.size() == 0 || r.error > c.max_error) {
+          c.max_error = r.error;
+          c.worst_state = xs[i];
+        }
+        break;
+    }
+  }
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return c;
+}
+
+}  // namespace plcbc
