@@ -154,3 +154,28 @@ TEST(Envs, ReadsNumberLists) {
 
 }  // namespace
 }  // namespace plcbc
+
+namespace plcbc {
+namespace {
+
+TEST(Envs, ExplicitLawRolloutEqualsImplicitMpc) {
+  const std::string dir = ::testing::TempDir();
+  const std::string law = dir + "/envs_pendulum_law.json";
+  const std::string bin = PLCBC_BINARY;
+  ASSERT_EQ(std::system((bin + " solve " + PLCBC_SOURCE_DIR + "/configs/pendulum_n3.yaml -o " +
+                         law + " > /dev/null")
+                            .c_str()),
+            0);
+  auto implicit_env = make_env("pendulum"), explicit_env = make_env("pendulum");
+  implicit_env->reset_to(Eigen::Vector2d(0.3, -0.2));
+  explicit_env->reset_to(Eigen::Vector2d(0.3, -0.2));
+  const RolloutResult a = run_episode(*implicit_env, implicit_mpc_policy(*implicit_env));
+  const RolloutResult b = run_episode(*explicit_env, explicit_law_policy(law));
+  ASSERT_EQ(a.steps(), 200);
+  ASSERT_EQ(b.steps(), 200);
+  for (int k = 0; k < 200; ++k) ASSERT_NEAR(a.rows[k].action[0], b.rows[k].action[0], 1e-6) << k;
+  EXPECT_LT(std::fabs(implicit_env->mpc_parameter()[0]), 1e-3);  // balanced at the top
+}
+
+}  // namespace
+}  // namespace plcbc
