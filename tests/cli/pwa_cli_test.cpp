@@ -1,0 +1,126 @@
+// plcbc eval / verify / export end to end, on the exact 2-D separable law (9 boxes).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "pwa/law_io.h"
+#include "pwa/synthetic_laws.h"
+
+namespace plcbc {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string out;
+};
+
+// Runs the binary; stdout and stderr are both captured.
+CliRun run_cli(const std::string& args) {
+  const std::string cmd = std::string(PLCBC_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  const int st = pclose(pipe);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+class PwaCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("plcbc_pwa_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    law_ = (dir_ / "law.json").string();
+    save_law(synthetic::separable_law(2), law_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string file(const std::string& name, const std::string& text) {
+    const std::string p = (dir_ / name).string();
+    std::ofstream(p) << text;
+    return p;
+  }
+  fs::path dir_;
+  std::string law_;
+};
+
+TEST_F(PwaCli, EvalOneState) {
+  // Box (x1 in [-2,2], x2 in [2,4]) = index 1 + 2*3 = 7: u = (-x1/2, -1).
+  for (const char* loc : {"bst", "sequential"}) {
+    const CliRun r = run_cli("eval " + law_ + " --x \"1.0,3.0\" --locator " + loc);
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_EQ(r.out, "7 -0.5 -1\n");
+  }
+}
+
+TEST_F(PwaCli, EvalPointsWithHeaderAndOutside) {
+  const std::string pts = file("p.csv", "x1,x2\n0,0\n\n5,0\n-2,-2\n");
+  const CliRun r = run_cli("eval " + law_ + " --points " + pts);
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out, "4 0 0\noutside\n0 1 1\n");
+}
+
+TEST_F(PwaCli, EvalBadInputNamesTheLine) {
+  const std::string pts = file("bad.csv", "0,0\n1,2,3\n");
+  CliRun r = run_cli("eval " + law_ + " --points " + pts);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("bad.csv:2"), std::string::npos) << r.out;
+  r = run_cli("eval " + law_ + " --x \"1,nan\"");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("NaN"), std::string::npos) << r.out;
+  r = run_cli("eval " + law_ + " --points " + (dir_ / "missing.csv").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("missing.csv"), std::string::npos) << r.out;
+  r = run_cli("eval " + (dir_ / "nolaw.json").string() + " --x 0,0");
+  EXPECT_EQ(r.status, 2);
+}
+
+TEST_F(PwaCli, VerifyPassesAndFails) {
+  CliRun r = run_cli("verify " + law_ + " --samples 2000 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["holes"], 0);
+  EXPECT_EQ(j["overlaps"], 0);
+  EXPECT_EQ(j["samples"], 2000);
+  EXPECT_TRUE(j["passed"].get<bool>());
+  EXPECT_LE(j["max_error"].get<double>(), 1e-12);
+
+  PwaLaw broken = synthetic::separable_law(2);
+  broken.regions.erase(broken.regions.begin() + 4);
+  const std::string broken_path = (dir_ / "broken.json").string();
+  save_law(broken, broken_path);
+  r = run_cli("verify " + broken_path + " --samples 1000");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("FAILED"), std::string::npos) << r.out;
+}
+
+TEST_F(PwaCli, ExportWritesACompilableHeader) {
+  const std::string header = (dir_ / "law.h").string();
+  CliRun r = run_cli("export " + law_ + " --format c -o " + header + " --prefix ctl");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string main_c =
+      file("main.c",
+           "#include <stdio.h>\n#include \"law.h\"\n"
+           "int main(void) { double x[CTL_NX] = {1.0, 3.0}, u[CTL_NU];\n"
+           "  int r = ctl_eval(x, u); printf(\"%d %g %g\\n\", r, u[0], u[1]);"
+           " return 0; }\n");
+  const std::string exe = (dir_ / "a.out").string();
+  ASSERT_EQ(std::system(("cc -std=c99 -Wall -Werror -o " + exe + " " + main_c).c_str()), 0);
+  FILE* pipe = popen(exe.c_str(), "r");
+  char buf[128] = {0};
+  ASSERT_NE(fgets(buf, sizeof buf, pipe), nullptr);
+  pclose(pipe);
+  EXPECT_STREQ(buf, "7 -0.5 -1\n");
+  r = run_cli("export " + law_ + " --format rust -o " + header);
+  EXPECT_EQ(r.status, 2);
+}
+
+}  // namespace
+}  // namespace plcbc
