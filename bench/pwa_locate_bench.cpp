@@ -1,15 +1,22 @@
 // Point location speed: ns per query for sequential search and the BST, and the BST build
-// time. Usage: pwa_locate_bench [LAW.json ...]; without arguments it uses synthetic laws of
+// time. Usage: pwa_locate_bench [LAW.json ...]; without arguments it solves every
+// configs/*.yaml (30 s limit each; unsolved ones are skipped) and adds synthetic laws of
 // ~2,000 regions in 2-D..5-D (Kuhn triangulations of a grid, regions in shuffled order).
-// Prints one CSV row per law; query times (thread CPU time) are the best of 5 passes over uniform states.
+// Prints one CSV row per law; query times (thread CPU time) are the best of 5 passes over uniform
+// states.
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "control/condense.h"
+#include "control/problem_yaml.h"
+#include "mpqp/mpqp_solver.h"
 #include "pwa/bst.h"
 #include "pwa/law_io.h"
 #include "pwa/synthetic_laws.h"
@@ -76,12 +83,33 @@ void run_case(const std::string& name, const PwaLaw& law) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as each case finishes
   std::printf(
       "case,nx,regions,bst_build_s,bst_depth,bst_nodes,bst_mean_leaf,bst_max_leaf,bst_lps,"
       "sequential_ns,bst_ns,mismatches\n");
   if (argc > 1) {
     for (int i = 1; i < argc; ++i) run_case(argv[i], plcbc::load_law(argv[i]));
     return 0;
+  }
+  std::vector<std::filesystem::path> configs;
+  for (const auto& e : std::filesystem::directory_iterator(PLCBC_SOURCE_DIR "/configs"))
+    if (e.path().extension() == ".yaml") configs.push_back(e.path());
+  std::sort(configs.begin(), configs.end());
+  for (const auto& path : configs) {
+    try {
+      const plcbc::MpcProblem problem = plcbc::load_problem(path.string());
+      plcbc::MpqpSettings settings;
+      settings.time_limit_s = 30;
+      plcbc::MpqpSolution sol = plcbc::solve_mpqp(plcbc::condense(problem), settings);
+      if (sol.info.status != plcbc::MpqpStatus::Solved) {
+        std::printf("# %s: %s, skipped\n", path.filename().c_str(),
+                    plcbc::to_string(sol.info.status));
+        continue;
+      }
+      run_case(path.stem().string(), PwaLaw{problem, std::move(sol.regions), sol.info});
+    } catch (const std::exception& e) {
+      std::printf("# %s: %s\n", path.filename().c_str(), e.what());
+    }
   }
   run_case("kuhn2d_32", plcbc::synthetic::kuhn_law(2, 32));
   run_case("kuhn3d_7", plcbc::synthetic::kuhn_law(3, 7));
