@@ -1,7 +1,10 @@
 #include "mpqp/lp.h"
 
+#include <malloc.h>
+
 #include <cmath>
 #include <coin/ClpSimplex.hpp>
+#include <mutex>
 #include <vector>
 
 namespace plcbc::lp {
@@ -16,7 +19,20 @@ double to_clp(double v) {
   return v;
 }
 
+// CLP allocates and frees sizeable work areas on every solve; with glibc's default trimming
+// each cycle returns the memory to the kernel and faults it back in, which took more than half
+// of the solver's time on small LPs. Keep freed memory in the process instead (set once).
+void keep_freed_memory() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_TOP_PAD, 16 << 20);
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  });
+}
+
 void configure(ClpSimplex& model) {
+  keep_freed_memory();
   model.setLogLevel(0);
   model.messageHandler()->setLogLevel(0);
   model.setPrimalTolerance(kClpTolerance);
@@ -105,6 +121,7 @@ LpResult solve_lp(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const Eige
 struct PolytopeLp::Impl {
   ClpSimplex model;
   int n = 0;
+  bool warm = false;  // work areas and factorisation of the previous solve kept
 };
 
 PolytopeLp::PolytopeLp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k)
@@ -123,9 +140,11 @@ void PolytopeLp::set_rhs(int i, double rhs) { impl_->model.setRowUpper(i, to_clp
 LpResult PolytopeLp::maximise(const Eigen::VectorXd& d) {
   ClpSimplex& model = impl_->model;
   for (int j = 0; j < impl_->n; ++j) model.setObjectiveCoefficient(j, -d[j]);
-  // The basis of the previous solve stays primal feasible when only the objective changed, so
-  // primal simplex warm-starts; a changed right-hand side is repaired by CLP itself.
-  model.dual();
+  // Dual simplex from the previous basis, keeping CLP's work areas and factorisation between
+  // solves (startFinishOptions 1|2): allocation otherwise dominates these tiny LPs. (Primal
+  // simplex from a slack basis was seen to stop early with free columns.)
+  model.dual(0, impl_->warm ? 3 : 1);
+  impl_->warm = true;
   return read_result(model, -1.0);
 }
 

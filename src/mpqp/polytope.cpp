@@ -103,10 +103,33 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   // The rest: one LP each over the rows not yet found redundant, row i relaxed by 1 so the LP
   // stays bounded. The maximiser x* lies beyond row i and inside the others, so the segment
   // from the centre to x* crosses row i in the relative interior of its facet.
-  bool any_unknown = false;
-  for (char s : state) any_unknown |= (s == kUnknown);
-  if (any_unknown) {
+  int n_unknown = 0;
+  for (char s : state) n_unknown += (s == kUnknown);
+  if (n_unknown > 0) {
     PolytopeLp lp(H, k);
+    const Eigen::Index n = H.cols();
+    if (n_unknown > 2 * n) {
+      // Bounding box of P (2n LPs). A row strictly slack on the whole box is slack on all of P,
+      // hence redundant (if P without it reached beyond, the segment from the centre would
+      // cross the row inside P). Touching rows are left to the LP below.
+      Eigen::VectorXd lo(n), hi(n);
+      bool ok = true;
+      for (Eigen::Index j = 0; j < n && ok; ++j) {
+        n_lps += 2;
+        const LpResult up = lp.maximise(Eigen::VectorXd::Unit(n, j));
+        const LpResult down = lp.maximise(-Eigen::VectorXd::Unit(n, j));
+        ok = up.status == LpStatus::Optimal && down.status == LpStatus::Optimal;
+        hi[j] = up.objective;
+        lo[j] = -down.objective;
+      }
+      for (Eigen::Index i = 0; i < m && ok; ++i) {
+        if (state[static_cast<std::size_t>(i)] != kUnknown) continue;
+        const double reach = (H.row(i).transpose().cwiseMax(0.0).cwiseProduct(hi) +
+                              H.row(i).transpose().cwiseMin(0.0).cwiseProduct(lo))
+                                 .sum();
+        if (reach < k[i] - tol::kRedundancy) state[static_cast<std::size_t>(i)] = kRedundant;
+      }
+    }
     for (Eigen::Index i = 0; i < m; ++i) {
       const std::size_t si = static_cast<std::size_t>(i);
       if (state[si] != kUnknown) continue;
