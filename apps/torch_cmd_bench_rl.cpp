@@ -1,0 +1,56 @@
+// plcbc bench rl: gradient updates per second of DDPG and PLCBC-DDPG in the training loop.
+// `bench` is a shared parent subcommand; other benchmarks add themselves beside `rl`.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "apps/command.h"
+#include "rl/bench_rl.h"
+
+namespace {
+
+static plcbc::cli::Registrar reg([](CLI::App& root) {
+  CLI::App* bench = nullptr;
+  try {
+    bench = root.get_subcommand("bench");
+  } catch (const CLI::OptionNotFound&) {
+    bench = root.add_subcommand("bench", "Speed measurements");
+    bench->require_subcommand(1);
+  }
+  auto* s = bench->add_subcommand("rl", "DDPG / PLCBC-DDPG gradient updates per second");
+  auto json = std::make_shared<bool>(false);
+  auto opts = std::make_shared<plcbc::rl::BenchOptions>();
+  s->add_flag("--json", *json, "print JSON instead of a table");
+  s->add_option("--episodes", opts->episodes, "timed 200-step episodes per case (default 5)");
+  s->add_option("--pendulum-law", opts->pendulum_law, "law JSON (default: solve)");
+  s->add_option("--quadcopter-law", opts->quadcopter_law, "law JSON (default: solve)");
+  s->callback([json, opts] {
+    const auto cases = plcbc::rl::bench_rl(*opts);
+    if (*json) {
+      nlohmann::json j;
+      j["threads"] = 1;
+      j["hidden"] = {64, 64};
+      j["batch_size"] = 64;
+      for (const auto& c : cases)
+        j["cases"].push_back({{"name", c.name},
+                              {"regions", c.regions},
+                              {"updates", c.updates},
+                              {"seconds", c.seconds},
+                              {"updates_per_second", c.updates_per_second},
+                              {"law_seconds", c.law_seconds}});
+      j["updates_per_second"] = cases.front().updates_per_second;  // DDPG, the headline figure
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::printf("%-18s %8s %8s %9s %12s\n", "case", "regions", "updates", "seconds",
+                  "updates/s");
+      for (const auto& c : cases)
+        std::printf("%-18s %8lld %8lld %9.3f %12.1f\n", c.name.c_str(),
+                    static_cast<long long>(c.regions), static_cast<long long>(c.updates),
+                    c.seconds, c.updates_per_second);
+    }
+    plcbc::cli::set_exit_status(0);
+  });
+});
+
+}  // namespace

@@ -1,0 +1,60 @@
+// plcbc train: RL training runs (PLCBC-DDPG, DDPG, SP+DDPG, DPPO, and the MPC baseline).
+#include <filesystem>
+#include <iostream>
+
+#include "apps/command.h"
+#include "common/errors.h"
+#include "envs/make_env.h"
+#include "rl/train.h"
+
+namespace {
+
+/// configs/rl/<env>/<algo>.yaml of the source tree, if present: the per-env overrides.
+std::string per_env_config(const std::string& env, const std::string& algo) {
+  const auto p = std::filesystem::path(PLCBC_SOURCE_DIR) / "configs" / "rl" / env / (algo + ".yaml");
+  return std::filesystem::exists(p) ? p.string() : std::string();
+}
+
+static plcbc::cli::Registrar reg([](CLI::App& root) {
+  auto* s = root.add_subcommand("train", "Train a policy with RL and log DIR/progress.csv");
+  struct Args {
+    std::string env, algo, out, config, law;
+    int64_t episodes = 0;
+    std::uint64_t seed = 0;
+    bool resume = false, quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  s->add_option("--env", a->env, "pendulum | quadcopter | traffic")->required();
+  s->add_option("--algo", a->algo, "plcbc | ddpg | sp-ddpg | dppo | mpc")->required();
+  s->add_option("--episodes", a->episodes, "training episodes M")->required();
+  s->add_option("--seed", a->seed, "random seed (networks, noise, episode starts)");
+  s->add_option("--out", a->out, "run directory DIR")->required();
+  s->add_option("--config", a->config, "hyperparameter YAML overriding the defaults");
+  s->add_option("--law", a->law, "explicit law JSON (default: DIR/law.json, else solved)");
+  s->add_flag("--resume", a->resume, "continue from DIR/checkpoint.pt");
+  s->add_flag("--quiet", a->quiet, "no progress output");
+  s->callback([a] {
+    plcbc::rl::TrainOptions o;
+    o.algo = plcbc::rl::parse_algo(a->algo);
+    o.episodes = a->episodes;
+    o.seed = a->seed;
+    o.out_dir = a->out;
+    o.resume = a->resume;
+    o.law_path = a->law;
+    o.show_progress = !a->quiet;
+    const auto env = plcbc::make_env(a->env);
+    if (auto f = per_env_config(a->env, a->algo); !f.empty()) o.config_files.push_back(f);
+    if (!a->config.empty()) o.config_files.push_back(a->config);
+    const auto r = plcbc::rl::run_training(*env, o);
+    double last_eval = 0.0;
+    for (const auto& row : r.rows)
+      if (row.eval_return) last_eval = *row.eval_return;
+    std::cout << "trained " << a->algo << " on " << a->env << ": " << r.rows.size()
+              << " episodes" << (r.resumed ? " (resumed from " + std::to_string(r.resumed_from) + ")" : "")
+              << ", last eval_return " << last_eval << ", progress in " << a->out
+              << "/progress.csv\n";
+    plcbc::cli::set_exit_status(0);
+  });
+});
+
+}  // namespace

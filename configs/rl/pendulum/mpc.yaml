@@ -1,0 +1,3 @@
+# Pendulum-v1, explicit MPC baseline: nothing learns; only evaluation settings apply.
+train:
+  eval_episodes: 5

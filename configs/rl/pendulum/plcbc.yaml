@@ -1,0 +1,5 @@
+# Pendulum-v1, PLCBC-DDPG: the MPC clone fine-tuned per region, held near the MPC by the KL term.
+off_policy:
+  gamma: 0.98
+  kl_lambda: 10.0
+  kl_reference: initial

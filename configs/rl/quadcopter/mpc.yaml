@@ -1,0 +1,3 @@
+# quadcopter, explicit MPC baseline: nothing learns; only evaluation settings apply.
+train:
+  eval_episodes: 5

@@ -1,0 +1,132 @@
+#include "rl/replay_buffer.h"
+
+#include <torch/torch.h>
+
+#include "common/errors.h"
+#include "rl/tensor_net.h"
+
+namespace plcbc::rl {
+
+ReplayBuffer make_replay_buffer(int64_t n, int64_t m, int64_t n_regions,
+                                int64_t capacity_per_region) {
+  if (n < 1 || m < 1 || n_regions < 1 || capacity_per_region < 1)
+    throw InputError("replay buffer: sizes must be positive");
+  ReplayBuffer b;
+  b.n = n;
+  b.m = m;
+  b.capacity_per_region = capacity_per_region;
+  b.pool = torch::zeros({std::min<int64_t>(1024, n_regions * capacity_per_region), b.width()},
+                        torch::kDouble);
+  b.rows.assign(static_cast<std::size_t>(n_regions), {});
+  b.next_overwrite.assign(static_cast<std::size_t>(n_regions), 0);
+  return b;
+}
+
+namespace {
+
+Batch split_row(const torch::Tensor& rows, int64_t n, int64_t m) {
+  Batch b;
+  int64_t c = 0;
+  b.state = rows.narrow(1, c, n);
+  c += n;
+  b.action = rows.narrow(1, c, m);
+  c += m;
+  b.reward = rows.narrow(1, c, 1);
+  c += 1;
+  b.next_state = rows.narrow(1, c, n);
+  c += n;
+  b.not_done = rows.narrow(1, c, 1);
+  c += 1;
+  b.region = rows.select(1, c).to(torch::kLong);
+  b.next_region = rows.select(1, c + 1).to(torch::kLong);
+  return b;
+}
+
+}  // namespace
+
+void add(ReplayBuffer& buf, const Transition& t) {
+  if (t.region < 0 || t.region >= static_cast<int64_t>(buf.rows.size()) || t.next_region < 0 ||
+      t.next_region >= static_cast<int64_t>(buf.rows.size()))
+    throw InputError("replay buffer: region index out of range");
+  if (t.state.size() != buf.n || t.next_state.size() != buf.n || t.action.size() != buf.m)
+    throw InputError("replay buffer: transition has the wrong state or action size");
+  auto& own = buf.rows[static_cast<std::size_t>(t.region)];
+  int64_t row;
+  if (static_cast<int64_t>(own.size()) < buf.capacity_per_region) {
+    if (buf.used == buf.pool.size(0)) {  // grow the shared pool by doubling
+      auto bigger = torch::zeros({2 * buf.pool.size(0), buf.width()}, torch::kDouble);
+      bigger.narrow(0, 0, buf.used).copy_(buf.pool);
+      buf.pool = bigger;
+    }
+    row = buf.used++;
+    own.push_back(row);
+  } else {
+    auto& pos = buf.next_overwrite[static_cast<std::size_t>(t.region)];
+    row = own[static_cast<std::size_t>(pos)];
+    pos = (pos + 1) % buf.capacity_per_region;
+  }
+  double* p = buf.pool.data_ptr<double>() + row * buf.width();
+  for (int64_t i = 0; i < buf.n; ++i) *p++ = t.state[i];
+  for (int64_t i = 0; i < buf.m; ++i) *p++ = t.action[i];
+  *p++ = t.reward;
+  for (int64_t i = 0; i < buf.n; ++i) *p++ = t.next_state[i];
+  *p++ = t.terminal ? 0.0 : 1.0;
+  *p++ = static_cast<double>(t.region);
+  *p++ = static_cast<double>(t.next_region);
+}
+
+Batch sample(const ReplayBuffer& buf, int64_t count, std::mt19937_64& rng) {
+  if (buf.used == 0) throw InputError("replay buffer: sampling from an empty buffer");
+  auto idx = torch::empty({count}, torch::kLong);
+  auto* ip = idx.data_ptr<int64_t>();
+  // Modulo of a 64-bit draw: portable across standard libraries (the bias is < 2^-40).
+  for (int64_t i = 0; i < count; ++i) ip[i] = static_cast<int64_t>(rng() % buf.used);
+  return split_row(buf.pool.index_select(0, idx), buf.n, buf.m);
+}
+
+Batch region_contents(const ReplayBuffer& buf, int64_t region) {
+  const auto& own = buf.rows.at(static_cast<std::size_t>(region));
+  auto idx = torch::tensor(std::vector<int64_t>(own.begin(), own.end()), torch::kLong);
+  return split_row(buf.pool.index_select(0, idx), buf.n, buf.m);
+}
+
+void save_buffer(torch::serialize::OutputArchive& ar, const std::string& key,
+                 const ReplayBuffer& buf) {
+  torch::serialize::OutputArchive sub;
+  sub.write("pool", buf.pool.narrow(0, 0, buf.used).clone());
+  std::vector<int64_t> lengths, flat;
+  for (const auto& r : buf.rows) {
+    lengths.push_back(static_cast<int64_t>(r.size()));
+    flat.insert(flat.end(), r.begin(), r.end());
+  }
+  sub.write("lengths", torch::tensor(lengths, torch::kLong));
+  sub.write("rows", torch::tensor(flat, torch::kLong));
+  sub.write("next_overwrite", torch::tensor(buf.next_overwrite, torch::kLong));
+  ar.write(key, sub);
+}
+
+void load_buffer(torch::serialize::InputArchive& ar, const std::string& key, ReplayBuffer& buf) {
+  torch::serialize::InputArchive sub;
+  ar.read(key, sub);
+  torch::Tensor pool, lengths, flat, next;
+  sub.read("pool", pool);
+  sub.read("lengths", lengths);
+  sub.read("rows", flat);
+  sub.read("next_overwrite", next);
+  if (pool.dim() != 2 || pool.size(1) != buf.width() ||
+      lengths.numel() != static_cast<int64_t>(buf.rows.size()))
+    throw InputError("checkpoint: replay buffer '" + key + "' does not match this config");
+  buf.used = pool.size(0);
+  buf.pool = torch::zeros({std::max<int64_t>(1024, 2 * buf.used), buf.width()}, torch::kDouble);
+  buf.pool.narrow(0, 0, buf.used).copy_(pool);
+  const auto* lp = lengths.data_ptr<int64_t>();
+  const auto* fp = flat.data_ptr<int64_t>();
+  const auto* np = next.data_ptr<int64_t>();
+  for (std::size_t r = 0; r < buf.rows.size(); ++r) {
+    buf.rows[r].assign(fp, fp + lp[r]);
+    fp += lp[r];
+    buf.next_overwrite[r] = np[r];
+  }
+}
+
+}  // namespace plcbc::rl

@@ -1,0 +1,58 @@
+#pragma once
+#include <torch/serialize/archive.h>
+#include <torch/types.h>
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace plcbc::rl {
+
+/// One stored transition (x_t, u_t, r_t, x_{t+1}) with the regions of x_t and x_{t+1}
+/// (0 for plain DDPG, whose buffer has one region).
+struct Transition {
+  Eigen::VectorXd state, action;
+  double reward = 0.0;
+  Eigen::VectorXd next_state;
+  bool terminal = false;  // true termination (no bootstrap); time-limit truncation is not
+  int64_t region = 0, next_region = 0;
+};
+
+/// A minibatch as float64 tensors: state [B, n], action [B, m], reward [B, 1],
+/// next_state [B, n], not_done [B, 1]; region, next_region long [B].
+struct Batch {
+  torch::Tensor state, action, reward, next_state, not_done, region, next_region;
+};
+
+/// One FIFO replay buffer per region (PLCBC-DDPG: a transition goes to the buffer of x_t's
+/// region; DDPG: one region). All regions' rows share one storage pool that grows by doubling,
+/// so a minibatch drawn uniformly from the union of the buffers is one index_select.
+/// Row layout: [x (n) | u (m) | r | x' (n) | not_done | region | next_region].
+struct ReplayBuffer {
+  int64_t n = 0, m = 0;                   // state and action sizes
+  int64_t capacity_per_region = 0;        // FIFO capacity of each region's buffer
+  torch::Tensor pool;                     // float64 [pool capacity, row width]
+  int64_t used = 0;                       // pool rows in use (each in exactly one region)
+  std::vector<std::vector<int64_t>> rows;  // pool rows of each region, in insertion order ring
+  std::vector<int64_t> next_overwrite;    // per region: ring position replaced when full
+
+  int64_t width() const { return 2 * n + m + 4; }
+  int64_t size() const { return used; }
+  int64_t region_size(int64_t r) const { return static_cast<int64_t>(rows[r].size()); }
+};
+
+ReplayBuffer make_replay_buffer(int64_t n, int64_t m, int64_t n_regions,
+                                int64_t capacity_per_region);
+/// Stores t in the buffer of t.region; a full region buffer replaces its oldest transition.
+void add(ReplayBuffer& buf, const Transition& t);
+/// `count` rows uniformly (with replacement) from the union of all region buffers.
+Batch sample(const ReplayBuffer& buf, int64_t count, std::mt19937_64& rng);
+/// The stored transitions of one region, in pool order (for tests and diagnostics).
+Batch region_contents(const ReplayBuffer& buf, int64_t region);
+
+void save_buffer(torch::serialize::OutputArchive& ar, const std::string& key,
+                 const ReplayBuffer& buf);
+void load_buffer(torch::serialize::InputArchive& ar, const std::string& key, ReplayBuffer& buf);
+
+}  // namespace plcbc::rl

@@ -1,0 +1,27 @@
+#pragma once
+#include <cstdint>
+
+#include "envs/env.h"
+#include "pwa/pwa_law.h"
+#include "rl/off_policy.h"
+#include "rl/rl_config.h"
+
+namespace plcbc::rl {
+
+/// Regression data for SP+DDPG: observations and the explicit MPC's env actions there.
+struct SupervisedData {
+  Eigen::MatrixXd observations;  // [N, n]
+  Eigen::MatrixXd actions;       // [N, m]
+};
+
+/// MPC rollouts (env seeds 2'000'000 + i, noise free) plus start states env.reset(3'000'000 + i),
+/// each labelled with env.action_from_mpc(mpc_u0(law, env.mpc_parameter())).
+SupervisedData mpc_dataset(const Env& env, const PwaLaw& law, const SupervisedConfig& cfg);
+
+/// SP+DDPG's pre-training: minimises mean ||pi(o) - u_mpc||^2 over the data set with Adam
+/// (minibatches drawn from s.rng), then copies the actor into its target. Returns the final
+/// mean squared error over the whole data set.
+double pretrain_actor(OffPolicyState& s, const Env& env, const PwaLaw& law,
+                      const SupervisedConfig& cfg, std::uint64_t seed);
+
+}  // namespace plcbc::rl

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include "common/errors.h"
+#include "rl/rl_config.h"
+
+namespace plcbc::rl {
+namespace {
+
+TEST(RlConfig, DdpgIsTd3WithOneCriticNoDelayNoSmoothing) {
+  const auto d = ddpg_defaults(), t = td3_defaults();
+  EXPECT_EQ(d.n_critics, 1);
+  EXPECT_EQ(d.policy_delay, 1);
+  EXPECT_EQ(d.target_noise, 0.0);
+  EXPECT_EQ(t.n_critics, 2);
+  EXPECT_EQ(t.policy_delay, 2);
+  EXPECT_GT(t.target_noise, 0.0);
+}
+
+TEST(RlConfig, YamlOverridesKnownKeys) {
+  TrainConfig c = default_config(Algo::Plcbc);
+  EXPECT_EQ(c.off_policy.random_steps, 0);  // PLCBC never acts at random
+  apply_yaml(c, "train: {eval_every: 3}\noff_policy: {kl_lambda: 2.5, kl_reference: previous}\n",
+             "t.yaml");
+  EXPECT_EQ(c.eval_every, 3);
+  EXPECT_EQ(c.off_policy.kl_lambda, 2.5);
+  EXPECT_EQ(c.off_policy.kl_reference, "previous");
+  validate(c);
+}
+
+TEST(RlConfig, UnknownKeyOrSectionIsAnInputErrorNamingIt) {
+  TrainConfig c;
+  try {
+    apply_yaml(c, "off_policy: {kl_lamda: 1}\n", "h.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("off_policy.kl_lamda"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(apply_yaml(c, "offpolicy: {gamma: 0.9}\n", "h.yaml"), InputError);
+  EXPECT_THROW(apply_yaml(c, "ppo: {workers: many}\n", "h.yaml"), InputError);
+}
+
+TEST(RlConfig, ValidateRejectsOutOfRange) {
+  TrainConfig c;
+  c.off_policy.tau = 1.5;
+  EXPECT_THROW(validate(c), InputError);
+  c = TrainConfig{};
+  c.off_policy.kl_reference = "mpc";
+  EXPECT_THROW(validate(c), InputError);
+}
+
+TEST(RlConfig, ResolvedYamlRoundTrips) {
+  TrainConfig c = default_config(Algo::Dppo);
+  c.ppo.clip = 0.123456789012345;
+  c.eval_seed = 42;
+  TrainConfig back = default_config(Algo::Dppo);
+  apply_yaml(back, to_yaml(c), "resolved");
+  EXPECT_EQ(back.ppo.clip, c.ppo.clip);
+  EXPECT_EQ(back.eval_seed, 42u);
+  EXPECT_EQ(to_yaml(back), to_yaml(c));
+}
+
+TEST(RlConfig, AlgoNames) {
+  EXPECT_EQ(parse_algo("sp-ddpg"), Algo::SpDdpg);
+  EXPECT_THROW(parse_algo("sac"), InputError);
+}
+
+}  // namespace
+}  // namespace plcbc::rl
+
+#include <filesystem>
+
+#include "common/atomic_file.h"
+
+namespace plcbc::rl {
+namespace {
+
+TEST(RlConfig, ShippedPerEnvConfigsParseAndValidate) {
+  const auto root = std::filesystem::path(PLCBC_SOURCE_DIR) / "configs" / "rl";
+  int files = 0;
+  for (const auto& env : std::filesystem::directory_iterator(root))
+    for (const auto& f : std::filesystem::directory_iterator(env.path())) {
+      const std::string algo = f.path().stem().string();
+      TrainConfig c = default_config(parse_algo(algo));
+      apply_yaml(c, read_file(f.path().string()), f.path().string());
+      validate(c);
+      ++files;
+    }
+  EXPECT_EQ(files, 15);
+}
+
+}  // namespace
+}  // namespace plcbc::rl

@@ -1,0 +1,200 @@
+// End-to-end tests of `plcbc train`'s loop on the pendulum: learning, PLCBC = MPC at episode 0,
+// resume equivalence and crash safety of checkpoints.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "common/errors.h"
+#include "envs/make_env.h"
+#include "rl/rl_test_util.h"
+#include "rl/train.h"
+
+namespace plcbc::rl {
+namespace {
+
+using testing::TempDir;
+using testing::write_config;
+
+/// The resume-equivalence comparison: every column but the wall-clock seconds.
+void expect_same_rows(const std::vector<ProgressRow>& a, const std::vector<ProgressRow>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE("row " + std::to_string(i));
+    EXPECT_EQ(a[i].episode, b[i].episode);
+    EXPECT_EQ(a[i].steps, b[i].steps);
+    EXPECT_EQ(a[i].ret, b[i].ret);  // bit for bit
+    EXPECT_EQ(a[i].eval_return, b[i].eval_return);
+    EXPECT_EQ(a[i].violations, b[i].violations);
+    EXPECT_EQ(a[i].eval_violations, b[i].eval_violations);
+    EXPECT_EQ(a[i].updates, b[i].updates);
+  }
+}
+
+TrainOptions options(Algo algo, const TempDir& dir, int64_t episodes, std::uint64_t seed) {
+  TrainOptions o;
+  o.algo = algo;
+  o.episodes = episodes;
+  o.seed = seed;
+  o.out_dir = dir.str();
+  o.show_progress = false;
+  return o;
+}
+
+/// A random policy's mean return on the evaluation seeds (uniform torques).
+double random_policy_return(const Env& proto, const TrainConfig& cfg) {
+  std::mt19937_64 rng(99);
+  double total = 0.0;
+  for (int i = 0; i < cfg.eval_episodes; ++i) {
+    auto env = proto.clone();
+    env->reset(cfg.eval_seed + static_cast<std::uint64_t>(i));
+    for (int t = 0; t < env->max_steps(); ++t) {
+      Eigen::VectorXd u(1);
+      u[0] = -2.0 + 4.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+      const auto r = env->step(u);
+      total += r.reward;
+      if (r.truncated || r.terminated) break;
+    }
+  }
+  return total / cfg.eval_episodes;
+}
+
+TEST(Train, DdpgOnPendulumImprovesClearlyOverRandom) {
+  const auto env = make_env("pendulum");
+  TempDir dir("ddpg_learn");
+  auto o = options(Algo::Ddpg, dir, 21, 1);
+  o.config_files = {write_config(dir, "h.yaml",
+                                 "train: {eval_every: 20, eval_episodes: 5}\n"
+                                 "off_policy: {random_steps: 600, learning_starts: 600}\n")};
+  const auto r = run_training(*env, o);
+  ASSERT_EQ(r.rows.size(), 21u);
+  const double random = random_policy_return(*env, r.config);
+  ASSERT_TRUE(r.rows[20].eval_return.has_value());
+  const double trained = *r.rows[20].eval_return;
+  std::cout << "random " << random << ", untrained " << *r.rows[0].eval_return << ", after 20 "
+            << trained << "\n";
+  EXPECT_GT(trained, random + 400.0);
+  EXPECT_GT(trained, *r.rows[0].eval_return + 400.0);
+}
+
+TEST(Train, ProgressCsvHasHeaderAndOneRowPerEpisode) {
+  const auto env = make_env("pendulum");
+  TempDir dir("csv");
+  auto o = options(Algo::Mpc, dir, 3, 4);
+  o.config_files = {write_config(dir, "h.yaml", "train: {eval_every: 2, eval_episodes: 1}\n")};
+  run_training(*env, o);
+  std::ifstream in(dir.file("progress.csv"));
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("episode,steps,return,eval_return,violations,seconds", 0), 0u) << header;
+  int rows = 0;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  rows = static_cast<int>(lines.size());
+  EXPECT_EQ(rows, 3);
+  const auto parsed = parse_progress_csv(read_file(dir.file("progress.csv")));
+  ASSERT_EQ(parsed.size(), 3u);
+  EXPECT_TRUE(parsed[0].eval_return.has_value());   // episode 0: before any training
+  EXPECT_FALSE(parsed[1].eval_return.has_value());
+  EXPECT_TRUE(parsed[2].eval_return.has_value());   // every E = 2 episodes
+  EXPECT_EQ(parsed[0].steps, 200);
+}
+
+TEST(Train, PlcbcAtEpisodeZeroEvaluatesExactlyAsMpc) {
+  const auto env = make_env("pendulum");
+  TempDir law_dir("law");
+  TrainOptions lo = options(Algo::Mpc, law_dir, 0, 0);
+  const PwaLaw law = law_for_run(*env, lo);  // solved once, cached as law_dir/law.json
+  ASSERT_GT(law.regions.size(), 1u);
+  double evals[2];
+  int i = 0;
+  for (Algo algo : {Algo::Mpc, Algo::Plcbc}) {
+    TempDir dir("eq");
+    auto o = options(algo, dir, 1, 7);
+    o.law_path = law_dir.file("law.json");
+    o.config_files = {write_config(dir, "h.yaml", "train: {eval_episodes: 3}\n")};
+    const auto r = run_training(*env, o);
+    ASSERT_TRUE(r.rows.at(0).eval_return.has_value());
+    evals[i++] = *r.rows[0].eval_return;
+  }
+  EXPECT_NEAR(evals[1], evals[0], 1e-9 * std::abs(evals[0])) << "plcbc " << evals[1] << " mpc "
+                                                             << evals[0];
+}
+
+/// Small, fast settings so that a few episodes exercise warm-up, updates and evaluation.
+const char* kSmall =
+    "train: {eval_every: 2, eval_episodes: 1, checkpoint_every: 2}\n"
+    "off_policy: {batch_size: 16, learning_starts: 100, buffer_size: 500}\n"
+    "supervised: {rollout_episodes: 1, sampled_states: 50, epochs: 3}\n"
+    "ppo: {workers: 2, epochs: 2, minibatch: 100}\n";
+
+class Resume : public ::testing::TestWithParam<Algo> {};
+
+TEST_P(Resume, CrashThenResumeEqualsAnUninterruptedRun) {
+  const auto env = make_env("pendulum");
+  const Algo algo = GetParam();
+  TempDir whole("whole"), cut("cut");
+  auto a = options(algo, whole, 6, 3);
+  a.config_files = {write_config(whole, "h.yaml", kSmall)};
+  const auto full = run_training(*env, a);
+  ASSERT_EQ(full.rows.size(), 6u);
+
+  auto b = options(algo, cut, 6, 3);
+  b.config_files = a.config_files;
+  b.crash_after = 5;  // checkpoint at 4, progress rows up to 5, then "killed"
+  if (algo == Algo::Dppo) b.crash_after = 3;  // iterations of 2: checkpoint at 2, rows to 4
+  const auto partial = run_training(*env, b);
+  EXPECT_GT(partial.rows.size(), 2u);
+  EXPECT_EQ(parse_progress_csv(read_file(cut.file("progress.csv"))).size(), partial.rows.size());
+  // A later crash in the middle of writing the next checkpoint leaves its temporary file.
+  { std::ofstream(checkpoint_path(cut.str()) + ".tmp.12345") << "half a checkpoi"; }
+
+  b.crash_after = -1;
+  b.resume = true;
+  const auto resumed = run_training(*env, b);
+  EXPECT_TRUE(resumed.resumed);
+  EXPECT_EQ(resumed.resumed_from, algo == Algo::Dppo ? 2 : 4);
+  expect_same_rows(full.rows, resumed.rows);
+  expect_same_rows(full.rows, parse_progress_csv(read_file(cut.file("progress.csv"))));
+}
+
+INSTANTIATE_TEST_SUITE_P(Algos, Resume,
+                         ::testing::Values(Algo::Ddpg, Algo::Plcbc, Algo::SpDdpg, Algo::Dppo),
+                         [](const auto& info) {
+                           std::string s = to_string(info.param);
+                           s.erase(std::remove(s.begin(), s.end(), '-'), s.end());
+                           return s;
+                         });
+
+TEST(Train, TruncatedCheckpointIsAnInputErrorNotACrash) {
+  const auto env = make_env("pendulum");
+  TempDir dir("trunc");
+  auto o = options(Algo::Ddpg, dir, 2, 1);
+  o.config_files = {write_config(dir, "h.yaml", kSmall)};
+  run_training(*env, o);
+  const std::string ck = checkpoint_path(dir.str());
+  const std::string bytes = read_file(ck);
+  { std::ofstream(ck, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2); }
+  o.resume = true;
+  o.episodes = 4;
+  EXPECT_THROW(run_training(*env, o), InputError);
+}
+
+TEST(Train, RefusesToOverwriteARunWithoutResume) {
+  const auto env = make_env("pendulum");
+  TempDir dir("twice");
+  auto o = options(Algo::Mpc, dir, 1, 1);
+  o.config_files = {write_config(dir, "h.yaml", "train: {eval_episodes: 1}\n")};
+  run_training(*env, o);
+  EXPECT_THROW(run_training(*env, o), InputError);
+}
+
+TEST(Train, UnknownConfigKeyIsRejected) {
+  const auto env = make_env("pendulum");
+  TempDir dir("badkey");
+  auto o = options(Algo::Ddpg, dir, 1, 1);
+  o.config_files = {write_config(dir, "h.yaml", "off_policy: {batchsize: 3}\n")};
+  EXPECT_THROW(run_training(*env, o), InputError);
+}
+
+}  // namespace
+}  // namespace plcbc::rl
