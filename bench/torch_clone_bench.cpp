@@ -1,4 +1,4 @@
-// Throughput of the PLCBC clone beside sequential point location and the online QP.
+// Throughput of the PLCBC clone beside sequential and BST point location and the online QP.
 //   torch_clone_bench [LAW.json ...]
 // With no arguments: synthetic grid laws, plus every configs/**/*.yaml problem the solver handles
 // within a short time limit. Prints one CSV row per law (states per second, best of 5 passes).
@@ -21,6 +21,7 @@
 #include "control/condense.h"
 #include "control/problem_yaml.h"
 #include "mpqp/mpqp_solver.h"
+#include "pwa/bst.h"
 #include "pwa/law_io.h"
 #include "pwa/locate.h"
 
@@ -142,6 +143,13 @@ void run_case(const Case& c) {
       if (r != kOutside) sink += region_u0(c.law, r, X.col(s))(0);
     }
   });
+  const BstTree tree = build_bst(c.law);
+  const double bst = best_rate(4096, [&] {
+    for (Eigen::Index s = 0; s < X.cols(); ++s) {
+      const int r = tree.locate(X.col(s).data());
+      if (r != kOutside) sink += region_u0(c.law, r, X.col(s))(0);
+    }
+  });
   double qp = NAN;
   if (c.real_problem) try {
       const MpQp mp = condense(c.law.problem);
@@ -156,9 +164,9 @@ void run_case(const Case& c) {
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: no online QP (%s)\n", c.name.c_str(), e.what());
     }
-  std::printf("%s,%zu,%lld,%d,%d,%.0f,%.0f,%.0f,%.0f\n", c.name.c_str(), c.law.regions.size(),
+  std::printf("%s,%zu,%lld,%d,%d,%.0f,%.0f,%.0f,%.0f,%.0f\n", c.name.c_str(), c.law.regions.size(),
               static_cast<long long>(net->location->n_rows()), c.law.nx(), c.law.nu(), net1,
-              net4096, sequential, qp);
+              net4096, sequential, bst, qp);
   if (sink == 12345.678) std::printf("#\n");  // keep the work observable
 }
 
@@ -175,7 +183,7 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "law,regions,region_rows,nx,nu,net_batch1_states_per_s,net_batch4096_states_per_s,"
-      "sequential_states_per_s,online_qp_states_per_s\n");
+      "sequential_states_per_s,bst_states_per_s,online_qp_states_per_s\n");
   for (const Case& c : cases) run_case(c);
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "clone/build_clone.h"
+#include "common/errors.h"
 #include "control/tolerances.h"
 #include "pwa/locate.h"
 #include "test_laws.h"

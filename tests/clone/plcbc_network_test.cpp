@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "clone/build_clone.h"
+#include "common/errors.h"
 #include "pwa/locate.h"
 #include "test_laws.h"
 #include "torch_eigen.h"
@@ -109,7 +110,7 @@ TEST(PlcbcNetwork, RelaxedActionIsDifferentiableAndTendsToTheLaw) {
   torch::NoGradGuard no_grad;
   const auto exact = net->action(x);
   const auto inside_cells = x.abs().sub(2.0 / 3.0).abs().gt(0.02).all(1);  // cell edges +-2/3
-  const auto gap = (net->relaxed_action(x, 1e-4) - exact).abs().max(1).values;
+  const auto gap = (net->relaxed_action(x, 1e-4) - exact).abs().amax(1);
   EXPECT_LT(gap.masked_select(inside_cells).max().item<double>(), 1e-9);
 }
 
