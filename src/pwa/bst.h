@@ -11,12 +11,14 @@ namespace plcbc {
 
 /// Every knob of the binary search tree, with its default.
 struct BstSettings {
-  int max_depth = 48;          // deepest internal node; deeper nodes become leaves (<= 63)
-  int leaf_size = 1;           // a node with at most this many candidate regions is a leaf
-  int split_candidates = 128;  // hyperplanes scored per node (an even stride over the
-                               // candidates' facets); more = shallower tree, slower build
-  double band = 1e-6;          // half-width of the "search both children" slab around each
-                               // node's hyperplane (absolute, in state units); see docs/pwa.md
+  int max_depth = 48;              // deepest internal node; deeper nodes become leaves (<= 63)
+  int leaf_size = 1;               // a node with at most this many candidate regions is a leaf
+  int split_candidates = 128;      // hyperplanes scored per node (an even stride over the
+                                   // candidates' facets); more = shallower tree, slower build
+  std::size_t max_nodes = 200000;  // internal-node budget (bounds build time and memory when
+                                   // many regions straddle); then remaining nodes become leaves
+  double band = 1e-6;              // half-width of the "search both children" slab around each
+                                   // node's hyperplane (absolute, in state units); see docs/pwa.md
 };
 
 /// Figures of a built tree.

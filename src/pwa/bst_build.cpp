@@ -215,7 +215,8 @@ class Builder {
   }
 
   std::int32_t build(const std::vector<int>& cand, int depth) {
-    if (static_cast<int>(cand.size()) <= s_.leaf_size || depth >= t_.max_depth)
+    if (static_cast<int>(cand.size()) <= s_.leaf_size || depth >= t_.max_depth ||
+        t_.child.size() / 2 >= s_.max_nodes)
       return make_leaf(cand, depth);
     // Score every sampled hyperplane by the larger child it would give (optimistic guess).
     const std::vector<int> planes = split_candidates(cand);

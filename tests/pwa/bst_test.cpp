@@ -89,6 +89,11 @@ TEST(Bst, LeafSizeAndDepthSettingsAreHonoured) {
   const BstTree flat = build_bst(law, s);
   EXPECT_EQ(flat.stats.n_nodes, 0u);
   EXPECT_EQ(flat.stats.max_leaf_size, law.regions.size());
+  s.max_depth = 48;
+  s.max_nodes = 5;
+  const BstTree budget = build_bst(law, s);
+  EXPECT_LE(budget.stats.n_nodes, 5u);
+  expect_same_as_sequential(law, budget, hard_points(law, 2000, 5));
   s.max_depth = 64;
   EXPECT_THROW(build_bst(law, s), std::invalid_argument);
 }
