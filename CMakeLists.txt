@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(PLCBC_WITH_TORCH "Build clone/, rl/, experiments/ (needs libtorch)" ON)
+option(PLCBC_WITH_TORCH "Build clone/ and rl/ (needs libtorch)" ON)
 option(PLCBC_BUILD_TESTS "Build GoogleTest tests" ON)
 option(PLCBC_BUILD_BENCH "Build Google Benchmark benchmarks" ON)
 
@@ -45,15 +45,20 @@ set_target_properties(plcbc_envs PROPERTIES LINKER_LANGUAGE CXX)
 target_link_libraries(plcbc_envs PUBLIC plcbc_empc)
 target_compile_options(plcbc_envs PRIVATE -Wall -Wextra)
 
-# --- Learning side: clone -> rl -> experiments (libtorch) ---
+# --- Experiment orchestration (runs `plcbc train` as processes; no libtorch) ---
+plcbc_folder_sources(EXP_SRC experiments)
+add_library(plcbc_experiments STATIC ${EXP_SRC})
+target_link_libraries(plcbc_experiments PUBLIC plcbc_empc)
+target_compile_options(plcbc_experiments PRIVATE -Wall -Wextra)
+
+# --- Learning side: clone -> rl (libtorch) ---
 add_library(plcbc INTERFACE)
-target_link_libraries(plcbc INTERFACE plcbc_empc plcbc_envs)
+target_link_libraries(plcbc INTERFACE plcbc_empc plcbc_envs plcbc_experiments)
 if(PLCBC_WITH_TORCH)
   find_package(Torch REQUIRED)
   plcbc_folder_sources(CLONE_SRC clone)
   plcbc_folder_sources(RL_SRC rl)
-  plcbc_folder_sources(EXP_SRC experiments)
-  add_library(plcbc_learn STATIC ${CLONE_SRC} ${RL_SRC} ${EXP_SRC} src/envs/env.h)
+  add_library(plcbc_learn STATIC ${CLONE_SRC} ${RL_SRC} src/envs/env.h)
   set_target_properties(plcbc_learn PROPERTIES LINKER_LANGUAGE CXX)
   target_link_libraries(plcbc_learn PUBLIC plcbc_empc plcbc_envs ${TORCH_LIBRARIES})
   target_compile_definitions(plcbc_learn PUBLIC PLCBC_WITH_TORCH=1)

@@ -1,0 +1,83 @@
+// plcbc reproduce pendulum|quadcopter|quadcopter-mass-error|traffic|all --seeds K --out DIR
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "apps/command.h"
+#include "common/atomic_file.h"
+#include "experiments/report.h"
+#include "experiments/run_queue.h"
+#include "experiments/study.h"
+
+namespace {
+
+struct ReproduceArgs {
+  std::string experiment, out;
+  int seeds = 5, episodes = 0, jobs = 0;
+};
+
+void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
+  namespace fs = std::filesystem;
+  using namespace plcbc::exp;
+  const std::vector<StudySpec> studies = make_studies(a.experiment, a.seeds, a.episodes);
+  fs::create_directories(a.out);
+  const std::string runs_dir = (fs::path(a.out) / "runs").string();
+  std::vector<RunSpec> runs;  // studies share runs (quadcopter eps 0): each runs once
+  for (const auto& s : studies) {
+    for (const auto& r : s.runs) {
+      bool dup = false;
+      for (const auto& q : runs) dup = dup || q.dir_name() == r.dir_name();
+      if (!dup) runs.push_back(r);
+    }
+  }
+  const int jobs =
+      a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::cout << "reproduce " << a.experiment << ": " << runs.size() << " runs, " << jobs
+            << " at a time, in " << runs_dir << std::endl;
+  const QueueResult q = run_all(runs, runs_dir, self_executable(), jobs);
+  std::cout << q.finished << " runs finished, " << q.skipped << " already done, " << q.failed.size()
+            << " failed" << std::endl;
+
+  std::vector<StudyResult> results;
+  for (const auto& s : studies) {
+    results.push_back(analyse_study(s, a.out, runs_dir, PLCBC_SOURCE_DIR));
+    const StudyResult& r = results.back();
+    std::cout << "\n" << r.spec.title << "\n";
+    std::printf("  %-12s %6s %20s %20s %14s %12s\n", "series", "seeds", "return ep 1",
+                "final return", "ep to thresh", "violations");
+    for (const auto& st : r.stats) {
+      std::printf("  %-12s %6d %12.1f ± %-6.1f %12.1f ± %-6.1f %8.1f (%d/%d) %12.1f\n",
+                  st.series.c_str(), st.seeds, st.first_return.mean, st.first_return.half_width,
+                  st.final_return.mean, st.final_return.half_width, st.episodes_to_threshold.mean,
+                  st.seeds_reaching, st.seeds, st.violations.mean);
+    }
+    for (const auto& f : r.figures)
+      std::cout << "  figure: " << (fs::path(a.out) / f).string() << "\n";
+  }
+  write_report(results, a.out, command_line);
+  std::cout << "\nreport: " << (fs::path(a.out) / "REPORT.md").string() << std::endl;
+  if (!q.failed.empty()) {
+    for (const auto& f : q.failed) std::cerr << "failed run: " << f << "\n";
+    plcbc::cli::set_exit_status(1);
+  }
+}
+
+plcbc::cli::Registrar reg([](CLI::App& root) {
+  auto args = std::make_shared<ReproduceArgs>();
+  CLI::App* s = root.add_subcommand("reproduce", "Run the paper's experiments and report");
+  s->add_option("experiment", args->experiment,
+                "pendulum | quadcopter | quadcopter-mass-error | traffic | all")
+      ->required();
+  s->add_option("--seeds", args->seeds, "Seeds per learner (default 5)");
+  s->add_option("--episodes", args->episodes, "Override the paper's episode count M");
+  s->add_option("--jobs", args->jobs, "Runs in parallel (default: all cores)");
+  s->add_option("--out", args->out, "Output directory")->required();
+  s->callback([args] {
+    std::string cl = "plcbc reproduce " + args->experiment + " --seeds " +
+                     std::to_string(args->seeds) + " --out " + args->out;
+    if (args->episodes > 0) cl += " --episodes " + std::to_string(args->episodes);
+    run_reproduce(*args, cl);
+  });
+});
+
+}  // namespace

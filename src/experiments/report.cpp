@@ -1,0 +1,218 @@
+#include "experiments/report.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "common/atomic_file.h"
+
+namespace plcbc::exp {
+namespace fs = std::filesystem;
+namespace {
+
+std::string fmt(double v, int prec = 1) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(prec) << v;
+  return os.str();
+}
+
+std::string fmt_ci(const MeanCi& m, int prec = 1) {
+  if (m.n == 0) return "n/a";
+  return fmt(m.mean, prec) + (std::isfinite(m.half_width) ? " ± " + fmt(m.half_width, prec) : "");
+}
+
+const SeriesStats* find(const std::vector<SeriesStats>& st, const std::string& series) {
+  for (const auto& s : st)
+    if (s.series == series) return &s;
+  return nullptr;
+}
+
+// a clearly above b: the intervals do not overlap (NaN half-widths count as zero).
+bool clearly_above(const MeanCi& a, const MeanCi& b) {
+  const double ha = std::isfinite(a.half_width) ? a.half_width : 0;
+  const double hb = std::isfinite(b.half_width) ? b.half_width : 0;
+  return a.mean - ha > b.mean + hb;
+}
+
+ClaimCheck claim(std::string text, bool testable, bool ok, std::string evidence) {
+  return {std::move(text),
+          !testable ? "not testable here"
+          : ok      ? "supported"
+                    : "not supported",
+          std::move(evidence)};
+}
+
+}  // namespace
+
+std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<SeriesStats>& st) {
+  std::vector<ClaimCheck> out;
+  if (spec.by_mass_error) {
+    const auto *m0 = find(st, "mpc@0"), *m1 = find(st, "mpc@0.1"), *m4 = find(st, "mpc@0.4");
+    if (m0 && m1 && m4) {
+      const double drop1 = m0->final_return.mean - m1->final_return.mean;
+      const double drop4 = m0->final_return.mean - m4->final_return.mean;
+      out.push_back(claim("MPC is robust to a slight model error (10 %) but degrades at 40 %", true,
+                          drop4 > 0 && std::abs(drop1) < std::abs(drop4),
+                          "MPC final return: eps 0 " + fmt_ci(m0->final_return) + ", eps 0.1 " +
+                              fmt_ci(m1->final_return) + ", eps 0.4 " + fmt_ci(m4->final_return)));
+    }
+    for (const char* eps : {"0.1", "0.4"}) {
+      const auto* p = find(st, std::string("plcbc@") + eps);
+      const auto* m = find(st, std::string("mpc@") + eps);
+      if (!p || !m) continue;
+      out.push_back(claim(std::string("With mass error ") + eps +
+                              ", PLCBC improves on its start and ends above MPC",
+                          true,
+                          p->final_return.mean > p->first_return.mean &&
+                              p->final_return.mean > m->final_return.mean,
+                          "PLCBC first " + fmt_ci(p->first_return) + " -> final " +
+                              fmt_ci(p->final_return) + "; MPC final " + fmt_ci(m->final_return)));
+    }
+    return out;
+  }
+  const auto *p = find(st, "plcbc"), *m = find(st, "mpc"), *d = find(st, "ddpg");
+  const auto *sp = find(st, "sp-ddpg"), *ppo = find(st, "dppo");
+  if (p && m) {
+    out.push_back(claim(
+        "PLCBC performs well without any training (episode 1 matches MPC)", true,
+        std::abs(p->first_return.mean - m->first_return.mean) <=
+            0.1 * std::abs(m->first_return.mean) + 1e-9,
+        "episode-1 return: PLCBC " + fmt_ci(p->first_return) + ", MPC " + fmt_ci(m->first_return)));
+    out.push_back(claim(
+        "PLCBC improves along the iterations", true, p->final_return.mean > p->first_return.mean,
+        "PLCBC first " + fmt_ci(p->first_return) + " -> final " + fmt_ci(p->final_return) +
+            " (MPC final " + fmt_ci(m->final_return) + ")"));
+  }
+  if (p && d) {
+    out.push_back(claim(
+        "DDPG needs many more episodes than PLCBC to reach a good return", true,
+        p->seeds_reaching > 0 && (d->seeds_reaching < d->seeds ||
+                                  d->episodes_to_threshold.mean > p->episodes_to_threshold.mean),
+        "episodes to threshold: PLCBC " + fmt_ci(p->episodes_to_threshold) + " (" +
+            std::to_string(p->seeds_reaching) + "/" + std::to_string(p->seeds) + " seeds), DDPG " +
+            fmt_ci(d->episodes_to_threshold) + " (" + std::to_string(d->seeds_reaching) + "/" +
+            std::to_string(d->seeds) + " seeds)"));
+    out.push_back(claim(
+        "PLCBC is safer while learning (fewer constraint violations than DDPG)", true,
+        p->violations.mean < d->violations.mean,
+        "violations per run: PLCBC " + fmt_ci(p->violations) + ", DDPG " + fmt_ci(d->violations)));
+    if (spec.name == "quadcopter") {
+      out.push_back(claim(
+          "DDPG converges to a worse solution than PLCBC", true,
+          clearly_above(p->final_return, d->final_return),
+          "final return: PLCBC " + fmt_ci(p->final_return) + ", DDPG " + fmt_ci(d->final_return)));
+    }
+  }
+  if (sp && d) {
+    out.push_back(claim(
+        "Supervised pre-training (SP+DDPG) does not greatly improve DDPG", true,
+        !clearly_above(sp->final_return, d->final_return) ||
+            sp->seeds_reaching <= d->seeds_reaching,
+        "final return: SP+DDPG " + fmt_ci(sp->final_return) + ", DDPG " + fmt_ci(d->final_return)));
+  }
+  if (p && ppo) {
+    out.push_back(claim("DPPO learns from scratch and starts far below PLCBC", true,
+                        clearly_above(p->first_return, ppo->first_return),
+                        "episode-1 return: PLCBC " + fmt_ci(p->first_return) + ", DPPO " +
+                            fmt_ci(ppo->first_return)));
+  }
+  return out;
+}
+
+StudyResult analyse_study(const StudySpec& spec, const std::string& out_dir,
+                          const std::string& runs_dir, const std::string& source_dir) {
+  StudyResult res;
+  res.spec = spec;
+  std::map<std::string, SeriesRuns> by_series;
+  std::vector<std::string> order;
+  for (const RunSpec& r : spec.runs) {
+    const std::string s = r.series(spec.by_mass_error);
+    if (!by_series.count(s)) order.push_back(s);
+    by_series[s].series = s;
+    const fs::path csv = fs::path(runs_dir) / r.dir_name() / "progress.csv";
+    if (!fs::exists(csv)) {
+      res.missing_runs.push_back(r.dir_name());
+      continue;
+    }
+    by_series[s].seeds.push_back(read_progress_csv(csv.string()));
+  }
+  std::vector<SeriesRuns> series;
+  for (const auto& s : order) series.push_back(by_series[s]);
+  const fs::path dir = fs::path(out_dir) / spec.name;
+  fs::create_directories(dir);
+  write_summary_csv(series, (dir / "summary.csv").string());
+
+  // Threshold: within 10 % of the (model-exact) MPC baseline's final return.
+  const std::string mpc = spec.by_mass_error ? "mpc@0" : "mpc";
+  double ref = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& s : series) {
+    if (s.series == mpc) ref = series_stats(s, 0).final_return.mean;
+  }
+  res.threshold = std::isfinite(ref) ? ref - 0.1 * std::abs(ref) : 0.0;
+  res.threshold_rule = "trailing 10-episode mean return >= MPC's final return - 10 % of its size";
+  for (const auto& s : series) res.stats.push_back(series_stats(s, res.threshold));
+  res.claims = judge_claims(spec, res.stats);
+  if (const auto* p = find(res.stats, spec.by_mass_error ? "plcbc@0" : "plcbc")) {
+    for (const auto& s : res.stats) {
+      if (s.series.rfind("plcbc", 0) == 0 || s.final_return.n == 0) continue;
+      if (s.final_return.mean > p->final_return.mean) {
+        res.baselines_beating_plcbc.push_back(
+            s.series + " ends above PLCBC: final return " + fmt_ci(s.final_return) + " vs " +
+            fmt_ci(p->final_return) +
+            (clearly_above(s.final_return, p->final_return) ? " (the intervals do not overlap)"
+                                                            : " (within the intervals)"));
+      }
+    }
+  }
+  const std::string fig = (dir / spec.figure).string();
+  const std::string cmd = "/usr/bin/python3 '" + source_dir + "/scripts/plot_study.py' '" +
+                          (dir / "summary.csv").string() + "' '" + fig + "' '" + spec.title +
+                          "' > '" + (dir / "plot.log").string() + "' 2>&1";
+  if (std::system(cmd.c_str()) == 0) res.figures.push_back(spec.name + "/" + spec.figure);
+  return res;
+}
+
+void write_report(const std::vector<StudyResult>& studies, const std::string& out_dir,
+                  const std::string& command_line) {
+  std::ostringstream md;
+  md << "# PLCBC reproduction report\n\nCommand: `" << command_line << "`\n\n"
+     << "Returns are per-episode cumulative rewards of the training episodes (exploration on);"
+     << " ± is the 95 % confidence half-width across seeds (Student t). \"Final\" is the mean of"
+     << " the last 10 % of episodes.\n";
+  for (const auto& s : studies) {
+    md << "\n## " << s.spec.title << " (`" << s.spec.name << "`)\n\n";
+    if (!s.missing_runs.empty()) {
+      md << "**Missing runs** (no progress.csv): ";
+      for (const auto& r : s.missing_runs) md << "`" << r << "` ";
+      md << "\n\n";
+    }
+    md << "Threshold: " << s.threshold_rule << " = " << fmt(s.threshold) << ".\n\n"
+       << "| series | seeds | return, episode 1 | final return | episodes to threshold | "
+          "violations during training | wall time (s) |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& st : s.stats) {
+      md << "| " << st.series << " | " << st.seeds << " | " << fmt_ci(st.first_return) << " | "
+         << fmt_ci(st.final_return) << " | " << fmt_ci(st.episodes_to_threshold) << " ("
+         << st.seeds_reaching << "/" << st.seeds << ") | " << fmt_ci(st.violations) << " | "
+         << fmt_ci(st.seconds) << " |\n";
+    }
+    md << "\n";
+    for (const auto& f : s.figures) md << "![" << s.spec.title << "](" << f << ")\n\n";
+    md << "Claims of the paper:\n\n";
+    for (const auto& c : s.claims) {
+      md << "- *" << c.claim << "*: **" << c.verdict << "** (" << c.evidence << ")\n";
+    }
+    if (s.baselines_beating_plcbc.empty()) {
+      md << "\nNo baseline ends above PLCBC here.\n";
+    } else {
+      md << "\nBaselines that beat PLCBC here:\n\n";
+      for (const auto& b : s.baselines_beating_plcbc) md << "- " << b << "\n";
+    }
+  }
+  write_file_atomic((fs::path(out_dir) / "REPORT.md").string(), md.str());
+}
+
+}  // namespace plcbc::exp

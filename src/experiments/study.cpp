@@ -1,0 +1,78 @@
+#include "experiments/study.h"
+
+#include <cstdio>
+
+#include "common/errors.h"
+
+namespace plcbc::exp {
+namespace {
+
+std::string eps_tag(double eps) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", eps);
+  return buf;
+}
+
+StudySpec study(const std::string& name, const std::string& env, int episodes,
+                const std::vector<std::string>& algos, const std::vector<double>& mass_errors,
+                int seeds) {
+  StudySpec s;
+  s.name = name;
+  s.by_mass_error = mass_errors.size() > 1;
+  for (double eps : mass_errors) {
+    for (const std::string& algo : algos) {
+      for (int seed = 0; seed < seeds; ++seed) {
+        s.runs.push_back(RunSpec{env, algo, eps, seed, episodes});
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string RunSpec::dir_name() const {
+  return env + "__" + algo + (env == "quadcopter" ? "__eps" + eps_tag(mass_error) : "") + "__s" +
+         std::to_string(seed);
+}
+
+std::string RunSpec::series(bool by_mass_error) const {
+  return by_mass_error || mass_error != 0.0 ? algo + "@" + eps_tag(mass_error) : algo;
+}
+
+std::vector<StudySpec> make_studies(const std::string& name, int seeds, int episodes) {
+  if (seeds < 1) throw InputError("--seeds must be at least 1");
+  const std::vector<std::string> all = {"ddpg", "mpc", "sp-ddpg", "plcbc", "dppo"};
+  auto m = [&](int paper) { return episodes > 0 ? episodes : paper; };
+  std::vector<StudySpec> out;
+  auto want = [&](const std::string& n) { return name == n || name == "all"; };
+  if (want("pendulum")) {
+    out.push_back(study("pendulum", "pendulum", m(200), all, {0.0}, seeds));
+    out.back().figure = "fig3a_pendulum.png";
+    out.back().title = "Fig. 3a: pendulum";
+  }
+  if (want("quadcopter")) {
+    out.push_back(study("quadcopter", "quadcopter", m(300), all, {0.0}, seeds));
+    out.back().figure = "fig3b_quadcopter.png";
+    out.back().title = "Fig. 3b: quadcopter tracking";
+  }
+  if (want("quadcopter-mass-error")) {
+    out.push_back(study("quadcopter-mass-error", "quadcopter", m(300), {"mpc", "plcbc"},
+                        {0.0, 0.1, 0.4}, seeds));
+    out.back().figure = "fig4_mass_error.png";
+    out.back().title = "Fig. 4: quadcopter with mass error";
+  }
+  if (want("traffic")) {
+    out.push_back(
+        study("traffic", "traffic", m(300), {"ddpg", "mpc", "plcbc", "dppo"}, {0.0}, seeds));
+    out.back().figure = "fig5b_traffic.png";
+    out.back().title = "Fig. 5b: 5-junction traffic network";
+  }
+  if (out.empty()) {
+    throw InputError("unknown experiment '" + name +
+                     "' (pendulum, quadcopter, quadcopter-mass-error, traffic, all)");
+  }
+  return out;
+}
+
+}  // namespace plcbc::exp

@@ -1,0 +1,100 @@
+#include "experiments/study.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "common/errors.h"
+#include "experiments/report.h"
+#include "experiments/run_queue.h"
+
+namespace plcbc::exp {
+namespace {
+
+TEST(Study, PaperSettings) {
+  const auto s = make_studies("all", 2);
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s[0].runs.size(), 5u * 2);  // 5 learners x 2 seeds
+  EXPECT_EQ(s[0].runs[0].episodes, 200);
+  EXPECT_EQ(s[1].runs[0].episodes, 300);
+  EXPECT_EQ(s[2].runs.size(), 2u * 3 * 2);  // mpc, plcbc x 3 mass errors x 2 seeds
+  EXPECT_EQ(s[3].runs.size(), 4u * 2);
+  // The eps = 0 quadcopter runs of Fig. 4 are those of Fig. 3b.
+  std::set<std::string> fig3b;
+  for (const auto& r : s[1].runs) fig3b.insert(r.dir_name());
+  int shared = 0;
+  for (const auto& r : s[2].runs) shared += static_cast<int>(fig3b.count(r.dir_name()));
+  EXPECT_EQ(shared, 2 * 2);
+  EXPECT_EQ(make_studies("pendulum", 1, 7)[0].runs[0].episodes, 7);
+  EXPECT_THROW(make_studies("cartpole", 1), InputError);
+  EXPECT_THROW(make_studies("pendulum", 0), InputError);
+}
+
+TEST(Study, ClaimsSayPlainlyWhenABaselineWins) {
+  StudySpec spec = make_studies("pendulum", 1)[0];
+  auto stats = [](std::string name, double first, double final_, int reach, double viol) {
+    SeriesStats s;
+    s.series = std::move(name);
+    s.seeds = 2;
+    s.first_return = {first, 1.0, 2};
+    s.final_return = {final_, 1.0, 2};
+    s.episodes_to_threshold = {reach > 0 ? 10.0 : std::nan(""), 0.0, reach};
+    s.seeds_reaching = reach;
+    s.violations = {viol, 0.0, 2};
+    return s;
+  };
+  // DDPG ends far above PLCBC, which never improves.
+  const std::vector<SeriesStats> st = {stats("plcbc", -200, -200, 2, 0),
+                                       stats("mpc", -200, -200, 2, 0),
+                                       stats("ddpg", -1000, -100, 2, 5)};
+  const auto claims = judge_claims(spec, st);
+  bool improves_checked = false;
+  for (const auto& c : claims) {
+    if (c.claim == "PLCBC improves along the iterations") {
+      EXPECT_EQ(c.verdict, "not supported");
+      improves_checked = true;
+    }
+    if (c.claim.find("without any training") != std::string::npos) {
+      EXPECT_EQ(c.verdict, "supported");
+    }
+  }
+  EXPECT_TRUE(improves_checked);
+}
+
+// The queue runs a stand-in for `plcbc train`, marks success with DONE, skips DONE runs on a
+// second call, and reports a failing run without marking it.
+TEST(RunQueue, RunsSkipsAndReportsFailures) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "plcbc_queue_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path fake = dir / "fake_plcbc.sh";
+  {
+    std::ofstream f(fake);
+    f << "#!/bin/sh\n"
+         "# args: train --env E --algo A --episodes M --seed S --out DIR\n"
+         "out=${11}\n"
+         "[ \"$5\" = fail ] && exit 1\n"
+         "echo $* >> \"$out/calls\"\n"
+         "printf 'episode,return\\n1,-1\\n' > \"$out/progress.csv\"\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  std::vector<RunSpec> runs = {
+      {"pendulum", "ddpg", 0, 0, 3}, {"pendulum", "ddpg", 0, 1, 3}, {"pendulum", "fail", 0, 0, 3}};
+  const QueueResult a = run_all(runs, (dir / "runs").string(), fake.string(), 2);
+  EXPECT_EQ(a.finished, 2);
+  ASSERT_EQ(a.failed.size(), 1u);
+  EXPECT_EQ(a.failed[0], "pendulum__fail__s0");
+  EXPECT_TRUE(fs::exists(dir / "runs" / "pendulum__ddpg__s1" / "DONE"));
+  EXPECT_FALSE(fs::exists(dir / "runs" / "pendulum__fail__s0" / "DONE"));
+  const QueueResult b = run_all(runs, (dir / "runs").string(), fake.string(), 2);
+  EXPECT_EQ(b.skipped, 2);
+  EXPECT_EQ(b.finished, 0);
+  EXPECT_EQ(b.failed.size(), 1u);
+}
+
+}  // namespace
+}  // namespace plcbc::exp
