@@ -114,7 +114,7 @@ LpResult solve_lp(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const Eige
   ClpSimplex model;
   configure(model);
   load(model, A, to_vec(lb), to_vec(ub), to_vec(c), to_vec(b));
-  model.dual();
+  model.initialSolve();  // dual() from the slack basis was seen to stop early with free columns
   return read_result(model, 1.0);
 }
 
@@ -143,7 +143,11 @@ LpResult PolytopeLp::maximise(const Eigen::VectorXd& d) {
   // Dual simplex from the previous basis, keeping CLP's work areas and factorisation between
   // solves (startFinishOptions 1|2): allocation otherwise dominates these tiny LPs. (Primal
   // simplex from a slack basis was seen to stop early with free columns.)
-  model.dual(0, impl_->warm ? 3 : 1);
+  if (impl_->warm) {
+    model.dual(0, 3);
+  } else {
+    model.initialSolve();  // dual() from the slack basis was seen to stop at r = 0
+  }
   impl_->warm = true;
   return read_result(model, -1.0);
 }

@@ -118,13 +118,16 @@ CriticalRegion to_user(const ScaledMpqp& sp, const MpQp& qp, const ThetaRegion& 
 Eigen::VectorXd seed_point(const lp::ChebyshevBall& ball, int k) {
   Eigen::VectorXd p = ball.center;
   if (k == 0) return p;
+  if (k == 1) return Eigen::VectorXd::Zero(p.size());  // the box centre
+  // The LP's ball can be degenerate (radius 0 at a boundary point): perturb by at least 0.1.
+  const double spread = std::max(ball.radius, 0.1);
   std::uint64_t state = 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(k);
   for (Eigen::Index j = 0; j < p.size(); ++j) {
     state = state * 6364136223846793005ull + 1442695040888963407ull;
     const double u = static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
-    p[j] += (2.0 * u - 1.0) * 0.5 * ball.radius / std::sqrt(static_cast<double>(p.size()));
+    p[j] += (2.0 * u - 1.0) * 0.5 * spread / std::sqrt(static_cast<double>(p.size()));
   }
-  return p;
+  return p.cwiseMax(-1.0).cwiseMin(1.0);
 }
 
 class Explorer {
