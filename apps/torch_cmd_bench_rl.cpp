@@ -1,9 +1,8 @@
 // plcbc bench rl: gradient updates per second of DDPG and PLCBC-DDPG in the training loop.
 // `bench` is a shared parent subcommand; other benchmarks add themselves beside `rl`.
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "apps/command.h"
 #include "rl/bench_rl.h"
@@ -42,12 +41,11 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
       j["updates_per_second"] = cases.front().updates_per_second;  // DDPG, the headline figure
       std::cout << j.dump(2) << "\n";
     } else {
-      std::printf("%-18s %8s %8s %9s %12s\n", "case", "regions", "updates", "seconds",
-                  "updates/s");
+      std::printf("%-18s %8s %8s %9s %12s\n", "case", "regions", "updates", "seconds", "updates/s");
       for (const auto& c : cases)
         std::printf("%-18s %8lld %8lld %9.3f %12.1f\n", c.name.c_str(),
-                    static_cast<long long>(c.regions), static_cast<long long>(c.updates),
-                    c.seconds, c.updates_per_second);
+                    static_cast<long long>(c.regions), static_cast<long long>(c.updates), c.seconds,
+                    c.updates_per_second);
     }
     plcbc::cli::set_exit_status(0);
   });

@@ -11,7 +11,8 @@ namespace {
 
 /// configs/rl/<env>/<algo>.yaml of the source tree, if present: the per-env overrides.
 std::string per_env_config(const std::string& env, const std::string& algo) {
-  const auto p = std::filesystem::path(PLCBC_SOURCE_DIR) / "configs" / "rl" / env / (algo + ".yaml");
+  const auto p =
+      std::filesystem::path(PLCBC_SOURCE_DIR) / "configs" / "rl" / env / (algo + ".yaml");
   return std::filesystem::exists(p) ? p.string() : std::string();
 }
 
@@ -49,8 +50,8 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
     double last_eval = 0.0;
     for (const auto& row : r.rows)
       if (row.eval_return) last_eval = *row.eval_return;
-    std::cout << "trained " << a->algo << " on " << a->env << ": " << r.rows.size()
-              << " episodes" << (r.resumed ? " (resumed from " + std::to_string(r.resumed_from) + ")" : "")
+    std::cout << "trained " << a->algo << " on " << a->env << ": " << r.rows.size() << " episodes"
+              << (r.resumed ? " (resumed from " + std::to_string(r.resumed_from) + ")" : "")
               << ", last eval_return " << last_eval << ", progress in " << a->out
               << "/progress.csv\n";
     plcbc::cli::set_exit_status(0);

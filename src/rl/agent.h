@@ -16,8 +16,8 @@ namespace plcbc::rl {
 /// What one training episode produced.
 struct EpisodeStats {
   int64_t steps = 0;
-  double ret = 0.0;          // undiscounted return
-  int64_t violations = 0;    // sum of env.last_step_violations() over the episode
+  double ret = 0.0;        // undiscounted return
+  int64_t violations = 0;  // sum of env.last_step_violations() over the episode
 };
 
 /// A learner behind `plcbc train`. The caller (train.cpp) owns the loop: it asks for training

@@ -125,8 +125,8 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
       return std::make_unique<OffPolicyAgent>(make_off_policy(cfg.off_policy, env, seed), seed,
                                               std::nullopt, std::nullopt);
     case Algo::SpDdpg:
-      return std::make_unique<OffPolicyAgent>(make_off_policy(cfg.off_policy, env, seed), seed,
-                                              law, cfg.supervised);
+      return std::make_unique<OffPolicyAgent>(make_off_policy(cfg.off_policy, env, seed), seed, law,
+                                              cfg.supervised);
     case Algo::Plcbc:
       return std::make_unique<OffPolicyAgent>(
           make_plcbc_off_policy(cfg.off_policy, env, build_clone(*law), seed), seed, law,

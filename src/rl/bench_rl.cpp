@@ -15,8 +15,7 @@ namespace plcbc::rl {
 namespace {
 
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 PwaLaw law_of(const Env& env, const std::string& path, double& seconds) {

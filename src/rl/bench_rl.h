@@ -8,17 +8,17 @@ namespace plcbc::rl {
 /// One case of `plcbc bench rl`: gradient updates per second of the off-policy core inside the
 /// real training loop (env steps, acting, replay sampling, one update per step), one thread.
 struct BenchCase {
-  std::string name;        // ddpg_pendulum, plcbc_pendulum, plcbc_quadcopter
-  int64_t regions = 1;     // replay buffers / policy regions
-  int64_t updates = 0;     // updates timed
-  double seconds = 0.0;    // wall time of the timed episodes
+  std::string name;      // ddpg_pendulum, plcbc_pendulum, plcbc_quadcopter
+  int64_t regions = 1;   // replay buffers / policy regions
+  int64_t updates = 0;   // updates timed
+  double seconds = 0.0;  // wall time of the timed episodes
   double updates_per_second = 0.0;
   double law_seconds = 0.0;  // time to solve the explicit law (PLCBC cases), not timed above
 };
 
 struct BenchOptions {
-  int episodes = 5;              // timed episodes per case (after one warm-up episode)
-  std::string pendulum_law;      // law JSON files; empty = solve the env's mpQP
+  int episodes = 5;          // timed episodes per case (after one warm-up episode)
+  std::string pendulum_law;  // law JSON files; empty = solve the env's mpQP
   std::string quadcopter_law;
 };
 

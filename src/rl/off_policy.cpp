@@ -87,8 +87,8 @@ OffPolicyState make_off_policy(const OffPolicyConfig& cfg, const Env& env, std::
   return s;
 }
 
-OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env,
-                                     PlcbcNetwork clone, std::uint64_t seed) {
+OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env, PlcbcNetwork clone,
+                                     std::uint64_t seed) {
   torch::manual_seed(seed);
   OffPolicyState s;
   s.cfg = cfg;
@@ -96,8 +96,7 @@ OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env,
   s.n = clone->n_inputs();
   s.m = clone->n_outputs();
   if (env.mpc_parameter().size() != s.n)
-    throw InputError("plcbc: the law's state size differs from " + env.name() +
-                     "'s MPC parameter");
+    throw InputError("plcbc: the law's state size differs from " + env.name() + "'s MPC parameter");
   clone->freeze_location();  // Algorithm 1: only the policy subnetworks learn
   // Action box in MPC coordinates: the law's input bounds, or the env's box where unbounded.
   const auto lo = to_eigen(clone->u_min), hi = to_eigen(clone->u_max);
@@ -196,18 +195,19 @@ UpdateInfo update(OffPolicyState& s) {
     torch::NoGradGuard no_grad;
     torch::Tensor u2;
     if (s.plcbc)
-      u2 = clip_box(s, affine_for_region(s.plcbc->target_weight, s.plcbc->target_bias,
-                                         b.next_state, b.next_region));
+      u2 = clip_box(s, affine_for_region(s.plcbc->target_weight, s.plcbc->target_bias, b.next_state,
+                                         b.next_region));
     else
-      u2 = squash(s, mlp_forward(s.actor_target, b.next_state.to(torch::kFloat)))
-               .to(torch::kDouble);
+      u2 =
+          squash(s, mlp_forward(s.actor_target, b.next_state.to(torch::kFloat))).to(torch::kDouble);
     if (c.target_noise > 0) {  // TD3 target-policy smoothing
       std::vector<double> eps(static_cast<std::size_t>(c.batch_size * s.m));
       for (auto& e : eps) e = gaussian(s.rng);
       auto noise = torch::tensor(eps, torch::kDouble).view({c.batch_size, s.m});
       const auto half = (s.high_t - s.low_t) * 0.5;
-      noise = torch::max(torch::min(noise * c.target_noise, torch::full_like(half, c.target_noise_clip)),
-                         torch::full_like(half, -c.target_noise_clip)) *
+      noise = torch::max(
+                  torch::min(noise * c.target_noise, torch::full_like(half, c.target_noise_clip)),
+                  torch::full_like(half, -c.target_noise_clip)) *
               half;
       u2 = clip_box(s, u2 + noise);
     }

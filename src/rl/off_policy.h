@@ -26,19 +26,19 @@ struct PlcbcActor {
 /// PLCBC network acting on the MPC parameter in MPC coordinates.
 struct OffPolicyState {
   OffPolicyConfig cfg;
-  int64_t n = 0, m = 0;                 // actor input and action sizes
-  Eigen::VectorXd act_low, act_high;    // action box in actor coordinates
-  torch::Tensor low_t, high_t;          // the same, float64 [m]
-  Eigen::VectorXd noise_scale;          // exploration std per action component (absolute)
-  torch::Tensor kl_inv_two_sigma2;      // float64 [m]: 1 / (2 sigma_j^2)
-  std::optional<PlcbcActor> plcbc;      // set for PLCBC-DDPG
-  FlatMlp actor, actor_target;          // MLP actor (DDPG, SP+DDPG)
+  int64_t n = 0, m = 0;               // actor input and action sizes
+  Eigen::VectorXd act_low, act_high;  // action box in actor coordinates
+  torch::Tensor low_t, high_t;        // the same, float64 [m]
+  Eigen::VectorXd noise_scale;        // exploration std per action component (absolute)
+  torch::Tensor kl_inv_two_sigma2;    // float64 [m]: 1 / (2 sigma_j^2)
+  std::optional<PlcbcActor> plcbc;    // set for PLCBC-DDPG
+  FlatMlp actor, actor_target;        // MLP actor (DDPG, SP+DDPG)
   AdamState actor_opt;
   std::vector<FlatMlp> critics, critic_targets;
   std::vector<AdamState> critic_opts;
   ReplayBuffer buffer;
-  std::mt19937_64 rng;                  // minibatches, exploration noise, random actions
-  int64_t env_steps = 0;                // transitions collected so far
+  std::mt19937_64 rng;    // minibatches, exploration noise, random actions
+  int64_t env_steps = 0;  // transitions collected so far
   int64_t critic_updates = 0, actor_updates = 0;
 };
 
@@ -46,8 +46,8 @@ struct OffPolicyState {
 OffPolicyState make_off_policy(const OffPolicyConfig& cfg, const Env& env, std::uint64_t seed);
 /// PLCBC actor from the clone of the explicit law: acts on env.mpc_parameter(), outputs u0 in
 /// the MPC's coordinates (mapped by env.action_from_mpc), one replay buffer per region.
-OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env,
-                                     PlcbcNetwork clone, std::uint64_t seed);
+OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env, PlcbcNetwork clone,
+                                     std::uint64_t seed);
 
 /// What the actor and the critic see: the observation, or the MPC parameter for PLCBC.
 Eigen::VectorXd actor_input(const OffPolicyState& s, const Env& env, const Eigen::VectorXd& obs);

@@ -171,8 +171,7 @@ class PpoAgent : public Agent {
         std::swap(perm[i], perm[static_cast<int64_t>(rng_() % static_cast<uint64_t>(i + 1))]);
       for (int64_t start = 0; start < N; start += cfg_.minibatch) {
         const int64_t B = std::min<int64_t>(cfg_.minibatch, N - start);
-        const auto idx =
-            torch::from_blob(perm.data() + start, {B}, torch::kLong).clone();
+        const auto idx = torch::from_blob(perm.data() + start, {B}, torch::kLong).clone();
         minibatch_step(O.index_select(0, idx), A.index_select(0, idx), LP.index_select(0, idx),
                        ADV.index_select(0, idx), R.index_select(0, idx));
       }
@@ -182,12 +181,12 @@ class PpoAgent : public Agent {
   void minibatch_step(const torch::Tensor& o, const torch::Tensor& a, const torch::Tensor& old_logp,
                       const torch::Tensor& adv, const torch::Tensor& ret) {
     const auto mean = mlp_forward(policy_, o);
-    const auto logp = (-0.5 * ((a - mean) * torch::exp(-log_std_)).square() - log_std_ -
-                       0.5 * std::log(2 * M_PI))
-                          .sum(1);
+    const auto logp =
+        (-0.5 * ((a - mean) * torch::exp(-log_std_)).square() - log_std_ - 0.5 * std::log(2 * M_PI))
+            .sum(1);
     const auto ratio = torch::exp(logp - old_logp);
-    const auto pg = torch::max(-adv * ratio, -adv * torch::clamp(ratio, 1 - cfg_.clip, 1 + cfg_.clip))
-                        .mean();
+    const auto pg =
+        torch::max(-adv * ratio, -adv * torch::clamp(ratio, 1 - cfg_.clip, 1 + cfg_.clip)).mean();
     const auto v = mlp_forward(value_, o).squeeze(1);
     const auto v_loss = 0.5 * (v - ret).square().mean();
     const auto entropy = (log_std_ + 0.5 * std::log(2 * M_PI * M_E)).sum();

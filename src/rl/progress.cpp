@@ -79,13 +79,13 @@ void show(const ProgressDisplay& d, const ProgressRow& r, std::optional<double> 
     std::fprintf(stderr, "\r[%s%s] %lld/%lld return %.1f eval %s viol %lld %.0fs ",
                  std::string(static_cast<std::size_t>(filled), '#').c_str(),
                  std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(),
-                 static_cast<long long>(done), static_cast<long long>(d.total), r.ret,
-                 eval.c_str(), static_cast<long long>(r.violations), r.seconds);
+                 static_cast<long long>(done), static_cast<long long>(d.total), r.ret, eval.c_str(),
+                 static_cast<long long>(r.violations), r.seconds);
   } else {
-    std::fprintf(stderr, "episode %lld/%lld return %.3f eval %s violations %lld updates %lld %.1fs\n",
-                 static_cast<long long>(done), static_cast<long long>(d.total), r.ret,
-                 eval.c_str(), static_cast<long long>(r.violations),
-                 static_cast<long long>(r.updates), r.seconds);
+    std::fprintf(
+        stderr, "episode %lld/%lld return %.3f eval %s violations %lld updates %lld %.1fs\n",
+        static_cast<long long>(done), static_cast<long long>(d.total), r.ret, eval.c_str(),
+        static_cast<long long>(r.violations), static_cast<long long>(r.updates), r.seconds);
   }
   std::fflush(stderr);
 }

@@ -10,13 +10,13 @@ namespace plcbc::rl {
 /// deterministic evaluation of the policy BEFORE that episode's training (row 0: untrained).
 struct ProgressRow {
   int64_t episode = 0;
-  int64_t steps = 0;                     // env steps of the training episode
-  double ret = 0.0;                      // its undiscounted return (with exploration)
-  std::optional<double> eval_return;     // mean return of the evaluation episodes, if due
-  int64_t violations = 0;                // constraint violations during the training episode
-  double seconds = 0.0;                  // wall-clock seconds of the run up to this row's end
-  std::optional<double> eval_violations; // mean violations per evaluation episode, if due
-  int64_t updates = 0;                   // gradient updates so far
+  int64_t steps = 0;                      // env steps of the training episode
+  double ret = 0.0;                       // its undiscounted return (with exploration)
+  std::optional<double> eval_return;      // mean return of the evaluation episodes, if due
+  int64_t violations = 0;                 // constraint violations during the training episode
+  double seconds = 0.0;                   // wall-clock seconds of the run up to this row's end
+  std::optional<double> eval_violations;  // mean violations per evaluation episode, if due
+  int64_t updates = 0;                    // gradient updates so far
 };
 
 /// Header line (no newline): episode,steps,return,eval_return,violations,seconds,...

@@ -30,12 +30,12 @@ struct Batch {
 /// so a minibatch drawn uniformly from the union of the buffers is one index_select.
 /// Row layout: [x (n) | u (m) | r | x' (n) | not_done | region | next_region].
 struct ReplayBuffer {
-  int64_t n = 0, m = 0;                   // state and action sizes
-  int64_t capacity_per_region = 0;        // FIFO capacity of each region's buffer
-  torch::Tensor pool;                     // float64 [pool capacity, row width]
-  int64_t used = 0;                       // pool rows in use (each in exactly one region)
+  int64_t n = 0, m = 0;                    // state and action sizes
+  int64_t capacity_per_region = 0;         // FIFO capacity of each region's buffer
+  torch::Tensor pool;                      // float64 [pool capacity, row width]
+  int64_t used = 0;                        // pool rows in use (each in exactly one region)
   std::vector<std::vector<int64_t>> rows;  // pool rows of each region, in insertion order ring
-  std::vector<int64_t> next_overwrite;    // per region: ring position replaced when full
+  std::vector<int64_t> next_overwrite;     // per region: ring position replaced when full
 
   int64_t width() const { return 2 * n + m + 4; }
   int64_t size() const { return used; }

@@ -14,24 +14,24 @@ std::vector<std::string> algo_names();
 /// The off-policy core (TD3-style). DDPG = ddpg_defaults(): one critic, no policy delay, no
 /// target smoothing. PLCBC-DDPG uses the same core with the PLCBC actor and the plcbc_* fields.
 struct OffPolicyConfig {
-  int hidden = 64;              // width of both hidden layers of the MLP actor and of the critic
-  int batch_size = 64;          // transitions per gradient update
-  int buffer_size = 100000;     // capacity of a replay buffer (per region for PLCBC), FIFO
-  double gamma = 0.99;          // discount
-  double tau = 0.005;           // soft target update rate: target <- tau online + (1 - tau) target
-  double actor_lr = 1e-3;       // Adam step size of the actor
-  double critic_lr = 1e-3;      // Adam step size of the critic(s)
-  double noise_std = 0.1;       // Gaussian exploration std, as a fraction of the half action range
-  int random_steps = 1000;      // first steps act uniformly at random (0 for plcbc and sp-ddpg)
-  int learning_starts = 1000;   // updates start once the buffer(s) hold this many transitions
-  int updates_per_step = 1;     // gradient updates per environment step
-  int n_critics = 1;            // 1 = DDPG, 2 = TD3's clipped double Q
-  int policy_delay = 1;         // actor and target updates every this many critic updates
-  double target_noise = 0.0;    // TD3 target-policy smoothing std (fraction of half range)
+  int hidden = 64;             // width of both hidden layers of the MLP actor and of the critic
+  int batch_size = 64;         // transitions per gradient update
+  int buffer_size = 100000;    // capacity of a replay buffer (per region for PLCBC), FIFO
+  double gamma = 0.99;         // discount
+  double tau = 0.005;          // soft target update rate: target <- tau online + (1 - tau) target
+  double actor_lr = 1e-3;      // Adam step size of the actor
+  double critic_lr = 1e-3;     // Adam step size of the critic(s)
+  double noise_std = 0.1;      // Gaussian exploration std, as a fraction of the half action range
+  int random_steps = 1000;     // first steps act uniformly at random (0 for plcbc and sp-ddpg)
+  int learning_starts = 1000;  // updates start once the buffer(s) hold this many transitions
+  int updates_per_step = 1;    // gradient updates per environment step
+  int n_critics = 1;           // 1 = DDPG, 2 = TD3's clipped double Q
+  int policy_delay = 1;        // actor and target updates every this many critic updates
+  double target_noise = 0.0;   // TD3 target-policy smoothing std (fraction of half range)
   double target_noise_clip = 0.0;  // its clip (fraction of half range)
   // --- PLCBC-DDPG only ---
-  double kl_lambda = 10.0;      // weight of the KL(pi_old || pi) term of the actor loss
-  double kl_sigma = 0.0;        // std of the Gaussian reading of the policy; 0 = exploration std
+  double kl_lambda = 10.0;  // weight of the KL(pi_old || pi) term of the actor loss
+  double kl_sigma = 0.0;    // std of the Gaussian reading of the policy; 0 = exploration std
   std::string kl_reference = "initial";  // pi_old: "initial" (the MPC clone) | "previous"
                                          // (the policy at the start of the current episode)
 };
@@ -41,37 +41,37 @@ OffPolicyConfig plcbc_defaults();  // ddpg_defaults() with no random steps, lear
 
 /// Supervised pre-training of SP+DDPG: regress the DDPG actor on MPC (observation, action) pairs.
 struct SupervisedConfig {
-  int rollout_episodes = 10;     // MPC rollouts (explicit law, noise-free) on seeds 2'000'000 + i
-  int sampled_states = 2000;     // extra start states from env.reset(3'000'000 + i), labelled by MPC
-  int epochs = 200;              // passes over the data set
-  int batch_size = 256;          // minibatch of the regression
-  double lr = 1e-3;              // Adam step size
+  int rollout_episodes = 10;  // MPC rollouts (explicit law, noise-free) on seeds 2'000'000 + i
+  int sampled_states = 2000;  // extra start states from env.reset(3'000'000 + i), labelled by MPC
+  int epochs = 200;           // passes over the data set
+  int batch_size = 256;       // minibatch of the regression
+  double lr = 1e-3;           // Adam step size
 };
 
 /// DPPO (Heess et al. 2017): synchronous PPO with parallel worker threads.
 struct PpoConfig {
-  int workers = 4;               // threads; each collects one episode per iteration
-  int hidden = 64;               // width of the two hidden layers of the policy and value MLPs
-  double lr = 3e-4;              // Adam step size (policy and value)
-  double gamma = 0.99;           // discount
-  double gae_lambda = 0.95;      // GAE lambda
-  double clip = 0.2;             // PPO ratio clip epsilon
-  int epochs = 10;               // passes over an iteration's data
-  int minibatch = 64;            // minibatch size
-  double value_coef = 0.5;       // weight of the value loss
-  double entropy_coef = 0.0;     // weight of the entropy bonus
-  double max_grad_norm = 0.5;    // global gradient-norm clip (0 = off)
-  double init_log_std = -0.5;    // initial log std of the Gaussian (state independent), in
-                                 // units of the half action range
+  int workers = 4;             // threads; each collects one episode per iteration
+  int hidden = 64;             // width of the two hidden layers of the policy and value MLPs
+  double lr = 3e-4;            // Adam step size (policy and value)
+  double gamma = 0.99;         // discount
+  double gae_lambda = 0.95;    // GAE lambda
+  double clip = 0.2;           // PPO ratio clip epsilon
+  int epochs = 10;             // passes over an iteration's data
+  int minibatch = 64;          // minibatch size
+  double value_coef = 0.5;     // weight of the value loss
+  double entropy_coef = 0.0;   // weight of the entropy bonus
+  double max_grad_norm = 0.5;  // global gradient-norm clip (0 = off)
+  double init_log_std = -0.5;  // initial log std of the Gaussian (state independent), in
+                               // units of the half action range
 };
 
 /// Everything `plcbc train` resolves: loop settings plus the per-algorithm sections.
 struct TrainConfig {
   Algo algo = Algo::Ddpg;
-  int eval_every = 10;           // E: evaluate before episodes 0, E, 2E, ...
-  int eval_episodes = 5;         // deterministic evaluation episodes per evaluation
+  int eval_every = 10;                // E: evaluate before episodes 0, E, 2E, ...
+  int eval_episodes = 5;              // deterministic evaluation episodes per evaluation
   std::uint64_t eval_seed = 1000000;  // evaluation episode i uses env seed eval_seed + i
-  int checkpoint_every = 10;     // K: checkpoint after every K-th episode (and at the end)
+  int checkpoint_every = 10;          // K: checkpoint after every K-th episode (and at the end)
   OffPolicyConfig off_policy;
   SupervisedConfig supervised;
   PpoConfig ppo;

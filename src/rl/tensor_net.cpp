@@ -28,8 +28,7 @@ FlatMlp make_mlp(const std::vector<int64_t>& sizes) {
 
 FlatMlp detached_copy(const FlatMlp& net) { return {net.sizes, net.flat.detach().clone()}; }
 
-torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& params,
-                          const torch::Tensor& x) {
+torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& params, const torch::Tensor& x) {
   torch::Tensor h = x;
   int64_t off = 0;
   const std::size_t layers = net.sizes.size() - 1;

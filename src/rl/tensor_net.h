@@ -47,8 +47,7 @@ void save_mlp(torch::serialize::OutputArchive& ar, const std::string& key, const
 void load_mlp(torch::serialize::InputArchive& ar, const std::string& key, FlatMlp& net);
 void save_adam(torch::serialize::OutputArchive& ar, const std::string& key, const AdamState& o);
 void load_adam(torch::serialize::InputArchive& ar, const std::string& key, AdamState& o);
-void save_string(torch::serialize::OutputArchive& ar, const std::string& key,
-                 const std::string& s);
+void save_string(torch::serialize::OutputArchive& ar, const std::string& key, const std::string& s);
 std::string load_string(torch::serialize::InputArchive& ar, const std::string& key);
 void save_int(torch::serialize::OutputArchive& ar, const std::string& key, int64_t v);
 int64_t load_int(torch::serialize::InputArchive& ar, const std::string& key);

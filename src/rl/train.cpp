@@ -144,9 +144,8 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
   while (episode < opts.episodes) {
     // Evaluation of the current policy, due before episodes 0, E, 2E, ... (for DPPO, whose
     // iterations span several episodes, at the first episode of an iteration reaching one).
-    const int64_t batch = cfg.algo == Algo::Dppo
-                              ? std::min<int64_t>(cfg.ppo.workers, opts.episodes - episode)
-                              : 1;
+    const int64_t batch =
+        cfg.algo == Algo::Dppo ? std::min<int64_t>(cfg.ppo.workers, opts.episodes - episode) : 1;
     const bool eval_due = (episode + batch - 1) / cfg.eval_every * cfg.eval_every >= episode;
     std::optional<EvalResult> ev;
     if (eval_due) ev = evaluate(*agent, env, cfg);
@@ -177,8 +176,8 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
       return result;  // as if killed: no final checkpoint
     }
     const int64_t first = episode - static_cast<int64_t>(stats.size());
-    const bool ckpt_due = episode / cfg.checkpoint_every > first / cfg.checkpoint_every ||
-                          episode == opts.episodes;
+    const bool ckpt_due =
+        episode / cfg.checkpoint_every > first / cfg.checkpoint_every || episode == opts.episodes;
     if (ckpt_due) {
       state.episode = episode;
       state.seconds = elapsed();

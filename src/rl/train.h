@@ -15,7 +15,7 @@ namespace plcbc::rl {
 /// mpc), progress.csv (after every episode), checkpoint.pt (every K episodes and at the end).
 struct TrainOptions {
   Algo algo = Algo::Ddpg;
-  int64_t episodes = 0;                   // M
+  int64_t episodes = 0;  // M
   std::uint64_t seed = 0;
   std::string out_dir;
   std::vector<std::string> config_files;  // YAML overrides applied in order over the defaults

@@ -1,9 +1,9 @@
+#include "rl/replay_buffer.h"
+
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <sstream>
-
-#include "rl/replay_buffer.h"
 
 namespace plcbc::rl {
 namespace {

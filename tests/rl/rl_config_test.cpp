@@ -1,7 +1,8 @@
+#include "rl/rl_config.h"
+
 #include <gtest/gtest.h>
 
 #include "common/errors.h"
-#include "rl/rl_config.h"
 
 namespace plcbc::rl {
 namespace {

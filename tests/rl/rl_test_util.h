@@ -13,8 +13,8 @@ struct TempDir {
   std::filesystem::path path;
   explicit TempDir(const std::string& tag) {
     std::random_device rd;
-    path = std::filesystem::temp_directory_path() /
-           ("plcbc_rl_" + tag + "_" + std::to_string(rd()));
+    path =
+        std::filesystem::temp_directory_path() / ("plcbc_rl_" + tag + "_" + std::to_string(rd()));
     std::filesystem::create_directories(path);
   }
   ~TempDir() {

@@ -1,13 +1,14 @@
 // End-to-end tests of `plcbc train`'s loop on the pendulum: learning, PLCBC = MPC at episode 0,
 // resume equivalence and crash safety of checkpoints.
+#include "rl/train.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "common/errors.h"
 #include "envs/make_env.h"
-#include "rl/rl_test_util.h"
-#include "rl/train.h"
+#include "rl_test_util.h"
 
 namespace plcbc::rl {
 namespace {
@@ -93,9 +94,9 @@ TEST(Train, ProgressCsvHasHeaderAndOneRowPerEpisode) {
   EXPECT_EQ(rows, 3);
   const auto parsed = parse_progress_csv(read_file(dir.file("progress.csv")));
   ASSERT_EQ(parsed.size(), 3u);
-  EXPECT_TRUE(parsed[0].eval_return.has_value());   // episode 0: before any training
+  EXPECT_TRUE(parsed[0].eval_return.has_value());  // episode 0: before any training
   EXPECT_FALSE(parsed[1].eval_return.has_value());
-  EXPECT_TRUE(parsed[2].eval_return.has_value());   // every E = 2 episodes
+  EXPECT_TRUE(parsed[2].eval_return.has_value());  // every E = 2 episodes
   EXPECT_EQ(parsed[0].steps, 200);
 }
 
@@ -116,8 +117,8 @@ TEST(Train, PlcbcAtEpisodeZeroEvaluatesExactlyAsMpc) {
     ASSERT_TRUE(r.rows.at(0).eval_return.has_value());
     evals[i++] = *r.rows[0].eval_return;
   }
-  EXPECT_NEAR(evals[1], evals[0], 1e-9 * std::abs(evals[0])) << "plcbc " << evals[1] << " mpc "
-                                                             << evals[0];
+  EXPECT_NEAR(evals[1], evals[0], 1e-9 * std::abs(evals[0]))
+      << "plcbc " << evals[1] << " mpc " << evals[0];
 }
 
 /// Small, fast settings so that a few episodes exercise warm-up, updates and evaluation.
