@@ -39,11 +39,20 @@ void configure(ClpSimplex& model) {
   model.setDualTolerance(kClpTolerance);
 }
 
-// Loads A (dense) column-wise, skipping exact zeros.
+// Matrix entries below this fraction of their row's largest entry are round-off (1e-17 next to
+// 0.5 appears in condensed problems with symmetric dynamics) and are dropped: CLP's scaling
+// then produced a wrong "optimal" basis (Chebyshev radius 0 for a region with radius 0.49 on
+// configs/quadcopter_n3.yaml). Dropping them changes a row by at most 1e-13 of its norm.
+constexpr double kRoundOffEntry = 1e-13;
+
+// Loads A (dense) column-wise, skipping zeros and round-off entries.
 void load(ClpSimplex& model, const Eigen::MatrixXd& A, const std::vector<double>& collb,
           const std::vector<double>& colub, const std::vector<double>& obj,
           const std::vector<double>& rowub) {
   const int m = static_cast<int>(A.rows()), n = static_cast<int>(A.cols());
+  const Eigen::VectorXd cutoff =
+      m > 0 && n > 0 ? Eigen::VectorXd(kRoundOffEntry * A.cwiseAbs().rowwise().maxCoeff())
+                     : Eigen::VectorXd::Zero(m);
   std::vector<CoinBigIndex> start(static_cast<std::size_t>(n) + 1, 0);
   std::vector<int> index;
   std::vector<double> value;
@@ -51,7 +60,7 @@ void load(ClpSimplex& model, const Eigen::MatrixXd& A, const std::vector<double>
   value.reserve(static_cast<std::size_t>(m) * n);
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < m; ++i) {
-      if (A(i, j) != 0.0) {
+      if (A(i, j) != 0.0 && std::abs(A(i, j)) > cutoff[i]) {
         index.push_back(i);
         value.push_back(A(i, j));
       }

@@ -1,0 +1,38 @@
+// Regression: round-off entries (1e-17 next to 0.5) in the condensed quadcopter problem made
+// CLP return a wrong optimal basis (Chebyshev radius 0) for the first region, so the solve
+// ended `Infeasible` with no region. The quadcopter of configs/quadcopter_n3.yaml with N = 1
+// shows it (232 regions).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "control/condense.h"
+#include "control/problem_yaml.h"
+#include "mpqp/mpqp_solver.h"
+#include "sampling_check.h"
+
+namespace plcbc {
+namespace {
+
+TEST(MpqpRoundOff, QuadcopterHorizonOneIsSolvedCompletely) {
+  MpcProblem p = load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/quadcopter_n3.yaml");
+  p.horizon = 1;
+  const MpQp qp = condense(p);
+  MpqpSettings s;
+  s.threads = 1;
+  const MpqpSolution sol = solve_mpqp(qp, s);
+  ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
+  ASSERT_GT(sol.regions.size(), 1u);
+  const testing::SampleReport rep = testing::sample_check(qp, sol, 3000, 11);
+  EXPECT_GT(rep.feasible, 0);
+  EXPECT_EQ(rep.holes, 0);
+  EXPECT_EQ(rep.overlaps, 0);
+  EXPECT_EQ(rep.outside, 0);
+  EXPECT_LT(rep.max_law_error, 1e-6);
+  std::set<std::vector<int>> found;
+  for (const auto& r : sol.regions) found.insert(r.active_set);
+  for (const auto& a : rep.qp_active_sets) EXPECT_EQ(found.count(a), 1u);
+}
+
+}  // namespace
+}  // namespace plcbc
