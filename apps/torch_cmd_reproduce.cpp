@@ -43,13 +43,15 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
     results.push_back(analyse_study(s, a.out, runs_dir, PLCBC_SOURCE_DIR));
     const StudyResult& r = results.back();
     std::cout << "\n" << r.spec.title << "\n";
-    std::printf("  %-12s %6s %20s %20s %14s %12s\n", "series", "seeds", "return ep 1",
-                "final return", "ep to thresh", "violations");
+    std::printf("  %-12s %5s %18s %18s %18s %14s %10s\n", "series", "seeds", "eval before",
+                "eval last", "final return", "ep to thresh", "violations");
     for (const auto& st : r.stats) {
-      std::printf("  %-12s %6d %12.1f ± %-6.1f %12.1f ± %-6.1f %8.1f (%d/%d) %12.1f\n",
-                  st.series.c_str(), st.seeds, st.first_return.mean, st.first_return.half_width,
-                  st.final_return.mean, st.final_return.half_width, st.episodes_to_threshold.mean,
-                  st.seeds_reaching, st.seeds, st.violations.mean);
+      std::printf(
+          "  %-12s %5d %10.1f ± %-5.1f %10.1f ± %-5.1f %10.1f ± %-5.1f %7.1f (%d/%d) %10.1f\n",
+          st.series.c_str(), st.seeds, st.first_eval.mean, st.first_eval.half_width,
+          st.last_eval.mean, st.last_eval.half_width, st.final_return.mean,
+          st.final_return.half_width, st.episodes_to_threshold.mean, st.seeds_reaching, st.seeds,
+          st.violations.mean);
     }
     for (const auto& f : r.figures)
       std::cout << "  figure: " << (fs::path(a.out) / f).string() << "\n";

@@ -15,9 +15,10 @@ summary, out, title = sys.argv[1], sys.argv[2], sys.argv[3]
 series = defaultdict(lambda: ([], [], []))
 with open(summary) as f:
     for row in csv.DictReader(f):
-        if not row["return_mean"] or float(row["episode"]) < 1:
+        if not row["return_mean"]:
             continue
-        ep, mean = float(row["episode"]), float(row["return_mean"])
+        # progress.csv counts episodes from 0; the paper's axis starts at 1.
+        ep, mean = float(row["episode"]) + 1, float(row["return_mean"])
         ci = float(row["return_ci95"]) if row["return_ci95"] else 0.0
         s = series[row["series"]]
         s[0].append(ep)

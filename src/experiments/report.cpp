@@ -182,7 +182,8 @@ void write_report(const std::vector<StudyResult>& studies, const std::string& ou
   md << "# PLCBC reproduction report\n\nCommand: `" << command_line << "`\n\n"
      << "Returns are per-episode cumulative rewards of the training episodes (exploration on);"
      << " ± is the 95 % confidence half-width across seeds (Student t). \"Final\" is the mean of"
-     << " the last 10 % of episodes.\n";
+     << " the last 10 % of episodes. \"Eval\" is the mean return of deterministic episodes on"
+     << " fixed seeds, before training (first) and at the last evaluation (last).\n";
   for (const auto& s : studies) {
     md << "\n## " << s.spec.title << " (`" << s.spec.name << "`)\n\n";
     if (!s.missing_runs.empty()) {
@@ -191,10 +192,12 @@ void write_report(const std::vector<StudyResult>& studies, const std::string& ou
       md << "\n\n";
     }
     md << "Threshold: " << s.threshold_rule << " = " << fmt(s.threshold) << ".\n\n"
-       << "| series | seeds | return, episode 1 | final return | episodes to threshold | "
-          "violations during training | wall time (s) |\n|---|---|---|---|---|---|---|\n";
+       << "| series | seeds | eval, first | eval, last | return, episode 1 | final return | "
+          "episodes to threshold | violations during training | wall time (s) |\n"
+          "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& st : s.stats) {
-      md << "| " << st.series << " | " << st.seeds << " | " << fmt_ci(st.first_return) << " | "
+      md << "| " << st.series << " | " << st.seeds << " | " << fmt_ci(st.first_eval) << " | "
+         << fmt_ci(st.last_eval) << " | " << fmt_ci(st.first_return) << " | "
          << fmt_ci(st.final_return) << " | " << fmt_ci(st.episodes_to_threshold) << " ("
          << st.seeds_reaching << "/" << st.seeds << ") | " << fmt_ci(st.violations) << " | "
          << fmt_ci(st.seconds) << " |\n";

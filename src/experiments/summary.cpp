@@ -13,13 +13,12 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Rows whose `episode` >= 1 are training episodes; episode 0 is the pre-training evaluation.
-std::vector<double> training_column(const ProgressTable& t, const std::string& name) {
-  const auto& ep = t.column("episode");
-  const auto& col = t.column(name);
+// Every row is one training episode (`episode` counts from 0); eval_return is filled on the
+// rows where a deterministic evaluation ran before that episode's training.
+std::vector<double> finite_values(const std::vector<double>& col) {
   std::vector<double> out;
-  for (std::size_t i = 0; i < ep.size(); ++i)
-    if (ep[i] >= 1) out.push_back(col[i]);
+  for (double v : col)
+    if (std::isfinite(v)) out.push_back(v);
   return out;
 }
 
@@ -88,11 +87,16 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
   SeriesStats st;
   st.series = runs.series;
   st.seeds = static_cast<int>(runs.seeds.size());
-  std::vector<double> first, final_, reach, viol, secs;
+  std::vector<double> first, final_, reach, viol, secs, eval0, eval_last;
   for (const auto& t : runs.seeds) {
-    const auto ret = training_column(t, "return");
+    const auto& ret = t.column("return");
     if (ret.empty()) continue;
     first.push_back(ret.front());
+    const auto evals = finite_values(t.column("eval_return"));
+    if (!evals.empty()) {
+      eval0.push_back(evals.front());
+      eval_last.push_back(evals.back());
+    }
     const std::size_t tail = std::max<std::size_t>(1, ret.size() / 10);
     double s = 0;
     for (std::size_t i = ret.size() - tail; i < ret.size(); ++i) s += ret[i];
@@ -108,12 +112,14 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
       }
     }
     double v = 0;
-    for (double x : training_column(t, "violations")) v += std::isfinite(x) ? x : 0;
+    for (double x : t.column("violations")) v += std::isfinite(x) ? x : 0;
     viol.push_back(v);
     const auto sec = t.column("seconds");
     secs.push_back(sec.empty() ? kNaN : sec.back());
   }
   st.first_return = mean_ci95(first);
+  st.first_eval = mean_ci95(eval0);
+  st.last_eval = mean_ci95(eval_last);
   st.final_return = mean_ci95(final_);
   st.episodes_to_threshold = mean_ci95(reach);
   st.seeds_reaching = static_cast<int>(reach.size());

@@ -30,7 +30,9 @@ void write_summary_csv(const std::vector<SeriesRuns>& series, const std::string&
 struct SeriesStats {
   std::string series;
   int seeds = 0;
-  MeanCi first_return;           // return of the first training episode (episode 1)
+  MeanCi first_return;           // return of the first training episode
+  MeanCi first_eval;             // deterministic evaluation before any training (episode 0)
+  MeanCi last_eval;              // the last deterministic evaluation of the run
   MeanCi final_return;           // mean return over the last 10 % of episodes (at least 1)
   MeanCi episodes_to_threshold;  // over the seeds that reached it
   int seeds_reaching = 0;

@@ -40,6 +40,8 @@ TEST(Study, ClaimsSayPlainlyWhenABaselineWins) {
     s.series = std::move(name);
     s.seeds = 2;
     s.first_return = {first, 1.0, 2};
+    s.first_eval = {first, 1.0, 2};
+    s.last_eval = {final_, 1.0, 2};
     s.final_return = {final_, 1.0, 2};
     s.episodes_to_threshold = {reach > 0 ? 10.0 : std::nan(""), 0.0, reach};
     s.seeds_reaching = reach;
@@ -53,7 +55,7 @@ TEST(Study, ClaimsSayPlainlyWhenABaselineWins) {
   const auto claims = judge_claims(spec, st);
   bool improves_checked = false;
   for (const auto& c : claims) {
-    if (c.claim == "PLCBC improves along the iterations") {
+    if (c.claim.rfind("PLCBC improves along the iterations", 0) == 0) {
       EXPECT_EQ(c.verdict, "not supported");
       improves_checked = true;
     }
