@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <coin/ClpSimplex.hpp>
+#include <limits>
 #include <mutex>
 #include <vector>
 
@@ -12,6 +13,7 @@ namespace {
 
 // CLP's stopping tolerances (defaults 1e-7) are tightened: region facets are decided at 1e-8.
 constexpr double kClpTolerance = 1e-10;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double to_clp(double v) {
   if (v == std::numeric_limits<double>::infinity()) return COIN_DBL_MAX;
@@ -112,7 +114,7 @@ const char* to_string(LpStatus s) {
 }
 
 LpResult solve_lp(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
-                  const Eigen::VectorXd& lb, const Eigen::VectorXd& ub) {
+                  const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, LpAlgorithm algorithm) {
   const Eigen::Index n = c.size();
   if (A.cols() != n || A.rows() != b.size() || lb.size() != n || ub.size() != n) {
     return LpResult{};  // Error: inconsistent sizes
@@ -120,22 +122,45 @@ LpResult solve_lp(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const Eige
   for (Eigen::Index j = 0; j < n; ++j) {
     if (lb[j] > ub[j]) return LpResult{LpStatus::Infeasible, {}, 0.0};
   }
+  if (algorithm == LpAlgorithm::Auto) {
+    LpResult r = solve_lp(c, A, b, lb, ub, LpAlgorithm::Dual);
+    if (r.status == LpStatus::Optimal) return r;
+    for (LpAlgorithm other : {LpAlgorithm::PrimalUnscaled, LpAlgorithm::Initial}) {
+      LpResult again = solve_lp(c, A, b, lb, ub, other);
+      if (again.status == LpStatus::Optimal) return again;
+    }
+    return r;
+  }
   ClpSimplex model;
   configure(model);
+  if (algorithm == LpAlgorithm::PrimalUnscaled) model.scaling(0);
   load(model, A, to_vec(lb), to_vec(ub), to_vec(c), to_vec(b));
-  model.initialSolve();  // dual() from the slack basis was seen to stop early with free columns
+  switch (algorithm) {
+    case LpAlgorithm::Initial:
+      model.initialSolve();
+      break;
+    case LpAlgorithm::PrimalUnscaled:
+      model.primal();
+      break;
+    default:
+      model.dual();
+  }
   return read_result(model, 1.0);
 }
 
 struct PolytopeLp::Impl {
   ClpSimplex model;
   int n = 0;
-  bool warm = false;  // work areas and factorisation of the previous solve kept
+  bool warm = false;    // work areas and factorisation of the previous solve kept
+  Eigen::MatrixXd H;    // the rows, for a from-scratch retry
+  Eigen::VectorXd rhs;  // current right-hand sides (+inf: row removed)
 };
 
 PolytopeLp::PolytopeLp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k)
     : impl_(std::make_unique<Impl>()) {
   impl_->n = static_cast<int>(H.cols());
+  impl_->H = H;
+  impl_->rhs = k;
   configure(impl_->model);
   const std::size_t n = static_cast<std::size_t>(H.cols());
   load(impl_->model, H, std::vector<double>(n, -COIN_DBL_MAX), std::vector<double>(n, COIN_DBL_MAX),
@@ -144,7 +169,10 @@ PolytopeLp::PolytopeLp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k)
 
 PolytopeLp::~PolytopeLp() = default;
 
-void PolytopeLp::set_rhs(int i, double rhs) { impl_->model.setRowUpper(i, to_clp(rhs)); }
+void PolytopeLp::set_rhs(int i, double rhs) {
+  impl_->model.setRowUpper(i, to_clp(rhs));
+  impl_->rhs[i] = rhs;
+}
 
 LpResult PolytopeLp::maximise(const Eigen::VectorXd& d) {
   ClpSimplex& model = impl_->model;
@@ -155,10 +183,18 @@ LpResult PolytopeLp::maximise(const Eigen::VectorXd& d) {
   if (impl_->warm) {
     model.dual(0, 3);
   } else {
-    model.initialSolve();  // dual() from the slack basis was seen to stop at r = 0
+    model.dual();
   }
   impl_->warm = true;
-  return read_result(model, -1.0);
+  LpResult r = read_result(model, -1.0);
+  if (r.status == LpStatus::Optimal) return r;
+  // Rare wrong status (see LpAlgorithm): the same LP from scratch with the other algorithms.
+  const Eigen::VectorXd free = Eigen::VectorXd::Constant(impl_->n, kInf);
+  const LpResult again = solve_lp(-d, impl_->H, impl_->rhs, -free, free);
+  if (again.status != LpStatus::Optimal) return r;
+  r = again;
+  r.objective = -again.objective;
+  return r;
 }
 
 }  // namespace plcbc::lp

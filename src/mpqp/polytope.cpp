@@ -11,6 +11,9 @@ namespace plcbc::lp {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A Chebyshev LP that ends infeasible or below this radius is re-solved with every CLP
+// algorithm (see chebyshev_ball).
+constexpr double kRecheckRadius = 1e-5;
 
 // Row j is hit first, alone, by the ray c + t d (t > 0): returns j, or -1 if the first hit is
 // shared by several rows (a lower-dimensional face) or no row is hit. `slack` = k - H c,
@@ -68,7 +71,21 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   ub.setConstant(kInf);
   lb[n] = 0.0;
   ++n_lps;
-  const LpResult r = solve_lp(c, A, b, lb, ub);
+  LpResult r = solve_lp(c, A, b, lb, ub);
+  if (r.status != LpStatus::Unbounded &&
+      !(r.status == LpStatus::Optimal && r.x[n] >= kRecheckRadius)) {
+    // Empty or thin: CLP's algorithms disagree now and then on such LPs (a wrong "infeasible",
+    // a wrong radius 0), so every algorithm is asked and the largest ball that is verified to
+    // fit is taken. Rare (only rejected candidates and thin regions), so cheap.
+    for (LpAlgorithm alg : {LpAlgorithm::Dual, LpAlgorithm::PrimalUnscaled, LpAlgorithm::Initial}) {
+      ++n_lps;
+      const LpResult other = solve_lp(c, A, b, lb, ub, alg);
+      if (other.status != LpStatus::Optimal) continue;
+      const double excess = (A * other.x - b).maxCoeff();
+      if (!(excess <= tol::kPrimalFeas * (1.0 + b.cwiseAbs().maxCoeff()))) continue;
+      if (r.status != LpStatus::Optimal || other.x[n] > r.x[n]) r = other;
+    }
+  }
   ChebyshevBall ball;
   if (r.status == LpStatus::Optimal) {
     ball.feasible = true;

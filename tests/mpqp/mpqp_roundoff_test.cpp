@@ -9,6 +9,8 @@
 #include "control/condense.h"
 #include "control/problem_yaml.h"
 #include "mpqp/mpqp_solver.h"
+#include "mpqp/region_builder.h"
+#include "mpqp/scaled_mpqp.h"
 #include "sampling_check.h"
 
 namespace plcbc {
@@ -32,6 +34,17 @@ TEST(MpqpRoundOff, QuadcopterHorizonOneIsSolvedCompletely) {
   std::set<std::vector<int>> found;
   for (const auto& r : sol.regions) found.insert(r.active_set);
   for (const auto& a : rep.qp_active_sets) EXPECT_EQ(found.count(a), 1u);
+}
+
+// Regression: CLP's initialSolve called the Chebyshev LP of this region (radius 0.038)
+// infeasible, so the region was dropped and left a hole (3 of 20,000 samples).
+TEST(MpqpRoundOff, ChebyshevLpThatInitialSolveCalledInfeasible) {
+  const MpcProblem p =
+      load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/mass_spring_2m_n5.yaml");
+  const ScaledMpqp sp = scale_mpqp(condense(p));
+  const BuildResult b = build_region(sp, {1, 7});
+  ASSERT_EQ(b.status, BuildStatus::Ok);
+  EXPECT_NEAR(b.region.radius, 0.0382148, 1e-6);
 }
 
 }  // namespace
