@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# Set-up (packages + build), then the main job on its built-in default.
+# Set-up (packages + build), then the main job on its built-in default: the pendulum study
+# (Fig. 3a: DDPG, MPC, SP+DDPG, PLCBC, DPPO; M = 200 episodes of 200 steps; 2 seeds), which
+# prints its table and the paths of its figures and writes out/pendulum/REPORT.md.
+# Interrupted? Run it again: finished runs are kept and the rest resume from their checkpoints.
 # Usage: bash scripts/main.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-mkdir -p out
-# Solve a shipped example explicitly, certify it against the online QP, evaluate one state.
-./build/plcbc solve configs/double_integrator_n10.yaml -o out/double_integrator_n10.json
-./build/plcbc verify out/double_integrator_n10.json --samples 10000
-./build/plcbc eval out/double_integrator_n10.json --x "2.5,-1"
+./build/plcbc reproduce pendulum --seeds 2 --out out/pendulum
