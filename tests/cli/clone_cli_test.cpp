@@ -16,12 +16,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CliResult {
   int status;
   std::string out;
 };
 
-Run run(const std::string& args) {
+CliResult run(const std::string& args) {
   const std::string cmd = std::string(PLCBC_BINARY) + " " + args + " 2>/dev/null";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
@@ -78,12 +78,12 @@ class CloneCli : public ::testing::Test {
 
 TEST_F(CloneCli, CloneThenVerifyPasses) {
   save_law(four_box_law(0.3), path("law.json"));
-  const Run c = run("clone " + path("law.json") + " -o " + path("net.pt") + " --json");
+  const CliResult c = run("clone " + path("law.json") + " -o " + path("net.pt") + " --json");
   ASSERT_EQ(c.status, 0) << c.out;
   const auto summary = nlohmann::json::parse(c.out);
   EXPECT_EQ(summary["regions"], 4);
   EXPECT_EQ(summary["parameters"]["total"], 16 * 3 + 16 + 4 + 4 * 3);
-  const Run v =
+  const CliResult v =
       run("verify-clone " + path("net.pt") + " " + path("law.json") + " --samples 5000 --json");
   ASSERT_EQ(v.status, 0) << v.out;
   const auto j = nlohmann::json::parse(v.out);
@@ -97,7 +97,7 @@ TEST_F(CloneCli, VerifyAgainstADifferentLawFails) {
   save_law(four_box_law(0.3), path("law.json"));
   save_law(four_box_law(0.3 + 1e-6), path("other.json"));
   ASSERT_EQ(run("clone " + path("law.json") + " -o " + path("net.pt")).status, 0);
-  const Run v =
+  const CliResult v =
       run("verify-clone " + path("net.pt") + " " + path("other.json") + " --samples 2000 --json");
   EXPECT_EQ(v.status, 1) << v.out;
   const auto j = nlohmann::json::parse(v.out);
