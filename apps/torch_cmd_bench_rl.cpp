@@ -24,6 +24,8 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
   s->add_option("--episodes", opts->episodes, "timed 200-step episodes per case (default 5)");
   s->add_option("--pendulum-law", opts->pendulum_law, "law JSON (default: solve)");
   s->add_option("--quadcopter-law", opts->quadcopter_law, "law JSON (default: solve)");
+  s->add_option("--law-time-limit", opts->law_time_limit,
+                "seconds to solve a law not given (then a partial law is used; default 60)");
   s->callback([json, opts] {
     const auto cases = plcbc::rl::bench_rl(*opts);
     if (*json) {
@@ -37,15 +39,22 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
                               {"updates", c.updates},
                               {"seconds", c.seconds},
                               {"updates_per_second", c.updates_per_second},
-                              {"law_seconds", c.law_seconds}});
+                              {"cpu_seconds", c.cpu_seconds},
+                              {"updates_per_cpu_second", c.updates_per_cpu_second},
+                              {"law_seconds", c.law_seconds},
+                              {"law_status", c.law_status},
+                              {"error", c.error}});
       j["updates_per_second"] = cases.front().updates_per_second;  // DDPG, the headline figure
       std::cout << j.dump(2) << "\n";
     } else {
       std::printf("%-18s %8s %8s %9s %12s\n", "case", "regions", "updates", "seconds", "updates/s");
       for (const auto& c : cases)
-        std::printf("%-18s %8lld %8lld %9.3f %12.1f\n", c.name.c_str(),
-                    static_cast<long long>(c.regions), static_cast<long long>(c.updates), c.seconds,
-                    c.updates_per_second);
+        if (!c.error.empty())
+          std::printf("%-18s unavailable: %s\n", c.name.c_str(), c.error.c_str());
+        else
+          std::printf("%-18s %8lld %8lld %9.3f %12.1f %14.1f\n", c.name.c_str(),
+                      static_cast<long long>(c.regions), static_cast<long long>(c.updates),
+                      c.seconds, c.updates_per_second, c.updates_per_cpu_second);
     }
     plcbc::cli::set_exit_status(0);
   });

@@ -13,13 +13,19 @@ struct BenchCase {
   int64_t updates = 0;   // updates timed
   double seconds = 0.0;  // wall time of the timed episodes
   double updates_per_second = 0.0;
+  double cpu_seconds = 0.0;  // process CPU time of the timed episodes (robust to a busy machine)
+  double updates_per_cpu_second = 0.0;
   double law_seconds = 0.0;  // time to solve the explicit law (PLCBC cases), not timed above
+  std::string
+      law_status;     // solver status; "time_limit" = a partial law (speed is per region count)
+  std::string error;  // why the case could not run (e.g. the law failed), else empty
 };
 
 struct BenchOptions {
   int episodes = 5;          // timed episodes per case (after one warm-up episode)
   std::string pendulum_law;  // law JSON files; empty = solve the env's mpQP
   std::string quadcopter_law;
+  double law_time_limit = 60.0;  // seconds for solving a law that was not given (partial after)
 };
 
 /// DDPG (64x64 MLPs, batch 64) on the pendulum, then PLCBC-DDPG at the pendulum's and the

@@ -52,13 +52,14 @@ torch::Tensor clip_box(const OffPolicyState& s, const torch::Tensor& u) {
 
 /// MLP actor output squashed into the box: mid + half * tanh(z), float32.
 torch::Tensor squash(const OffPolicyState& s, const torch::Tensor& z) {
-  const auto mid = ((s.high_t + s.low_t) * 0.5).to(torch::kFloat);
-  const auto half = ((s.high_t - s.low_t) * 0.5).to(torch::kFloat);
-  return mid + half * torch::tanh(z);
+  return torch::addcmul(s.mid_f, s.half_f, torch::tanh(z));
 }
 
-torch::Tensor critic_in(const torch::Tensor& x, const torch::Tensor& u) {
-  return torch::cat({x.to(torch::kFloat), u.to(torch::kFloat)}, 1);
+void set_box(OffPolicyState& s) {
+  s.low_t = to_tensor(s.act_low);
+  s.high_t = to_tensor(s.act_high);
+  s.mid_f = ((s.high_t + s.low_t) * 0.5).to(torch::kFloat);
+  s.half_f = ((s.high_t - s.low_t) * 0.5).to(torch::kFloat);
 }
 
 }  // namespace
@@ -77,8 +78,7 @@ OffPolicyState make_off_policy(const OffPolicyConfig& cfg, const Env& env, std::
   s.act_low = env.action_low();
   s.act_high = env.action_high();
   require_finite_box(s.act_low, s.act_high, env.name().c_str());
-  s.low_t = to_tensor(s.act_low);
-  s.high_t = to_tensor(s.act_high);
+  set_box(s);
   s.noise_scale = cfg.noise_std * 0.5 * (s.act_high - s.act_low);
   s.actor = make_mlp({s.n, cfg.hidden, cfg.hidden, s.m});
   s.actor_target = detached_copy(s.actor);
@@ -107,8 +107,7 @@ OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env,
     if (!std::isfinite(hi[j]) && s.m == env.action_high().size())
       s.act_high[j] = env.action_high()[j];
   }
-  s.low_t = to_tensor(s.act_low);
-  s.high_t = to_tensor(s.act_high);
+  set_box(s);
   const Eigen::VectorXd half = 0.5 * (s.act_high - s.act_low);
   s.noise_scale = cfg.noise_std * half;
   if (!s.noise_scale.allFinite())
@@ -198,8 +197,7 @@ UpdateInfo update(OffPolicyState& s) {
       u2 = clip_box(s, affine_for_region(s.plcbc->target_weight, s.plcbc->target_bias, b.next_state,
                                          b.next_region));
     else
-      u2 =
-          squash(s, mlp_forward(s.actor_target, b.next_state.to(torch::kFloat))).to(torch::kDouble);
+      u2 = squash(s, mlp_forward(s.actor_target, b.next_state_f));
     if (c.target_noise > 0) {  // TD3 target-policy smoothing
       std::vector<double> eps(static_cast<std::size_t>(c.batch_size * s.m));
       for (auto& e : eps) e = gaussian(s.rng);
@@ -209,17 +207,17 @@ UpdateInfo update(OffPolicyState& s) {
                   torch::min(noise * c.target_noise, torch::full_like(half, c.target_noise_clip)),
                   torch::full_like(half, -c.target_noise_clip)) *
               half;
-      u2 = clip_box(s, u2 + noise);
+      u2 = clip_box(s, u2.to(torch::kDouble) + noise);
     }
-    const auto in2 = critic_in(b.next_state, u2);
+    const auto in2 = torch::cat({b.next_state_f, u2.to(torch::kFloat)}, 1);
     auto q2 = mlp_forward(s.critic_targets[0], in2);
     for (std::size_t j = 1; j < s.critic_targets.size(); ++j)
       q2 = torch::min(q2, mlp_forward(s.critic_targets[j], in2));
-    y = b.reward.to(torch::kFloat) + c.gamma * b.not_done.to(torch::kFloat) * q2;
+    y = torch::addcmul(b.reward_f, b.not_done_f, q2, c.gamma);
   }
 
   // 2. Critic step(s): minimise mean (y - Q_j(x, u))^2.
-  const auto in = critic_in(b.state, b.action);
+  const auto& in = b.state_action_f;
   for (std::size_t j = 0; j < s.critics.size(); ++j) {
     const auto loss = torch::mse_loss(mlp_forward(s.critics[j], in), y);
     const auto grads = torch::autograd::grad({loss}, {s.critics[j].flat});
@@ -238,7 +236,8 @@ UpdateInfo update(OffPolicyState& s) {
   if (s.plcbc) {
     auto& a = *s.plcbc;
     const auto mu = a.net->action_for_region(b.state, b.region);  // float64 [B, m]
-    loss = -mlp_forward(s.critics[0], critic0, critic_in(b.state, clip_box(s, mu))).mean();
+    const auto in_pi = torch::cat({b.state_f, clip_box(s, mu).to(torch::kFloat)}, 1);
+    loss = -mlp_forward(s.critics[0], critic0, in_pi).mean();
     if (c.kl_lambda > 0) {
       const auto mu_old = affine_for_region(a.ref_weight, a.ref_bias, b.state, b.region);
       const auto kl = ((mu - mu_old).square() * s.kl_inv_two_sigma2).sum(1).mean();
@@ -246,8 +245,8 @@ UpdateInfo update(OffPolicyState& s) {
     }
     params = {a.net->policy->weight, a.net->policy->bias};
   } else {
-    const auto mu = squash(s, mlp_forward(s.actor, b.state.to(torch::kFloat)));
-    loss = -mlp_forward(s.critics[0], critic0, critic_in(b.state, mu)).mean();
+    const auto mu = squash(s, mlp_forward(s.actor, b.state_f));
+    loss = -mlp_forward(s.critics[0], critic0, torch::cat({b.state_f, mu}, 1)).mean();
     params = {s.actor.flat};
   }
   const auto grads = torch::autograd::grad({loss}, params);

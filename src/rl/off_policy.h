@@ -29,6 +29,7 @@ struct OffPolicyState {
   int64_t n = 0, m = 0;               // actor input and action sizes
   Eigen::VectorXd act_low, act_high;  // action box in actor coordinates
   torch::Tensor low_t, high_t;        // the same, float64 [m]
+  torch::Tensor mid_f, half_f;        // box centre and half width, float32 [m] (tanh squash)
   Eigen::VectorXd noise_scale;        // exploration std per action component (absolute)
   torch::Tensor kl_inv_two_sigma2;    // float64 [m]: 1 / (2 sigma_j^2)
   std::optional<PlcbcActor> plcbc;    // set for PLCBC-DDPG

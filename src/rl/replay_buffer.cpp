@@ -39,6 +39,12 @@ Batch split_row(const torch::Tensor& rows, int64_t n, int64_t m) {
   c += 1;
   b.region = rows.select(1, c).to(torch::kLong);
   b.next_region = rows.select(1, c + 1).to(torch::kLong);
+  const auto f = rows.to(torch::kFloat);  // one conversion for every critic input
+  b.state_f = f.narrow(1, 0, n);
+  b.state_action_f = f.narrow(1, 0, n + m);
+  b.reward_f = f.narrow(1, n + m, 1);
+  b.next_state_f = f.narrow(1, n + m + 1, n);
+  b.not_done_f = f.narrow(1, 2 * n + m + 1, 1);
   return b;
 }
 

@@ -20,9 +20,11 @@ struct Transition {
 };
 
 /// A minibatch as float64 tensors: state [B, n], action [B, m], reward [B, 1],
-/// next_state [B, n], not_done [B, 1]; region, next_region long [B].
+/// next_state [B, n], not_done [B, 1]; region, next_region long [B]. The *_f fields are float32
+/// views of one converted copy (critic inputs); state_action_f = [state | action] needs no cat.
 struct Batch {
   torch::Tensor state, action, reward, next_state, not_done, region, next_region;
+  torch::Tensor state_f, state_action_f, reward_f, next_state_f, not_done_f;
 };
 
 /// One FIFO replay buffer per region (PLCBC-DDPG: a transition goes to the buffer of x_t's

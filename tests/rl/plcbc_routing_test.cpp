@@ -1,0 +1,115 @@
+// PLCBC-DDPG's per-region machinery on the pendulum's explicit law: routing of transitions to
+// the buffer of x_t's region, and gradients reaching only the regions that own the samples.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "clone/build_clone.h"
+#include "envs/make_env.h"
+#include "pwa/locate.h"
+#include "rl/off_policy.h"
+#include "rl/rl_random.h"
+#include "rl/train.h"
+#include "rl_test_util.h"
+
+namespace plcbc::rl {
+namespace {
+
+int law_region(const PwaLaw& law, const Eigen::VectorXd& x) {
+  const int r = locate_sequential(law, x);
+  return r == kOutside ? least_violation_region(law, x) : r;
+}
+
+TEST(PlcbcRouting, TransitionsGoToTheBufferOfTheirStatesRegionAndOnlyOwnersLearn) {
+  torch::set_num_threads(1);
+  const auto env = make_env("pendulum");
+  testing::TempDir dir("routing");
+  TrainOptions o;
+  o.out_dir = dir.str();
+  const PwaLaw law = law_for_run(*env, o);
+  OffPolicyConfig cfg = plcbc_defaults();
+  cfg.batch_size = 32;
+  OffPolicyState s = make_plcbc_off_policy(cfg, *env, build_clone(law), 5);
+  const auto w0 = s.plcbc->net->policy->weight.detach().clone();
+
+  // Collect 400 steps from several starts; no updates yet.
+  auto e = env->clone();
+  for (int ep = 0; ep < 2; ++ep) {
+    Eigen::VectorXd x = actor_input(s, *e, e->reset(episode_seed(11, ep)));
+    int64_t r = region_of(s, x);
+    for (int t = 0; t < 200; ++t) {
+      EXPECT_EQ(r, law_region(law, x));  // the clone's location = the law's point location
+      const Eigen::VectorXd u = explore_action(s, x, r);
+      const auto res = e->step(env_action(s, *e, u));
+      const Eigen::VectorXd x2 = actor_input(s, *e, res.observation);
+      const int64_t r2 = region_of(s, x2);
+      add(s.buffer, {x, u, res.reward, x2, res.terminated, r, r2});
+      x = x2;
+      r = r2;
+    }
+  }
+  int64_t total = 0, nonempty = 0;
+  for (int64_t r = 0; r < static_cast<int64_t>(law.regions.size()); ++r) {
+    total += s.buffer.region_size(r);
+    if (s.buffer.region_size(r) == 0) continue;
+    ++nonempty;
+    const Batch b = region_contents(s.buffer, r);
+    for (int64_t i = 0; i < b.state.size(0); ++i) {
+      const Eigen::VectorXd x = to_eigen(b.state[i]);
+      EXPECT_EQ(law_region(law, x), r) << "transition stored in the wrong region's buffer";
+      EXPECT_EQ(b.region[i].item<int64_t>(), r);
+      EXPECT_EQ(b.next_region[i].item<int64_t>(), law_region(law, to_eigen(b.next_state[i])));
+    }
+  }
+  EXPECT_EQ(total, 400);
+  EXPECT_GE(nonempty, 2) << "the test needs transitions in more than one region";
+
+  // Updates: only regions with stored transitions may change.
+  for (int k = 0; k < 50; ++k) update(s);
+  const auto w1 = s.plcbc->net->policy->weight.detach();
+  int64_t changed = 0;
+  for (int64_t r = 0; r < w1.size(0); ++r) {
+    const bool moved = !torch::equal(w0[r], w1[r]);
+    if (s.buffer.region_size(r) == 0)
+      EXPECT_FALSE(moved) << "region " << r << " has no data but its policy moved";
+    changed += moved;
+  }
+  EXPECT_GT(changed, 0);
+  // The location network stays frozen.
+  EXPECT_TRUE(s.plcbc->net->location_frozen());
+}
+
+TEST(PlcbcRouting, KlTermHoldsThePolicyNearTheMpc) {
+  torch::set_num_threads(1);
+  const auto env = make_env("pendulum");
+  testing::TempDir dir("kl");
+  TrainOptions o;
+  o.out_dir = dir.str();
+  const PwaLaw law = law_for_run(*env, o);
+  double drift[2];
+  int i = 0;
+  for (double lambda : {0.0, 1000.0}) {
+    OffPolicyConfig cfg = plcbc_defaults();
+    cfg.kl_lambda = lambda;
+    cfg.actor_lr = 1e-2;
+    OffPolicyState s = make_plcbc_off_policy(cfg, *env, build_clone(law), 5);
+    const auto w0 = s.plcbc->net->policy->weight.detach().clone();
+    auto e = env->clone();
+    Eigen::VectorXd x = actor_input(s, *e, e->reset(3));
+    int64_t r = region_of(s, x);
+    for (int t = 0; t < 200; ++t) {
+      const Eigen::VectorXd u = explore_action(s, x, r);
+      const auto res = e->step(env_action(s, *e, u));
+      const Eigen::VectorXd x2 = actor_input(s, *e, res.observation);
+      const int64_t r2 = region_of(s, x2);
+      add(s.buffer, {x, u, res.reward, x2, res.terminated, r, r2});
+      if (s.buffer.size() >= cfg.learning_starts) update(s);
+      x = x2;
+      r = r2;
+    }
+    drift[i++] = (s.plcbc->net->policy->weight.detach() - w0).abs().max().item<double>();
+  }
+  EXPECT_LT(drift[1], 0.5 * drift[0]) << "lambda 0: " << drift[0] << ", lambda 1000: " << drift[1];
+}
+
+}  // namespace
+}  // namespace plcbc::rl
