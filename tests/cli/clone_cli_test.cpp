@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_run.h"
 #include "common/atomic_file.h"
 #include "pwa/law_io.h"
 
@@ -16,20 +17,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int status;
-  std::string out;
-};
+using test::CliRun;
 
-CliResult run(const std::string& args) {
-  const std::string cmd = std::string(PLCBC_BINARY) + " " + args + " 2>/dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int st = pclose(pipe);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+// Stdout only: several commands' stdout is parsed as JSON.
+CliRun run(const std::string& args) { return test::run_cli(args, false); }
 
 /// A 2-D law: four unit boxes over [-1, 1]^2 with different affine laws, |u| <= 1.
 PwaLaw four_box_law(double slope) {
@@ -78,12 +69,12 @@ class CloneCli : public ::testing::Test {
 
 TEST_F(CloneCli, CloneThenVerifyPasses) {
   save_law(four_box_law(0.3), path("law.json"));
-  const CliResult c = run("clone " + path("law.json") + " -o " + path("net.pt") + " --json");
+  const CliRun c = run("clone " + path("law.json") + " -o " + path("net.pt") + " --json");
   ASSERT_EQ(c.status, 0) << c.out;
   const auto summary = nlohmann::json::parse(c.out);
   EXPECT_EQ(summary["regions"], 4);
   EXPECT_EQ(summary["parameters"]["total"], 16 * 3 + 16 + 4 + 4 * 3);
-  const CliResult v =
+  const CliRun v =
       run("verify-clone " + path("net.pt") + " " + path("law.json") + " --samples 5000 --json");
   ASSERT_EQ(v.status, 0) << v.out;
   const auto j = nlohmann::json::parse(v.out);
@@ -97,7 +88,7 @@ TEST_F(CloneCli, VerifyAgainstADifferentLawFails) {
   save_law(four_box_law(0.3), path("law.json"));
   save_law(four_box_law(0.3 + 1e-6), path("other.json"));
   ASSERT_EQ(run("clone " + path("law.json") + " -o " + path("net.pt")).status, 0);
-  const CliResult v =
+  const CliRun v =
       run("verify-clone " + path("net.pt") + " " + path("other.json") + " --samples 2000 --json");
   EXPECT_EQ(v.status, 1) << v.out;
   const auto j = nlohmann::json::parse(v.out);

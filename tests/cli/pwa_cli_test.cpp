@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_run.h"
 #include "pwa/law_io.h"
 #include "pwa/synthetic_laws.h"
 
@@ -17,21 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string out;
-};
-
-// Runs the binary; stdout and stderr are both captured.
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(PLCBC_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int st = pclose(pipe);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+using test::CliRun;
+using test::run_cli;
 
 class PwaCli : public ::testing::Test {
  protected:

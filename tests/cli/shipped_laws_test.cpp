@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.h"
+
 namespace plcbc {
 namespace {
 
@@ -23,20 +25,8 @@ namespace fs = std::filesystem;
 // mass_spring_2m_n4 stays in.
 const std::set<std::string> kTooBig = {"quadcopter_n3", "mass_spring_2m_n5"};
 
-struct CliRun {
-  int status;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(PLCBC_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int st = pclose(pipe);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+using test::CliRun;
+using test::run_cli;
 
 // The last line of `out` that is a JSON object.
 nlohmann::json last_json(const std::string& out) {
