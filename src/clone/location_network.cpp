@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -46,6 +47,17 @@ LocationNetworkImpl::LocationNetworkImpl(const torch::Tensor& H, const torch::Te
       "row_region",
       torch::tensor(owner, torch::TensorOptions().dtype(torch::kLong)).reshape({total}));
   bias2 = register_buffer("bias2", torch::tensor(minus_nc, f64));
+  // Region r's rows padded to the longest block with the sentinel column N_c (violation -inf),
+  // so the per-region max is one gather and an amax (scatter_reduce is far slower on CPU).
+  const int64_t width =
+      std::max<int64_t>(1, *std::max_element(rows_per_region.begin(), rows_per_region.end()));
+  std::vector<int64_t> padded(static_cast<std::size_t>(n_regions_ * width), total);
+  for (int64_t r = 0, row = 0; r < n_regions_; ++r)
+    for (int64_t i = 0; i < rows_per_region[static_cast<std::size_t>(r)]; ++i, ++row)
+      padded[static_cast<std::size_t>(r * width + i)] = row;
+  padded_rows = register_buffer("padded_rows",
+                                torch::tensor(padded, torch::TensorOptions().dtype(torch::kLong))
+                                    .reshape({n_regions_, width}));
 }
 
 torch::Tensor LocationNetworkImpl::layer1(const torch::Tensor& x) const {
@@ -53,34 +65,68 @@ torch::Tensor LocationNetworkImpl::layer1(const torch::Tensor& x) const {
   return torch::addmm(bias1, x, weight1.t());  // k - H x, one column per region inequality
 }
 
+torch::Tensor LocationNetworkImpl::layer1_by_row(const torch::Tensor& x) const {
+  check_state_batch(x, n_inputs());
+  // Row-major layout [N_c, B] for the exact path: gathers and segment sums over regions then
+  // move whole contiguous rows (along dim 1 they are an order of magnitude slower on CPU).
+  return torch::addmm(bias1.unsqueeze(1), weight1, x.t());
+}
+
 torch::Tensor LocationNetworkImpl::lowest_index(const torch::Tensor& mask) const {
   // argmax/argmin do not promise the first of equal entries, so mask the index itself and take
-  // its minimum: deterministic, and exactly the tie rule "lowest region index".
+  // its minimum: deterministic, and exactly the tie rule "lowest region index". mask: [N_p, B].
   const auto idx = torch::arange(n_regions_, torch::TensorOptions().dtype(torch::kLong));
-  return torch::where(mask, idx.unsqueeze(0), torch::full_like(idx, n_regions_).unsqueeze(0))
-      .amin(1);
+  return torch::where(mask, idx.unsqueeze(1), torch::full_like(idx, n_regions_).unsqueeze(1))
+      .amin(0);
+}
+
+torch::Tensor LocationNetworkImpl::least_violation_by_row(const torch::Tensor& z1) const {
+  const int64_t B = z1.size(1);
+  const auto padded_violation = torch::cat(
+      {-z1, torch::full({1, B}, -std::numeric_limits<double>::infinity(), z1.options())}, 0);
+  const auto seg_max = padded_violation.index_select(0, padded_rows.reshape({-1}))
+                           .view({n_regions_, padded_rows.size(1), B})
+                           .amax(1);  // [N_p, B]: max_i (H_r x - k_r)_i
+  // Near-ties count as ties: regions that share a hyperplane store it with rows a few ulps
+  // apart, so exact equality would make the answer depend on the last bit of rounding.
+  return lowest_index(seg_max <= seg_max.amin(0, /*keepdim=*/true) + tol::kContainment);
 }
 
 torch::Tensor LocationNetworkImpl::least_violation(const torch::Tensor& x) {
   torch::NoGradGuard no_grad;
-  const auto violation = -layer1(x);  // H x - k
-  const int64_t B = x.size(0);
-  const auto seg_max =
-      torch::full({B, n_regions_}, -std::numeric_limits<double>::infinity(), x.options())
-          .scatter_reduce(1, row_region.unsqueeze(0).expand({B, n_rows()}), violation, "amax",
-                          /*include_self=*/true);
-  return lowest_index(seg_max == seg_max.amin(1, /*keepdim=*/true));
+  return least_violation_by_row(layer1_by_row(x));
 }
 
 Location LocationNetworkImpl::locate(const torch::Tensor& x) {
   torch::NoGradGuard no_grad;
-  const auto a1 = (layer1(x) >= -tol::kContainment).to(torch::kDouble);
+  check_state_batch(x, n_inputs());
+  // Layer 1 is [B, N_c]: large laws (N_c ~ 2e5) would need gigabytes at B = 4096, so big batches
+  // go through in chunks of at most kMaxLayer1Elements activations (the result is the same).
+  constexpr int64_t kMaxLayer1Elements = int64_t{1} << 22;         // 32 MB of float64
+  const int64_t widest = std::max(n_rows(), padded_rows.numel());  // layer 1 or the padded max
+  const int64_t chunk = std::max<int64_t>(1, kMaxLayer1Elements / std::max<int64_t>(1, widest));
+  if (x.size(0) > chunk) {
+    std::vector<torch::Tensor> regions, insides;
+    for (int64_t start = 0; start < x.size(0); start += chunk) {
+      const Location part = locate_chunk(x.slice(0, start, std::min(x.size(0), start + chunk)));
+      regions.push_back(part.region);
+      insides.push_back(part.inside);
+    }
+    return {torch::cat(regions), torch::cat(insides)};
+  }
+  return locate_chunk(x);
+}
+
+Location LocationNetworkImpl::locate_chunk(const torch::Tensor& x) {
+  const auto z1 = layer1_by_row(x);  // [N_c, B]
   const int64_t B = x.size(0);
   // Segment sum of each region's block: sums of 0/1 in float64 are exact integers.
-  const auto z2 = torch::zeros({B, n_regions_}, x.options()).index_add(1, row_region, a1) + bias2;
+  const auto a1 = (z1 >= -tol::kContainment).to(torch::kDouble);
+  const auto z2 =
+      torch::zeros({n_regions_, B}, x.options()).index_add(0, row_region, a1) + bias2.unsqueeze(1);
   auto region = lowest_index(z2 >= 0.0);
   const auto inside = region < n_regions_;
-  if (!inside.all().item<bool>()) region = torch::where(inside, region, least_violation(x));
+  if (!inside.all().item<bool>()) region = torch::where(inside, region, least_violation_by_row(z1));
   return {region, inside};
 }
 

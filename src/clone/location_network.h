@@ -20,11 +20,13 @@ struct Location {
 ///   hidden 2:  z2_r = sum_{i in block r} a1_i - n_c^r (weights 1 on the region's own block,
 ///              done as a segment sum, never as a dense N_p x N_c matrix), a2_r = [z2_r >= 0];
 ///   output:    the one-hot of the LOWEST r with a2_r = 1 (the tie rule of pwa/locate.h).
-/// A state no region contains gets the region of least violation argmin_r max_i (H_r x - k_r)_i,
-/// ties to the lowest index (pwa/locate.h least_violation_region).
+/// A state no region contains gets the region of least violation: with v_r = max_i (H_r x - k_r)_i,
+/// the lowest r with v_r <= min_s v_s + tol::kContainment (near-ties go to the lowest index, see
+/// least_violation_region_tolerant in clone/verify_clone.h).
 /// Relaxed mode (for gradients): p = softmax_r( sum_{i in block r} log sigmoid(z1_i / T) ),
 /// i.e. region r's logit is the log of the product of its soft constraint indicators.
-/// All tensors are float64.
+/// All tensors are float64. locate() processes big batches in chunks so that the [B, N_c]
+/// layer-1 activations stay below 32 MB; forward_relaxed does not chunk (it keeps the graph).
 class LocationNetworkImpl : public torch::nn::Module {
  public:
   /// H: [N_c, n] all regions' rows stacked in region order; k: [N_c];
@@ -38,7 +40,7 @@ class LocationNetworkImpl : public torch::nn::Module {
   Location locate(const torch::Tensor& x);
   /// locate(x).region.
   torch::Tensor region_index(const torch::Tensor& x);
-  /// argmin_r max_i (H_r x - k_r)_i, ties to the lowest index; long [B].
+  /// Least-violation region (rule above) of every state, long [B].
   torch::Tensor least_violation(const torch::Tensor& x);
   /// Relaxed softmax output [B, N_p] at temperature T > 0 (differentiable in x, W1, b1).
   torch::Tensor forward_relaxed(const torch::Tensor& x, double temperature);
@@ -48,14 +50,18 @@ class LocationNetworkImpl : public torch::nn::Module {
   int64_t n_rows() const { return weight1.size(0); }
   const std::vector<int64_t>& rows_per_region() const { return rows_per_region_; }
 
-  torch::Tensor weight1;     // parameter [N_c, n] = -H
-  torch::Tensor bias1;       // parameter [N_c] = k
-  torch::Tensor row_region;  // buffer long [N_c]: region of each row (the block structure)
-  torch::Tensor bias2;       // buffer [N_p] = -n_c^r
+  torch::Tensor weight1;      // parameter [N_c, n] = -H
+  torch::Tensor bias1;        // parameter [N_c] = k
+  torch::Tensor row_region;   // buffer long [N_c]: region of each row (the block structure)
+  torch::Tensor bias2;        // buffer [N_p] = -n_c^r
+  torch::Tensor padded_rows;  // buffer long [N_p, max n_c]: each region's rows, padded with N_c
 
  private:
   torch::Tensor layer1(const torch::Tensor& x) const;           // z1 [B, N_c]
-  torch::Tensor lowest_index(const torch::Tensor& mask) const;  // first true per row, N_p if none
+  torch::Tensor layer1_by_row(const torch::Tensor& x) const;    // z1 transposed, [N_c, B]
+  torch::Tensor lowest_index(const torch::Tensor& mask) const;  // first true per column, else N_p
+  torch::Tensor least_violation_by_row(const torch::Tensor& z1) const;
+  Location locate_chunk(const torch::Tensor& x);
 
   int64_t n_regions_ = 0;
   std::vector<int64_t> rows_per_region_;

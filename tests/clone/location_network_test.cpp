@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "clone/build_clone.h"
+#include "clone/verify_clone.h"
 #include "common/errors.h"
 #include "control/tolerances.h"
 #include "pwa/locate.h"
@@ -27,7 +28,7 @@ void expect_same_regions(const PwaLaw& law, const Eigen::MatrixXd& X) {
   for (Eigen::Index s = 0; s < X.cols(); ++s) {
     int expected = locate_sequential(law, X.col(s));
     const bool inside = expected != kOutside;
-    if (!inside) expected = least_violation_region(law, X.col(s));
+    if (!inside) expected = least_violation_region_tolerant(law, X.col(s));
     ASSERT_EQ(region[static_cast<std::size_t>(s)], expected) << "state " << X.col(s).transpose();
     ASSERT_EQ(loc.inside[s].item<bool>(), inside);
   }
@@ -83,6 +84,32 @@ TEST(LocationNetwork, OutsideGoesToLeastViolation) {
             (std::vector<int64_t>{3, 15, 7}));
   expect_same_regions(grid, P);
   expect_same_regions(grid, test::uniform_states(2, 3000, 4.0, 11));
+}
+
+TEST(LocationNetwork, LargeBatchesAreChunkedWithTheSameResult) {
+  // 1024 cells, N_c = 4096 rows: a batch of 2500 goes through locate() in 3 chunks of 1024.
+  const PwaLaw law = test::law_grid(32, 2);
+  const Eigen::MatrixXd X = test::uniform_states(2, 2500, 2.2, 3);
+  expect_same_regions(law, X);
+  PlcbcNetwork net = build_clone(law);
+  const auto x = to_batch(X);
+  const auto whole = net->region_index(x);
+  EXPECT_TRUE(torch::equal(whole.slice(0, 1500, 2500), net->region_index(x.slice(0, 1500, 2500))));
+}
+
+TEST(LocationNetwork, NearTiesOutsideGoToTheLowestIndex) {
+  // Above the 2x2 grid at x = 0, cells 2 and 3 are violated by y <= 2 alone: a tie. Store cell
+  // 2's copy of that row 1e-15 lower, as a solver's separately computed rows may be.
+  PwaLaw law = test::law_grid(2, 1);
+  law.regions[2].k(2) -= 1e-15;
+  const Eigen::Vector2d x(0.0, 3.0);
+  EXPECT_EQ(least_violation_region(law, x), 3);  // the strict rule follows the last bits
+  EXPECT_EQ(least_violation_region_tolerant(law, x), 2);
+  EXPECT_EQ(build_clone(law)->region_index(to_batch(x))[0].item<int64_t>(), 2);
+  // A real gap (well above the tolerance) is not a tie.
+  law.regions[2].k(2) -= 1e-6;
+  EXPECT_EQ(least_violation_region_tolerant(law, x), 3);
+  EXPECT_EQ(build_clone(law)->region_index(to_batch(x))[0].item<int64_t>(), 3);
 }
 
 TEST(LocationNetwork, ForwardIsTheOneHotOfTheRegion) {
