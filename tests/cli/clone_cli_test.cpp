@@ -41,7 +41,9 @@ PwaLaw four_box_law(double slope) {
     const Eigen::Vector2d lo(i % 2 ? 0.0 : -1.0, i / 2 ? 0.0 : -1.0);
     CriticalRegion cr;
     cr.H.resize(4, 2);
+    cr.k.resize(4);
     cr.H << 1, 0, -1, 0, 0, 1, 0, -1;
+    cr.k.resize(4);
     cr.k << lo(0) + 1, -lo(0), lo(1) + 1, -lo(1);
     cr.F = Eigen::RowVector2d(slope * (i + 1), -0.5);
     cr.g = Eigen::VectorXd::Constant(1, 0.1 * i);
