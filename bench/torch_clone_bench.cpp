@@ -88,6 +88,7 @@ PwaLaw grid_law(int cells) {
       CriticalRegion cr;
       cr.H.resize(4, 2);
       cr.H << 1, 0, -1, 0, 0, 1, 0, -1;
+      cr.k.resize(4);
       cr.k << lo(0) + h, -lo(0), lo(1) + h, -lo(1);
       cr.F = Eigen::RowVector2d(coef(rng), coef(rng));
       cr.g = Eigen::VectorXd::Constant(1, coef(rng));
