@@ -43,7 +43,6 @@ PwaLaw four_box_law(double slope) {
     cr.H.resize(4, 2);
     cr.k.resize(4);
     cr.H << 1, 0, -1, 0, 0, 1, 0, -1;
-    cr.k.resize(4);
     cr.k << lo(0) + 1, -lo(0), lo(1) + 1, -lo(1);
     cr.F = Eigen::RowVector2d(slope * (i + 1), -0.5);
     cr.g = Eigen::VectorXd::Constant(1, 0.1 * i);
