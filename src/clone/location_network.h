@@ -22,7 +22,7 @@ struct Location {
 ///   output:    the one-hot of the LOWEST r with a2_r = 1 (the tie rule of pwa/locate.h).
 /// A state no region contains gets the region of least violation: with v_r = max_i (H_r x - k_r)_i,
 /// the lowest r with v_r <= min_s v_s + tol::kContainment (near-ties go to the lowest index, see
-/// least_violation_region_tolerant in clone/verify_clone.h).
+/// least_violation_region in pwa/locate.h).
 /// Relaxed mode (for gradients): p = softmax_r( sum_{i in block r} log sigmoid(z1_i / T) ),
 /// i.e. region r's logit is the log of the product of its soft constraint indicators.
 /// All tensors are float64. locate() processes big batches in chunks so that the [B, N_c]

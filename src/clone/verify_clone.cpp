@@ -14,35 +14,6 @@
 
 namespace plcbc {
 
-int least_violation_region_tolerant(const PwaLaw& law, const Eigen::VectorXd& x) {
-  const int strict = least_violation_region(law, x);  // checks x; the least violation itself
-  if (strict == kOutside) return kOutside;
-  auto violation = [&](const CriticalRegion& cr) {
-    return cr.H.rows() > 0 ? (cr.H * x - cr.k).maxCoeff()
-                           : -std::numeric_limits<double>::infinity();
-  };
-  const double least = violation(law.regions[static_cast<std::size_t>(strict)]);
-  for (int r = 0; r < strict; ++r)
-    if (violation(law.regions[static_cast<std::size_t>(r)]) <= least + tol::kContainment) return r;
-  return strict;
-}
-
-Eigen::VectorXd law_safe_action(const PwaLaw& law, const Eigen::VectorXd& x, int* region,
-                                bool* inside) {
-  int r = locate_sequential(law, x);
-  if (inside) *inside = r != kOutside;
-  if (r != kOutside) {
-    *region = r;
-    return region_u0(law, r, x);
-  }
-  r = least_violation_region_tolerant(law, x);
-  *region = r;
-  Eigen::VectorXd u = region_u0(law, r, x);
-  if (law.problem.u_max.size() == u.size()) u = u.cwiseMin(law.problem.u_max);
-  if (law.problem.u_min.size() == u.size()) u = u.cwiseMax(law.problem.u_min);
-  return u;
-}
-
 namespace {
 
 void check_sizes(const PlcbcNetwork& net, const PwaLaw& law) {
@@ -73,10 +44,7 @@ void compare_block(PlcbcNetwork& net, const PwaLaw& law, const Eigen::MatrixXd& 
       int r = 0;
       bool inside = true;
       const Eigen::VectorXd u_law = law_safe_action(law, x, &r, &inside);
-      if (!inside) {
-        ++out.law_outside;
-        if (least_violation_region(law, x) != r) ++out.strict_tie_breaks;
-      }
+      if (!inside) ++out.law_outside;
       if (region[b] != r) {
         if (out.index_mismatches == 0) out.first_mismatch = x;
         ++out.index_mismatches;
@@ -116,7 +84,6 @@ nlohmann::json to_json(const CloneCheck& c) {
                       {"outside_samples", c.outside_samples},
                       {"law_outside", c.law_outside},
                       {"index_mismatches", c.index_mismatches},
-                      {"strict_tie_breaks", c.strict_tie_breaks},
                       {"max_action_error", c.max_action_error},
                       {"action_tolerance", c.action_tolerance},
                       {"passed", c.passed}};

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "clone/plcbc_network.h"
+#include "pwa/locate.h"
 #include "pwa/pwa_law.h"
 
 namespace plcbc {
@@ -18,28 +19,13 @@ struct CloneCheckSettings {
 /// Outcome of comparing a clone with its law, state by state, in float64.
 struct CloneCheck {
   std::size_t samples = 0, box_samples = 0, facet_samples = 0, outside_samples = 0;
-  std::size_t law_outside = 0;        // states no region contains (answered by least violation)
-  std::size_t index_mismatches = 0;   // clone region != law region
-  std::size_t strict_tie_breaks = 0;  // outside states where pwa's strict least_violation_region
-                                      // picks another (near-tied) region; informational
-  double max_action_error = 0.0;      // max over states of max_i |u_net - u_law|_i
+  std::size_t law_outside = 0;       // states no region contains (answered by least violation)
+  std::size_t index_mismatches = 0;  // clone region != law region
+  double max_action_error = 0.0;     // max over states of max_i |u_net - u_law|_i
   double action_tolerance = 0.0;
   bool passed = false;             // no index mismatch and max_action_error <= tolerance
   Eigen::VectorXd first_mismatch;  // a state with an index mismatch (empty if none)
 };
-
-/// The outside rule on the law's own data: with v_r = max_i (H_r x - k_r)_i, the lowest r with
-/// v_r <= min_s v_s + tol::kContainment. It equals pwa's least_violation_region except on
-/// near-ties (|v_r - v_s| <= 1e-9): neighbouring regions often share a hyperplane whose stored
-/// rows differ in the last bits, and the strict rule then follows floating-point rounding.
-int least_violation_region_tolerant(const PwaLaw& law, const Eigen::VectorXd& x);
-
-/// The law's own answer, which the clone must reproduce: locate_sequential's region and its u0
-/// inside the domain; outside, least_violation_region_tolerant and its u0 clipped to
-/// [u_min, u_max].
-/// `inside` (optional) tells whether some region contains x.
-Eigen::VectorXd law_safe_action(const PwaLaw& law, const Eigen::VectorXd& x, int* region,
-                                bool* inside = nullptr);
 
 /// Throws InputError if the network's sizes (regions, nx, nu) differ from the law's.
 CloneCheck verify_clone(PlcbcNetwork& net, const PwaLaw& law, const CloneCheckSettings& s = {});

@@ -1,8 +1,10 @@
 #include "pwa/locate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "common/errors.h"
 #include "control/tolerances.h"
@@ -35,18 +37,33 @@ int locate_sequential(const PwaLaw& law, const Eigen::VectorXd& x) {
 
 int least_violation_region(const PwaLaw& law, const Eigen::VectorXd& x) {
   check_state(law, x);
-  int best = kOutside;
-  double best_violation = std::numeric_limits<double>::infinity();
+  std::vector<double> v(law.regions.size());
+  double least = std::numeric_limits<double>::infinity();
   for (std::size_t r = 0; r < law.regions.size(); ++r) {
     const CriticalRegion& cr = law.regions[r];
-    const double v =
+    v[r] =
         cr.H.rows() > 0 ? (cr.H * x - cr.k).maxCoeff() : -std::numeric_limits<double>::infinity();
-    if (v < best_violation) {  // strict: ties keep the lowest index
-      best_violation = v;
-      best = static_cast<int>(r);
-    }
+    least = std::min(least, v[r]);
   }
-  return best;
+  for (std::size_t r = 0; r < v.size(); ++r)
+    if (v[r] <= least + tol::kContainment) return static_cast<int>(r);
+  return kOutside;  // no regions at all
+}
+
+Eigen::VectorXd law_safe_action(const PwaLaw& law, const Eigen::VectorXd& x, int* region,
+                                bool* inside) {
+  int r = locate_sequential(law, x);
+  if (inside) *inside = r != kOutside;
+  const bool outside = r == kOutside;
+  if (outside) r = least_violation_region(law, x);
+  if (r == kOutside) throw InputError("the law has no regions");
+  if (region) *region = r;
+  Eigen::VectorXd u = region_u0(law, r, x);
+  if (outside) {
+    if (law.problem.u_max.size() == u.size()) u = u.cwiseMin(law.problem.u_max);
+    if (law.problem.u_min.size() == u.size()) u = u.cwiseMax(law.problem.u_min);
+  }
+  return u;
 }
 
 }  // namespace plcbc

@@ -28,7 +28,7 @@ void expect_same_regions(const PwaLaw& law, const Eigen::MatrixXd& X) {
   for (Eigen::Index s = 0; s < X.cols(); ++s) {
     int expected = locate_sequential(law, X.col(s));
     const bool inside = expected != kOutside;
-    if (!inside) expected = least_violation_region_tolerant(law, X.col(s));
+    if (!inside) expected = least_violation_region(law, X.col(s));
     ASSERT_EQ(region[static_cast<std::size_t>(s)], expected) << "state " << X.col(s).transpose();
     ASSERT_EQ(loc.inside[s].item<bool>(), inside);
   }
@@ -103,12 +103,11 @@ TEST(LocationNetwork, NearTiesOutsideGoToTheLowestIndex) {
   PwaLaw law = test::law_grid(2, 1);
   law.regions[2].k(2) -= 1e-15;
   const Eigen::Vector2d x(0.0, 3.0);
-  EXPECT_EQ(least_violation_region(law, x), 3);  // the strict rule follows the last bits
-  EXPECT_EQ(least_violation_region_tolerant(law, x), 2);
+  EXPECT_EQ(least_violation_region(law, x), 2);  // a strict minimum would follow the last bits
   EXPECT_EQ(build_clone(law)->region_index(to_batch(x))[0].item<int64_t>(), 2);
   // A real gap (well above the tolerance) is not a tie.
   law.regions[2].k(2) -= 1e-6;
-  EXPECT_EQ(least_violation_region_tolerant(law, x), 3);
+  EXPECT_EQ(least_violation_region(law, x), 3);
   EXPECT_EQ(build_clone(law)->region_index(to_batch(x))[0].item<int64_t>(), 3);
 }
 

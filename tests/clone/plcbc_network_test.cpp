@@ -48,7 +48,7 @@ TEST(PlcbcNetwork, OutsideActionIsTheLeastViolationPolicyClipped) {
     if (locate_sequential(law, X.col(s)) != kOutside) continue;
     ++outside;
     ASSERT_FALSE(y.inside[s].item<bool>());
-    const int r = least_violation_region_tolerant(law, X.col(s));
+    const int r = least_violation_region(law, X.col(s));
     ASSERT_EQ(y.region[s].item<int64_t>(), r);
     const Eigen::VectorXd raw = region_u0(law, r, X.col(s));
     const Eigen::VectorXd safe = raw.cwiseMin(law.problem.u_max).cwiseMax(law.problem.u_min);

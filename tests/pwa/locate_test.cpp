@@ -61,6 +61,28 @@ TEST(Locate, LeastViolationRegion) {
   PwaLaw twin = law;
   twin.regions.push_back(twin.regions[2]);
   EXPECT_EQ(least_violation_region(twin, vec({5.0})), 2);
+  // A near-tie (a copy of the row stored 1e-15 lower) is still a tie: the lowest index wins,
+  // not the last bits. A real gap is not a tie.
+  twin.regions[2].k.array() -= 1e-15;
+  EXPECT_EQ(least_violation_region(twin, vec({5.0})), 2);
+  twin.regions[2].k.array() -= 1e-6;
+  EXPECT_EQ(least_violation_region(twin, vec({5.0})), 3);
+}
+
+TEST(Locate, SafeActionClipsOnlyOutsideTheDomain) {
+  PwaLaw law = synthetic::separable_law(1);
+  law.problem.u_min = vec({-0.5});
+  law.problem.u_max = vec({0.5});
+  int region = -2;
+  bool inside = false;
+  // Inside region 2 (u0 = -1): the law's action, unclipped.
+  EXPECT_EQ(law_safe_action(law, vec({3.0}), &region, &inside)(0), -1.0);
+  EXPECT_EQ(region, 2);
+  EXPECT_TRUE(inside);
+  // Beyond region 2: its u0 clipped into [u_min, u_max].
+  EXPECT_EQ(law_safe_action(law, vec({5.0}), &region, &inside)(0), -0.5);
+  EXPECT_EQ(region, 2);
+  EXPECT_FALSE(inside);
 }
 
 }  // namespace
