@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "envs/env.h"
+#include "pwa/flat_locator.h"
 #include "pwa/pwa_law.h"
 #include "rl/rl_config.h"
 
@@ -46,8 +47,9 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
 /// True for the algorithms that need the explicit law.
 bool needs_law(Algo algo);
 
-/// Explicit-MPC action at parameter x: u0 of region locate_sequential(x) (least violation
-/// outside the domain), clipped to the law's input bounds; in the MPC's coordinates.
-Eigen::VectorXd mpc_u0(const PwaLaw& law, const Eigen::VectorXd& x);
+/// Explicit-MPC action at parameter x: u0 of the law's region of x (pwa's rule: lowest
+/// containing index, least violation outside the domain), clipped to the law's input bounds; in
+/// the MPC's coordinates. `locator` must be built from `law`.
+Eigen::VectorXd mpc_u0(const PwaLaw& law, const FlatLocator& locator, const Eigen::VectorXd& x);
 
 }  // namespace plcbc::rl

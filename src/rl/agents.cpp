@@ -17,11 +17,10 @@ bool needs_law(Algo algo) {
   return algo == Algo::Plcbc || algo == Algo::SpDdpg || algo == Algo::Mpc;
 }
 
-Eigen::VectorXd mpc_u0(const PwaLaw& law, const Eigen::VectorXd& x) {
-  int r = locate_sequential(law, x);
-  if (r == kOutside) r = least_violation_region(law, x);
-  Eigen::VectorXd u = region_u0(law, r, x);
-  return u.cwiseMax(law.problem.u_min).cwiseMin(law.problem.u_max);
+Eigen::VectorXd mpc_u0(const PwaLaw& law, const FlatLocator& locator, const Eigen::VectorXd& x) {
+  return region_u0(law, locator.safe_region(x), x)
+      .cwiseMax(law.problem.u_min)
+      .cwiseMin(law.problem.u_max);
 }
 
 namespace {
@@ -84,7 +83,7 @@ class OffPolicyAgent : public Agent {
 /// The explicit law as a policy (the paper's MPC baseline); it does not learn.
 class MpcAgent : public Agent {
  public:
-  MpcAgent(PwaLaw law, std::uint64_t seed) : law_(std::move(law)), seed_(seed) {}
+  MpcAgent(PwaLaw law, std::uint64_t seed) : law_(std::move(law)), locator_(law_), seed_(seed) {}
 
   std::vector<EpisodeStats> train(const Env& proto, int64_t episode, int64_t) override {
     auto env = proto.clone();
@@ -102,7 +101,7 @@ class MpcAgent : public Agent {
   }
 
   Eigen::VectorXd act(const Env& env, const Eigen::VectorXd&) override {
-    return env.action_from_mpc(mpc_u0(law_, env.mpc_parameter()));
+    return env.action_from_mpc(mpc_u0(law_, locator_, env.mpc_parameter()));
   }
 
   int64_t updates() const override { return 0; }
@@ -111,6 +110,7 @@ class MpcAgent : public Agent {
 
  private:
   PwaLaw law_;
+  FlatLocator locator_;
   std::uint64_t seed_;
 };
 
@@ -127,10 +127,12 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
     case Algo::SpDdpg:
       return std::make_unique<OffPolicyAgent>(make_off_policy(cfg.off_policy, env, seed), seed, law,
                                               cfg.supervised);
-    case Algo::Plcbc:
+    case Algo::Plcbc: {
+      auto locator = std::make_shared<const FlatLocator>(*law);  // cheap per-step location
       return std::make_unique<OffPolicyAgent>(
-          make_plcbc_off_policy(cfg.off_policy, env, build_clone(*law), seed), seed, law,
-          std::nullopt);
+          make_plcbc_off_policy(cfg.off_policy, env, build_clone(*law), seed, std::move(locator)),
+          seed, std::nullopt, std::nullopt);
+    }
     case Algo::Mpc:
       return std::make_unique<MpcAgent>(*law, seed);
     case Algo::Dppo:

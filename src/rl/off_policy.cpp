@@ -38,14 +38,6 @@ void make_critics(OffPolicyState& s, int64_t n_regions) {
   s.buffer = make_replay_buffer(s.n, s.m, n_regions, c.buffer_size);
 }
 
-/// u = W_r x + b_r for each row's region r: x [B, n], region [B] -> [B, m] (float64).
-torch::Tensor affine_for_region(const torch::Tensor& W, const torch::Tensor& b,
-                                const torch::Tensor& x, const torch::Tensor& region) {
-  return torch::baddbmm(b.index_select(0, region).unsqueeze(2), W.index_select(0, region),
-                        x.unsqueeze(2))
-      .squeeze(2);
-}
-
 torch::Tensor clip_box(const OffPolicyState& s, const torch::Tensor& u) {
   return torch::max(torch::min(u, s.high_t), s.low_t);
 }
@@ -88,7 +80,8 @@ OffPolicyState make_off_policy(const OffPolicyConfig& cfg, const Env& env, std::
 }
 
 OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env, PlcbcNetwork clone,
-                                     std::uint64_t seed) {
+                                     std::uint64_t seed,
+                                     std::shared_ptr<const FlatLocator> locator) {
   torch::manual_seed(seed);
   OffPolicyState s;
   s.cfg = cfg;
@@ -118,14 +111,7 @@ OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env,
     throw InputError("plcbc: the KL term needs sigma > 0 (set off_policy.kl_sigma or noise_std)");
   s.kl_inv_two_sigma2 = to_tensor((0.5 / sigma.array().square()).matrix());
 
-  PlcbcActor a;
-  a.net = clone;
-  a.target_weight = clone->policy->weight.detach().clone();
-  a.target_bias = clone->policy->bias.detach().clone();
-  a.ref_weight = a.target_weight.clone();
-  a.ref_bias = a.target_bias.clone();
-  s.plcbc = a;
-  s.actor_opt = make_adam({clone->policy->weight, clone->policy->bias}, cfg.actor_lr);
+  s.plcbc = make_plcbc_actor(clone, std::move(locator));  // its own per-region Adam; no actor_opt
   make_critics(s, clone->n_regions());
   return s;
 }
@@ -140,8 +126,7 @@ Eigen::VectorXd actor_input(const OffPolicyState& s, const Env& env, const Eigen
 
 int64_t region_of(OffPolicyState& s, const Eigen::VectorXd& x) {
   if (!s.plcbc) return 0;
-  torch::NoGradGuard no_grad;
-  return s.plcbc->net->region_index(to_row(x)).item<int64_t>();
+  return plcbc_region(*s.plcbc, x);
 }
 
 Eigen::VectorXd actor_action(OffPolicyState& s, const Eigen::VectorXd& x, int64_t region) {
@@ -172,10 +157,7 @@ Eigen::VectorXd env_action(const OffPolicyState& s, const Env& env, const Eigen:
 }
 
 void snapshot_reference(OffPolicyState& s) {
-  if (!s.plcbc) return;
-  torch::NoGradGuard no_grad;
-  s.plcbc->ref_weight.copy_(s.plcbc->net->policy->weight);
-  s.plcbc->ref_bias.copy_(s.plcbc->net->policy->bias);
+  if (s.plcbc) snapshot_reference(*s.plcbc);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -194,8 +176,7 @@ UpdateInfo update(OffPolicyState& s) {
     torch::NoGradGuard no_grad;
     torch::Tensor u2;
     if (s.plcbc)
-      u2 = clip_box(s, affine_for_region(s.plcbc->target_weight, s.plcbc->target_bias, b.next_state,
-                                         b.next_region));
+      u2 = clip_box(s, target_action(*s.plcbc, b.next_state, b.next_region, c.tau));
     else
       u2 = squash(s, mlp_forward(s.actor_target, b.next_state_f));
     if (c.target_noise > 0) {  // TD3 target-policy smoothing
@@ -231,38 +212,34 @@ UpdateInfo update(OffPolicyState& s) {
   //    PLCBC: each sample uses the policy of its own region only, so a region's parameters get
   //    gradient only from transitions in that region's buffer.
   const auto critic0 = s.critics[0].flat.detach();
-  torch::Tensor loss;
-  std::vector<torch::Tensor> params;
   if (s.plcbc) {
+    // Only the regions present in the batch take part (see rl/plcbc_actor.h): their parameters
+    // as leaf copies, per-region Adam, lazy exact soft target updates.
     auto& a = *s.plcbc;
-    const auto mu = a.net->action_for_region(b.state, b.region);  // float64 [B, m]
+    const RegionSubset sub = gather_regions(a, b.region);
+    const auto mu = subset_action(sub, b.state);  // float64 [B, m]
     const auto in_pi = torch::cat({b.state_f, clip_box(s, mu).to(torch::kFloat)}, 1);
-    loss = -mlp_forward(s.critics[0], critic0, in_pi).mean();
+    auto loss = -mlp_forward(s.critics[0], critic0, in_pi).mean();
     if (c.kl_lambda > 0) {
-      const auto mu_old = affine_for_region(a.ref_weight, a.ref_bias, b.state, b.region);
+      const auto mu_old = reference_action(a, sub, b.state);
       const auto kl = ((mu - mu_old).square() * s.kl_inv_two_sigma2).sum(1).mean();
       loss = loss + c.kl_lambda * kl.to(torch::kFloat);
     }
-    params = {a.net->policy->weight, a.net->policy->bias};
+    const auto grads = torch::autograd::grad({loss}, {sub.weight, sub.bias});
+    apply_actor_step(a, sub, grads[0], grads[1], {c.actor_lr}, c.tau);
   } else {
     const auto mu = squash(s, mlp_forward(s.actor, b.state_f));
-    loss = -mlp_forward(s.critics[0], critic0, torch::cat({b.state_f, mu}, 1)).mean();
-    params = {s.actor.flat};
+    const auto loss = -mlp_forward(s.critics[0], critic0, torch::cat({b.state_f, mu}, 1)).mean();
+    const auto grads = torch::autograd::grad({loss}, {s.actor.flat});
+    adam_step(s.actor_opt, {s.actor.flat}, grads);
+    soft_update(s.actor_target.flat, s.actor.flat, c.tau);
   }
-  const auto grads = torch::autograd::grad({loss}, params);
-  adam_step(s.actor_opt, params, grads);
   ++s.actor_updates;
   info.actor_updated = true;
 
-  // 4. Soft target updates (every region's target policy, as in Algorithm 1).
+  // 4. Soft target updates of the critics (the actor's are above).
   for (std::size_t j = 0; j < s.critics.size(); ++j)
     soft_update(s.critic_targets[j].flat, s.critics[j].flat, c.tau);
-  if (s.plcbc) {
-    soft_update(s.plcbc->target_weight, s.plcbc->net->policy->weight, c.tau);
-    soft_update(s.plcbc->target_bias, s.plcbc->net->policy->bias, c.tau);
-  } else {
-    soft_update(s.actor_target.flat, s.actor.flat, c.tau);
-  }
   return info;
 }
 
@@ -272,17 +249,12 @@ UpdateInfo update(OffPolicyState& s) {
 
 void save_off_policy(torch::serialize::OutputArchive& ar, const OffPolicyState& s) {
   if (s.plcbc) {
-    ar.write("plcbc.weight", s.plcbc->net->policy->weight.detach());
-    ar.write("plcbc.bias", s.plcbc->net->policy->bias.detach());
-    ar.write("plcbc.target_weight", s.plcbc->target_weight);
-    ar.write("plcbc.target_bias", s.plcbc->target_bias);
-    ar.write("plcbc.ref_weight", s.plcbc->ref_weight);
-    ar.write("plcbc.ref_bias", s.plcbc->ref_bias);
+    save_plcbc_actor(ar, *s.plcbc);
   } else {
     save_mlp(ar, "actor", s.actor);
     save_mlp(ar, "actor_target", s.actor_target);
+    save_adam(ar, "actor_opt", s.actor_opt);
   }
-  save_adam(ar, "actor_opt", s.actor_opt);
   for (std::size_t j = 0; j < s.critics.size(); ++j) {
     save_mlp(ar, "critic" + std::to_string(j), s.critics[j]);
     save_mlp(ar, "critic_target" + std::to_string(j), s.critic_targets[j]);
@@ -297,22 +269,12 @@ void save_off_policy(torch::serialize::OutputArchive& ar, const OffPolicyState& 
 
 void load_off_policy(torch::serialize::InputArchive& ar, OffPolicyState& s) {
   if (s.plcbc) {
-    torch::Tensor t;
-    auto read = [&](const char* key, torch::Tensor& dst) {
-      ar.read(key, t);
-      assign(dst, t, key);
-    };
-    read("plcbc.weight", s.plcbc->net->policy->weight);
-    read("plcbc.bias", s.plcbc->net->policy->bias);
-    read("plcbc.target_weight", s.plcbc->target_weight);
-    read("plcbc.target_bias", s.plcbc->target_bias);
-    read("plcbc.ref_weight", s.plcbc->ref_weight);
-    read("plcbc.ref_bias", s.plcbc->ref_bias);
+    load_plcbc_actor(ar, *s.plcbc);
   } else {
     load_mlp(ar, "actor", s.actor);
     load_mlp(ar, "actor_target", s.actor_target);
+    load_adam(ar, "actor_opt", s.actor_opt);
   }
-  load_adam(ar, "actor_opt", s.actor_opt);
   for (std::size_t j = 0; j < s.critics.size(); ++j) {
     load_mlp(ar, "critic" + std::to_string(j), s.critics[j]);
     load_mlp(ar, "critic_target" + std::to_string(j), s.critic_targets[j]);

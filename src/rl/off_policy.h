@@ -7,19 +7,12 @@
 
 #include "clone/plcbc_network.h"
 #include "envs/env.h"
+#include "rl/plcbc_actor.h"
 #include "rl/replay_buffer.h"
 #include "rl/rl_config.h"
 #include "rl/tensor_net.h"
 
 namespace plcbc::rl {
-
-/// The PLCBC actor: the clone's network with its location part frozen, one target policy per
-/// region (batched [N_p, m, n] / [N_p, m]) and the reference policy pi_old of the KL term.
-struct PlcbcActor {
-  PlcbcNetwork net{nullptr};
-  torch::Tensor target_weight, target_bias;  // float64, no grad
-  torch::Tensor ref_weight, ref_bias;        // float64, no grad: pi_old
-};
 
 /// Everything the off-policy core (DDPG / TD3 / PLCBC-DDPG) learns and samples with.
 /// The actor is an MLP (tanh-squashed to the env's action box) or, when `plcbc` is set, the
@@ -34,7 +27,7 @@ struct OffPolicyState {
   torch::Tensor kl_inv_two_sigma2;    // float64 [m]: 1 / (2 sigma_j^2)
   std::optional<PlcbcActor> plcbc;    // set for PLCBC-DDPG
   FlatMlp actor, actor_target;        // MLP actor (DDPG, SP+DDPG)
-  AdamState actor_opt;
+  AdamState actor_opt;                // MLP actor only (the PLCBC actor has per-region Adam)
   std::vector<FlatMlp> critics, critic_targets;
   std::vector<AdamState> critic_opts;
   ReplayBuffer buffer;
@@ -47,8 +40,10 @@ struct OffPolicyState {
 OffPolicyState make_off_policy(const OffPolicyConfig& cfg, const Env& env, std::uint64_t seed);
 /// PLCBC actor from the clone of the explicit law: acts on env.mpc_parameter(), outputs u0 in
 /// the MPC's coordinates (mapped by env.action_from_mpc), one replay buffer per region.
+/// `locator` (of the clone's law, optional) makes locating one state cheap at any N_p.
 OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env, PlcbcNetwork clone,
-                                     std::uint64_t seed);
+                                     std::uint64_t seed,
+                                     std::shared_ptr<const FlatLocator> locator = nullptr);
 
 /// What the actor and the critic see: the observation, or the MPC parameter for PLCBC.
 Eigen::VectorXd actor_input(const OffPolicyState& s, const Env& env, const Eigen::VectorXd& obs);

@@ -12,9 +12,10 @@ namespace plcbc::rl {
 SupervisedData mpc_dataset(const Env& proto, const PwaLaw& law, const SupervisedConfig& cfg) {
   auto env = proto.clone();
   std::vector<Eigen::VectorXd> obs, act;
+  const FlatLocator locator(law);
   auto label = [&](const Eigen::VectorXd& o) {
     obs.push_back(o);
-    act.push_back(env->action_from_mpc(mpc_u0(law, env->mpc_parameter())));
+    act.push_back(env->action_from_mpc(mpc_u0(law, locator, env->mpc_parameter())));
   };
   for (int i = 0; i < cfg.rollout_episodes; ++i) {
     Eigen::VectorXd o = env->reset(2'000'000ULL + static_cast<std::uint64_t>(i));

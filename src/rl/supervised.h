@@ -15,7 +15,7 @@ struct SupervisedData {
 };
 
 /// MPC rollouts (env seeds 2'000'000 + i, noise free) plus start states env.reset(3'000'000 + i),
-/// each labelled with env.action_from_mpc(mpc_u0(law, env.mpc_parameter())).
+/// each labelled with the explicit MPC's action there (mpc_u0, mapped by env.action_from_mpc).
 SupervisedData mpc_dataset(const Env& env, const PwaLaw& law, const SupervisedConfig& cfg);
 
 /// SP+DDPG's pre-training: minimises mean ||pi(o) - u_mpc||^2 over the data set with Adam

@@ -185,6 +185,10 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
     }
   }
   finish(display);
+  // The trained policy's first evaluation episode, step by step (Fig. 6 plots its traffic
+  // occupancy); rewritten on every completed invocation, so a resumed run ends with it too.
+  const RolloutResult last = evaluation_episode(*agent, env, cfg.eval_seed);
+  write_file_atomic((dir / "final_episode.csv").string(), rollout_csv(env, last));
   result.rows = rows;
   return result;
 }

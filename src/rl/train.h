@@ -12,7 +12,9 @@
 namespace plcbc::rl {
 
 /// What `plcbc train` asks for. Files in DIR: config.yaml (resolved), law.json (plcbc, sp-ddpg,
-/// mpc), progress.csv (after every episode), checkpoint.pt (every K episodes and at the end).
+/// mpc), progress.csv (after every episode), checkpoint.pt (every K episodes and at the end),
+/// final_episode.csv (the trained policy's evaluation episode on seed eval_seed, in
+/// `plcbc rollout`'s trajectory format, written when the run completes).
 struct TrainOptions {
   Algo algo = Algo::Ddpg;
   int64_t episodes = 0;  // M
