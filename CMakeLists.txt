@@ -48,7 +48,7 @@ target_compile_options(plcbc_envs PRIVATE -Wall -Wextra)
 # --- Experiment orchestration (runs `plcbc train` as processes; no libtorch) ---
 plcbc_folder_sources(EXP_SRC experiments)
 add_library(plcbc_experiments STATIC ${EXP_SRC})
-target_link_libraries(plcbc_experiments PUBLIC plcbc_empc)
+target_link_libraries(plcbc_experiments PUBLIC plcbc_empc plcbc_envs)
 target_compile_options(plcbc_experiments PRIVATE -Wall -Wextra)
 
 # --- Learning side: clone -> rl (libtorch) ---

@@ -8,6 +8,7 @@
 #include "experiments/report.h"
 #include "experiments/run_queue.h"
 #include "experiments/study.h"
+#include "experiments/study_laws.h"
 
 namespace {
 
@@ -32,6 +33,7 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
   }
   const int jobs =
       a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  prepare_laws(runs, a.out, jobs);
   std::cout << "reproduce " << a.experiment << ": " << runs.size() << " runs, " << jobs
             << " at a time, in " << runs_dir << std::endl;
   const QueueResult q = run_all(runs, runs_dir, self_executable(), jobs);

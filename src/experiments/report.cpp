@@ -173,6 +173,19 @@ StudyResult analyse_study(const StudySpec& spec, const std::string& out_dir,
                           (dir / "summary.csv").string() + "' '" + fig + "' '" + spec.title +
                           "' > '" + (dir / "plot.log").string() + "' 2>&1";
   if (std::system(cmd.c_str()) == 0) res.figures.push_back(spec.name + "/" + spec.figure);
+
+  // Fig. 6 (traffic): link occupancy of seed 0's final evaluation episode, MPC vs PLCBC.
+  if (spec.name == "traffic") {
+    const fs::path mpc_csv = fs::path(runs_dir) / "traffic__mpc__s0" / "final_episode.csv";
+    const fs::path plcbc_csv = fs::path(runs_dir) / "traffic__plcbc__s0" / "final_episode.csv";
+    if (fs::exists(mpc_csv) && fs::exists(plcbc_csv)) {
+      const std::string occ = "/usr/bin/python3 '" + source_dir + "/scripts/plot_occupancy.py' '" +
+                              mpc_csv.string() + "' '" + plcbc_csv.string() + "' '" +
+                              (dir / "fig6_occupancy.png").string() + "' >> '" +
+                              (dir / "plot.log").string() + "' 2>&1";
+      if (std::system(occ.c_str()) == 0) res.figures.push_back(spec.name + "/fig6_occupancy.png");
+    }
+  }
   return res;
 }
 

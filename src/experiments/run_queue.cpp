@@ -40,6 +40,7 @@ pid_t spawn_run(const RunSpec& r, const fs::path& dir, const std::string& binary
     std::snprintf(buf, sizeof buf, "%g", r.mass_error);
     args.insert(args.end(), {"--mass-error", buf});
   }
+  if (!r.law_path.empty()) args.insert(args.end(), {"--law", r.law_path});
   if (has_checkpoint(dir)) args.push_back("--resume");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

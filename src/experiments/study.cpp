@@ -22,7 +22,7 @@ StudySpec study(const std::string& name, const std::string& env, int episodes,
   for (double eps : mass_errors) {
     for (const std::string& algo : algos) {
       for (int seed = 0; seed < seeds; ++seed) {
-        s.runs.push_back(RunSpec{env, algo, eps, seed, episodes});
+        s.runs.push_back(RunSpec{env, algo, eps, seed, episodes, ""});
       }
     }
   }

@@ -11,6 +11,7 @@ struct RunSpec {
   double mass_error = 0.0;  // quadcopter only: the true mass is lower by this fraction
   int seed = 0;
   int episodes = 0;
+  std::string law_path;  // explicit law to pass as --law (set by prepare_laws); empty = none
 
   /// Directory name under DIR/runs/, e.g. "quadcopter__plcbc__eps0.1__s2". Runs shared between
   /// studies (quadcopter eps 0 in Fig. 3b and Fig. 4) have the same name and run once.

@@ -1,0 +1,51 @@
+#include "experiments/study_laws.h"
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "common/errors.h"
+#include "control/condense.h"
+#include "envs/make_env.h"
+#include "mpqp/mpqp_solver.h"
+#include "pwa/law_io.h"
+
+namespace plcbc::exp {
+namespace fs = std::filesystem;
+
+bool run_needs_law(const RunSpec& r) {
+  return r.algo == "plcbc" || r.algo == "sp-ddpg" || r.algo == "mpc";
+}
+
+void prepare_laws(std::vector<RunSpec>& runs, const std::string& out_dir, int threads) {
+  std::map<std::string, std::string> path_of;  // env -> law file
+  for (RunSpec& r : runs) {
+    if (!run_needs_law(r)) continue;
+    auto it = path_of.find(r.env);
+    if (it == path_of.end()) {
+      const fs::path path = fs::path(out_dir) / "laws" / (r.env + ".json");
+      if (!fs::exists(path)) {
+        fs::create_directories(path.parent_path());
+        const auto env = make_env(r.env);
+        const MpcProblem problem = env->mpc_problem();
+        std::cout << "solving the explicit MPC of " << r.env << " once for all its runs ("
+                  << threads << " threads)..." << std::endl;
+        MpqpSettings settings;
+        settings.threads = threads;
+        settings.time_limit_s = 3600;
+        MpqpSolution sol = solve_mpqp(condense(problem), settings);
+        if (sol.info.status != MpqpStatus::Solved)
+          throw InputError("explicit MPC of " + r.env +
+                           " did not finish: " + to_string(sol.info.status));
+        std::cout << "  " << sol.regions.size() << " regions in " << sol.info.solve_time_s
+                  << " s -> " << path.string() << std::endl;
+        save_law(PwaLaw{problem, std::move(sol.regions), sol.info}, path.string());
+      }
+      it = path_of.emplace(r.env, path.string()).first;
+    }
+    r.law_path = it->second;
+  }
+}
+
+}  // namespace plcbc::exp
