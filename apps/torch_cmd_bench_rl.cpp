@@ -41,20 +41,23 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
                               {"updates_per_second", c.updates_per_second},
                               {"cpu_seconds", c.cpu_seconds},
                               {"updates_per_cpu_second", c.updates_per_cpu_second},
+                              {"update_only_per_cpu_second", c.update_only_per_cpu_second},
                               {"law_seconds", c.law_seconds},
                               {"law_status", c.law_status},
                               {"error", c.error}});
       j["updates_per_second"] = cases.front().updates_per_second;  // DDPG, the headline figure
       std::cout << j.dump(2) << "\n";
     } else {
-      std::printf("%-18s %8s %8s %9s %12s\n", "case", "regions", "updates", "seconds", "updates/s");
+      std::printf("%-18s %8s %8s %9s %12s %14s %14s\n", "case", "regions", "updates", "seconds",
+                  "updates/s", "updates/CPU-s", "update only/s");
       for (const auto& c : cases)
         if (!c.error.empty())
           std::printf("%-18s unavailable: %s\n", c.name.c_str(), c.error.c_str());
         else
-          std::printf("%-18s %8lld %8lld %9.3f %12.1f %14.1f\n", c.name.c_str(),
+          std::printf("%-18s %8lld %8lld %9.3f %12.1f %14.1f %14.1f\n", c.name.c_str(),
                       static_cast<long long>(c.regions), static_cast<long long>(c.updates),
-                      c.seconds, c.updates_per_second, c.updates_per_cpu_second);
+                      c.seconds, c.updates_per_second, c.updates_per_cpu_second,
+                      c.update_only_per_cpu_second);
     }
     plcbc::cli::set_exit_status(0);
   });

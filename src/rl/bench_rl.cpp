@@ -5,12 +5,14 @@
 #include <chrono>
 #include <ctime>
 
+#include "clone/build_clone.h"
 #include "common/errors.h"
 #include "control/condense.h"
 #include "envs/make_env.h"
 #include "mpqp/mpqp_solver.h"
 #include "pwa/law_io.h"
 #include "rl/agent.h"
+#include "rl/off_policy.h"
 
 namespace plcbc::rl {
 
@@ -40,6 +42,31 @@ PwaLaw law_of(const Env& env, const std::string& path, double time_limit, double
   return law;
 }
 
+double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+/// update() alone, 1000 times, on a buffer filled by one exploring episode.
+double update_only_rate(OffPolicyState s, const Env& proto) {
+  auto env = proto.clone();
+  Eigen::VectorXd x = actor_input(s, *env, env->reset(7));
+  int64_t r = region_of(s, x);
+  for (int t = 0; t < env->max_steps(); ++t) {
+    const Eigen::VectorXd u = explore_action(s, x, r);
+    const StepResult res = env->step(env_action(s, *env, u));
+    const Eigen::VectorXd x2 = actor_input(s, *env, res.observation);
+    const int64_t r2 = region_of(s, x2);
+    add(s.buffer, {x, u, res.reward, x2, res.terminated, r, r2});
+    x = x2;
+    r = r2;
+    if (res.terminated || res.truncated)
+      x = actor_input(s, *env, env->reset(8 + t)), r = region_of(s, x);
+  }
+  for (int k = 0; k < 50; ++k) update(s);  // warm-up
+  constexpr int kUpdates = 1000;
+  const double c0 = cpu_now();
+  for (int k = 0; k < kUpdates; ++k) update(s);
+  return kUpdates / (cpu_now() - c0);
+}
+
 BenchCase run_case(const std::string& name, Algo algo, const Env& env,
                    const std::optional<PwaLaw>& law, int episodes) {
   TrainConfig cfg = default_config(algo);
@@ -61,6 +88,12 @@ BenchCase run_case(const std::string& name, Algo algo, const Env& env,
   c.updates_per_cpu_second = static_cast<double>(agent->updates() - u0) / c.cpu_seconds;
   c.updates = agent->updates() - u0;
   c.updates_per_second = static_cast<double>(c.updates) / c.seconds;
+  const OffPolicyConfig& oc = cfg.off_policy;
+  c.update_only_per_cpu_second =
+      law ? update_only_rate(make_plcbc_off_policy(oc, env, build_clone(*law), 1,
+                                                   std::make_shared<const FlatLocator>(*law)),
+                             env)
+          : update_only_rate(make_off_policy(oc, env, 1), env);
   return c;
 }
 

@@ -15,6 +15,9 @@ struct BenchCase {
   double updates_per_second = 0.0;
   double cpu_seconds = 0.0;  // process CPU time of the timed episodes (robust to a busy machine)
   double updates_per_cpu_second = 0.0;
+  /// update() alone on a filled buffer (no env steps, no acting), per CPU-second: separates the
+  /// cost of the update from the cost of locating states while acting.
+  double update_only_per_cpu_second = 0.0;
   double law_seconds = 0.0;  // time to solve the explicit law (PLCBC cases), not timed above
   std::string
       law_status;     // solver status; "time_limit" = a partial law (speed is per region count)

@@ -132,8 +132,11 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
   write_file_atomic((dir / "progress.csv").string(), progress_csv(rows));
 
   const auto t0 = std::chrono::steady_clock::now();
+  // Seconds of the run so far: those of the checkpoint resumed from, plus this invocation's.
+  // (state.seconds is overwritten at every checkpoint, so it must not be the base.)
+  const double seconds_before = state.seconds;
   auto elapsed = [&] {
-    return state.seconds +
+    return seconds_before +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   const ProgressDisplay display = make_display(opts.show_progress, opts.episodes);

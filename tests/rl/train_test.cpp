@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 
 #include "common/errors.h"
 #include "envs/make_env.h"
+#include "envs/rollout.h"
 #include "rl_test_util.h"
 
 namespace plcbc::rl {
@@ -98,6 +100,29 @@ TEST(Train, ProgressCsvHasHeaderAndOneRowPerEpisode) {
   EXPECT_FALSE(parsed[1].eval_return.has_value());
   EXPECT_TRUE(parsed[2].eval_return.has_value());  // every E = 2 episodes
   EXPECT_EQ(parsed[0].steps, 200);
+}
+
+TEST(Train, SecondsColumnIsTheWallTimeEvenWithCheckpointsEveryEpisode) {
+  // A checkpoint after every episode once made the column count earlier intervals again.
+  const auto env = make_env("pendulum");
+  TempDir dir("secs");
+  auto o = options(Algo::Mpc, dir, 12, 4);
+  o.config_files = {write_config(dir, "h.yaml", "train: {eval_every: 100, checkpoint_every: 1}\n")};
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto res = run_training(*env, o);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(res.rows.size(), 12u);
+  for (std::size_t i = 1; i < res.rows.size(); ++i)
+    EXPECT_GE(res.rows[i].seconds, res.rows[i - 1].seconds);
+  EXPECT_LE(res.rows.back().seconds, wall);
+  // Also the file written at the end: the trained policy's evaluation episode, step by step.
+  std::ifstream traj(dir.file("final_episode.csv"));
+  std::string header, line;
+  std::getline(traj, header);
+  EXPECT_EQ(header.rfind("step,", 0), 0u) << header;
+  int steps = 0;
+  while (std::getline(traj, line)) ++steps;
+  EXPECT_EQ(steps, 200);
 }
 
 TEST(Train, PlcbcAtEpisodeZeroEvaluatesExactlyAsMpc) {
