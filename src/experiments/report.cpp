@@ -77,11 +77,11 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
   const auto *p = find(st, "plcbc"), *m = find(st, "mpc"), *d = find(st, "ddpg");
   const auto *sp = find(st, "sp-ddpg"), *ppo = find(st, "dppo");
   if (p && m) {
-    out.push_back(claim(
-        "PLCBC performs well without any training (episode 1 matches MPC)", true,
-        std::abs(p->first_return.mean - m->first_return.mean) <=
-            0.1 * std::abs(m->first_return.mean) + 1e-9,
-        "episode-1 return: PLCBC " + fmt_ci(p->first_return) + ", MPC " + fmt_ci(m->first_return)));
+    out.push_back(claim("PLCBC performs well without any training (it starts as the MPC)", true,
+                        std::abs(p->first_eval.mean - m->first_eval.mean) <=
+                            0.1 * std::abs(m->first_eval.mean) + 1e-9,
+                        "evaluation before training: PLCBC " + fmt_ci(p->first_eval) + ", MPC " +
+                            fmt_ci(m->first_eval)));
     out.push_back(claim(
         "PLCBC improves along the iterations", true, p->final_return.mean > p->first_return.mean,
         "PLCBC first " + fmt_ci(p->first_return) + " -> final " + fmt_ci(p->final_return) +
@@ -116,9 +116,9 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
   }
   if (p && ppo) {
     out.push_back(claim("DPPO learns from scratch and starts far below PLCBC", true,
-                        clearly_above(p->first_return, ppo->first_return),
-                        "episode-1 return: PLCBC " + fmt_ci(p->first_return) + ", DPPO " +
-                            fmt_ci(ppo->first_return)));
+                        clearly_above(p->first_eval, ppo->first_eval),
+                        "evaluation before training: PLCBC " + fmt_ci(p->first_eval) + ", DPPO " +
+                            fmt_ci(ppo->first_eval)));
   }
   return out;
 }
@@ -146,14 +146,17 @@ StudyResult analyse_study(const StudySpec& spec, const std::string& out_dir,
   fs::create_directories(dir);
   write_summary_csv(series, (dir / "summary.csv").string());
 
-  // Threshold: within 10 % of the (model-exact) MPC baseline's final return.
-  const std::string mpc = spec.by_mass_error ? "mpc@0" : "mpc";
-  double ref = std::numeric_limits<double>::quiet_NaN();
+  // Threshold: within 20 % of the best final return any series reached in this study. (The MPC
+  // is no reference on the pendulum: a linear MPC cannot swing it up, so "near the MPC" would be
+  // reached by every learner at once.)
+  double ref = -std::numeric_limits<double>::infinity();
   for (const auto& s : series) {
-    if (s.series == mpc) ref = series_stats(s, 0).final_return.mean;
+    const double f = series_stats(s, 0).final_return.mean;
+    if (std::isfinite(f)) ref = std::max(ref, f);
   }
-  res.threshold = std::isfinite(ref) ? ref - 0.1 * std::abs(ref) : 0.0;
-  res.threshold_rule = "trailing 10-episode mean return >= MPC's final return - 10 % of its size";
+  res.threshold = std::isfinite(ref) ? ref - 0.2 * std::abs(ref) : 0.0;
+  res.threshold_rule =
+      "trailing 10-episode mean return >= the best series' final return - 20 % of its size";
   for (const auto& s : series) res.stats.push_back(series_stats(s, res.threshold));
   res.claims = judge_claims(spec, res.stats);
   if (const auto* p = find(res.stats, spec.by_mass_error ? "plcbc@0" : "plcbc")) {

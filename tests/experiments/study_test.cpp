@@ -10,6 +10,7 @@
 #include "common/errors.h"
 #include "experiments/report.h"
 #include "experiments/run_queue.h"
+#include "experiments/study_laws.h"
 
 namespace plcbc::exp {
 namespace {
@@ -96,6 +97,32 @@ TEST(RunQueue, RunsSkipsAndReportsFailures) {
   EXPECT_EQ(b.skipped, 2);
   EXPECT_EQ(b.finished, 0);
   EXPECT_EQ(b.failed.size(), 1u);
+}
+
+}  // namespace
+}  // namespace plcbc::exp
+
+namespace plcbc::exp {
+namespace {
+
+TEST(StudyLaws, EachEnvSolvedOnceAndPassedToTheRunsThatNeedIt) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "plcbc_study_laws_test";
+  fs::remove_all(dir);
+  std::vector<RunSpec> runs = {{"pendulum", "plcbc", 0, 0, 3, ""},
+                               {"pendulum", "mpc", 0, 1, 3, ""},
+                               {"pendulum", "ddpg", 0, 0, 3, ""}};
+  prepare_laws(runs, dir.string(), 1);
+  const fs::path law = dir / "laws" / "pendulum.json";
+  ASSERT_TRUE(fs::exists(law));
+  EXPECT_EQ(runs[0].law_path, law.string());
+  EXPECT_EQ(runs[1].law_path, law.string());
+  EXPECT_TRUE(runs[2].law_path.empty());  // DDPG does not use the law
+  // A second call (an interrupted reproduce started again) reuses the file.
+  const auto written = fs::last_write_time(law);
+  prepare_laws(runs, dir.string(), 1);
+  EXPECT_EQ(fs::last_write_time(law), written);
+  fs::remove_all(dir);
 }
 
 }  // namespace
