@@ -1,6 +1,8 @@
 #!/usr/bin/python3
-"""Training curves like the paper's Figs. 3-5: cumulative reward per episode, mean across seeds
-with the 95 % confidence band, one line per series.
+"""Training curves like the paper's Figs. 3-5, mean across seeds with the 95 % confidence band,
+one line per series. Left: cumulative reward of each training episode (the paper's axis;
+exploration on, random start states). Right: the deterministic evaluation return (fixed start
+states, no exploration noise), which shows what the policy has learnt with far less noise.
 Usage: /usr/bin/python3 scripts/plot_study.py SUMMARY.csv OUT.png TITLE"""
 import csv
 import sys
@@ -12,33 +14,39 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 summary, out, title = sys.argv[1], sys.argv[2], sys.argv[3]
-series = defaultdict(lambda: ([], [], []))
+train = defaultdict(lambda: ([], [], []))
+evals = defaultdict(lambda: ([], [], []))
 with open(summary) as f:
     for row in csv.DictReader(f):
-        if not row["return_mean"]:
-            continue
-        # progress.csv counts episodes from 0; the paper's axis starts at 1.
-        ep, mean = float(row["episode"]) + 1, float(row["return_mean"])
-        ci = float(row["return_ci95"]) if row["return_ci95"] else 0.0
-        s = series[row["series"]]
-        s[0].append(ep)
-        s[1].append(mean)
-        s[2].append(ci)
+        # progress.csv counts episodes from 0; the paper's axis starts at 1. An evaluation in row
+        # e ran before episode e: it is plotted at e episodes trained.
+        for store, key, ep in ((train, "return", float(row["episode"]) + 1),
+                               (evals, "eval_return", float(row["episode"]))):
+            if row[key + "_mean"]:
+                s = store[row["series"]]
+                s[0].append(ep)
+                s[1].append(float(row[key + "_mean"]))
+                s[2].append(float(row[key + "_ci95"]) if row[key + "_ci95"] else 0.0)
 
 labels = {"ddpg": "DDPG", "mpc": "MPC", "sp-ddpg": "SP+DDPG", "plcbc": "PLCBC", "dppo": "DPPO"}
-fig, ax = plt.subplots(figsize=(7, 4.5))
-for name, (ep, mean, ci) in series.items():
-    algo, _, eps = name.partition("@")
-    label = labels.get(algo, algo) + (f" (eps {eps})" if eps else "")
-    (line,) = ax.plot(ep, mean, label=label, linewidth=1.4)
-    lo = [m - c for m, c in zip(mean, ci)]
-    hi = [m + c for m, c in zip(mean, ci)]
-    ax.fill_between(ep, lo, hi, color=line.get_color(), alpha=0.2, linewidth=0)
-ax.set_xlabel("Episode")
-ax.set_ylabel("Cumulative reward")
-ax.set_title(title)
-ax.grid(alpha=0.3)
-ax.legend()
+fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
+colors = {}
+for ax, store, heading in ((axes[0], train, "training episodes"),
+                           (axes[1], evals, "deterministic evaluation")):
+    for name, (ep, mean, ci) in store.items():
+        algo, _, eps = name.partition("@")
+        label = labels.get(algo, algo) + (f" (eps {eps})" if eps else "")
+        (line,) = ax.plot(ep, mean, label=label, linewidth=1.4, color=colors.get(name),
+                          marker="." if store is evals else None)
+        colors[name] = line.get_color()
+        lo = [m - c for m, c in zip(mean, ci)]
+        hi = [m + c for m, c in zip(mean, ci)]
+        ax.fill_between(ep, lo, hi, color=line.get_color(), alpha=0.2, linewidth=0)
+    ax.set_xlabel("Episode" if store is train else "Episodes trained")
+    ax.set_ylabel("Cumulative reward")
+    ax.set_title(f"{title}: {heading}")
+    ax.grid(alpha=0.3)
+axes[0].legend()
 fig.tight_layout()
 fig.savefig(out, dpi=120)
 print(out)
