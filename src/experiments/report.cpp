@@ -88,14 +88,17 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
             " (MPC final " + fmt_ci(m->final_return) + ")"));
   }
   if (p && d) {
-    out.push_back(claim(
-        "DDPG needs many more episodes than PLCBC to reach a good return", true,
-        p->seeds_reaching > 0 && (d->seeds_reaching < d->seeds ||
-                                  d->episodes_to_threshold.mean > p->episodes_to_threshold.mean),
-        "episodes to threshold: PLCBC " + fmt_ci(p->episodes_to_threshold) + " (" +
-            std::to_string(p->seeds_reaching) + "/" + std::to_string(p->seeds) + " seeds), DDPG " +
-            fmt_ci(d->episodes_to_threshold) + " (" + std::to_string(d->seeds_reaching) + "/" +
-            std::to_string(d->seeds) + " seeds)"));
+    out.push_back(claim("DDPG needs many more episodes than PLCBC to reach a good return", true,
+                        // "Many more": DDPG reaches the threshold in fewer seeds, or its interval
+                        // of episodes lies wholly above PLCBC's (a lower mean alone is not enough).
+                        p->seeds_reaching == p->seeds &&
+                            (d->seeds_reaching < d->seeds ||
+                             clearly_above(d->episodes_to_threshold, p->episodes_to_threshold)),
+                        "episodes to threshold: PLCBC " + fmt_ci(p->episodes_to_threshold) + " (" +
+                            std::to_string(p->seeds_reaching) + "/" + std::to_string(p->seeds) +
+                            " seeds), DDPG " + fmt_ci(d->episodes_to_threshold) + " (" +
+                            std::to_string(d->seeds_reaching) + "/" + std::to_string(d->seeds) +
+                            " seeds)"));
     out.push_back(claim(
         "PLCBC is safer while learning (fewer constraint violations than DDPG)", true,
         p->violations.mean < d->violations.mean,

@@ -67,6 +67,25 @@ TEST(Study, ClaimsSayPlainlyWhenABaselineWins) {
   EXPECT_TRUE(improves_checked);
 }
 
+TEST(Study, ManyMoreEpisodesNeedsSeparatedIntervals) {
+  StudySpec spec = make_studies("pendulum", 1)[0];
+  auto verdict = [&](MeanCi plcbc_eps, MeanCi ddpg_eps, int ddpg_reach) {
+    SeriesStats p, d;
+    p.series = "plcbc";
+    d.series = "ddpg";
+    p.seeds = d.seeds = p.seeds_reaching = 5;
+    d.seeds_reaching = ddpg_reach;
+    p.episodes_to_threshold = plcbc_eps;
+    d.episodes_to_threshold = ddpg_eps;
+    for (const auto& c : judge_claims(spec, {p, d}))
+      if (c.claim.rfind("DDPG needs many more episodes", 0) == 0) return c.verdict;
+    return std::string("missing");
+  };
+  EXPECT_EQ(verdict({37.0, 17.5, 5}, {40.2, 8.4, 5}, 5), "not supported");  // overlapping
+  EXPECT_EQ(verdict({12.0, 2.0, 5}, {40.2, 8.4, 5}, 5), "supported");
+  EXPECT_EQ(verdict({37.0, 17.5, 5}, {40.2, 8.4, 3}, 3), "supported");  // DDPG fails 2 seeds
+}
+
 // The queue runs a stand-in for `plcbc train`, marks success with DONE, skips DONE runs on a
 // second call, and reports a failing run without marking it.
 TEST(RunQueue, RunsSkipsAndReportsFailures) {
