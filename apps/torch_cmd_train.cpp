@@ -20,6 +20,7 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
   auto* s = root.add_subcommand("train", "Train a policy with RL and log DIR/progress.csv");
   struct Args {
     std::string env, algo, out, config, law;
+    plcbc::EnvOptions env_options;
     int64_t episodes = 0;
     std::uint64_t seed = 0;
     bool resume = false, quiet = false;
@@ -32,6 +33,8 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
   s->add_option("--out", a->out, "run directory DIR")->required();
   s->add_option("--config", a->config, "hyperparameter YAML overriding the defaults");
   s->add_option("--law", a->law, "explicit law JSON (default: DIR/law.json, else solved)");
+  s->add_option("--mass-error", a->env_options.mass_error,
+                "quadcopter: true mass = (1 - EPS) x model mass (the MPC keeps the model mass)");
   s->add_flag("--resume", a->resume, "continue from DIR/checkpoint.pt");
   s->add_flag("--quiet", a->quiet, "no progress output");
   s->callback([a] {
@@ -43,7 +46,7 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
     o.resume = a->resume;
     o.law_path = a->law;
     o.show_progress = !a->quiet;
-    const auto env = plcbc::make_env(a->env);
+    const auto env = plcbc::make_env(a->env, a->env_options);
     if (auto f = per_env_config(a->env, a->algo); !f.empty()) o.config_files.push_back(f);
     if (!a->config.empty()) o.config_files.push_back(a->config);
     const auto r = plcbc::rl::run_training(*env, o);
