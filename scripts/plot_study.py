@@ -5,6 +5,7 @@ exploration on, random start states). Right: the deterministic evaluation return
 states, no exploration noise), which shows what the policy has learnt with far less noise.
 Usage: /usr/bin/python3 scripts/plot_study.py SUMMARY.csv OUT.png TITLE"""
 import csv
+import math
 import sys
 from collections import defaultdict
 
@@ -42,6 +43,11 @@ for ax, store, heading in ((axes[0], train, "training episodes"),
         lo = [m - c for m, c in zip(mean, ci)]
         hi = [m + c for m, c in zip(mean, ci)]
         ax.fill_between(ep, lo, hi, color=line.get_color(), alpha=0.2, linewidth=0)
+    # Returns spanning many orders of magnitude (a diverging quadcopter costs 1e8 per episode,
+    # the MPC ~6e2) would flatten every good curve onto zero: use a symmetric log axis then.
+    values = sorted(abs(v) for (_, mean, _) in store.values() for v in mean if v == v and v != 0)
+    if values and values[-1] > 1e3 * values[len(values) // 4]:
+        ax.set_yscale("symlog", linthresh=10 ** math.floor(math.log10(values[0])))
     ax.set_xlabel("Episode" if store is train else "Episodes trained")
     ax.set_ylabel("Cumulative reward")
     ax.set_title(f"{title}: {heading}")
