@@ -74,6 +74,9 @@ BenchCase run_case(const std::string& name, Algo algo, const Env& env,
   cfg.off_policy.batch_size = 64;
   cfg.off_policy.random_steps = 0;
   cfg.off_policy.learning_starts = 64;  // the warm-up episode fills past this
+  // The quadcopter's exploration as in configs/rl/quadcopter/*.yaml: with the default 0.1 the
+  // noisy MPC leaves its domain and the case would time point location outside it instead.
+  if (env.name() == "quadcopter") cfg.off_policy.noise_std = 0.02;
   auto agent = make_agent(cfg, env, law, 1);
   agent->train(env, 0, 1);  // warm-up: buffer filling, first updates, allocator
   BenchCase c;
