@@ -57,6 +57,16 @@ Eigen::VectorXd QuadcopterEnv::reset_to(const Eigen::VectorXd& state) {
   return mpc_parameter();
 }
 
+bool QuadcopterEnv::crashed(const Eigen::VectorXd& error) const {
+  const bool tilted = params_.crash_tilt > 0 && (std::fabs(x_[quad::kTheta]) > params_.crash_tilt ||
+                                                 std::fabs(x_[quad::kPhi]) > params_.crash_tilt);
+  bool lost = false;
+  if (params_.crash_error > 0)
+    for (int i : {quad::kX, quad::kY, quad::kZ})
+      lost = lost || std::fabs(error[i]) > params_.crash_error;
+  return tilted || lost || !x_.allFinite();
+}
+
 StepResult QuadcopterEnv::step(const Eigen::VectorXd& action) {
   const Eigen::VectorXd u = checked_clipped_action(name(), action, action_low(), action_high());
   const Eigen::VectorXd e = mpc_parameter();
@@ -70,8 +80,9 @@ StepResult QuadcopterEnv::step(const Eigen::VectorXd& action) {
   StepResult r;
   r.observation = mpc_parameter();
   r.reward = -cost;
-  r.terminated = false;
-  r.truncated = steps_ >= params_.max_steps;
+  r.terminated = crashed(r.observation);
+  if (r.terminated) r.reward -= params_.crash_step_cost * (params_.max_steps - steps_);
+  r.truncated = !r.terminated && steps_ >= params_.max_steps;
   return r;
 }
 

@@ -23,6 +23,14 @@ struct QuadcopterParams {
   double initial_angle_spread = 0.05;
   /// Attitude limit |theta|, |phi| <= this (rad): an MPC state bound and the safety count.
   double max_tilt = M_PI / 6;
+  /// Crash: |theta| or |phi| beyond crash_tilt (the linear model means nothing there), or a
+  /// position error component beyond crash_error (m). The episode terminates and the reward of
+  /// that step also carries crash_step_cost for each step left, so crashing is never cheaper
+  /// than flying on: without it one diverged episode returns ~-1e14 and wrecks every critic,
+  /// and without the penalty termination would reward crashing early. <= 0 disables a test.
+  double crash_tilt = M_PI / 2;
+  double crash_error = 5.0;
+  double crash_step_cost = 100.0;  // the MPC's stage cost averages ~2.7
 };
 
 /// The linearised quadcopter (reference/quadcopter.md) as the plant, tracking a piecewise-
@@ -31,7 +39,8 @@ struct QuadcopterParams {
 /// the tracking error e = x - r_k obeys e+ = A e + B u exactly between waypoint switches (at a
 /// switch e jumps by the waypoint step). Observation and MPC parameter: e. Action: the 4 rotor
 /// deviations, clipped to [-0.9916, 2.4084]. Reward: -(e'Qe + u'Ru) on the error before the step
-/// (the MPC's stage cost). Never terminates; truncated after max_steps.
+/// (the MPC's stage cost). Terminates on a crash (see QuadcopterParams); truncated after
+/// max_steps.
 class QuadcopterEnv : public Env {
  public:
   explicit QuadcopterEnv(QuadcopterParams params = {});
@@ -64,6 +73,9 @@ class QuadcopterEnv : public Env {
   const QuadcopterParams& params() const { return params_; }
 
  private:
+  /// Crash test on the state after a step (error = its tracking error).
+  bool crashed(const Eigen::VectorXd& error) const;
+
   QuadcopterParams params_;
   QuadcopterModel model_;
   QuadcopterPlant plant_;

@@ -30,7 +30,10 @@ TEST(Quadcopter, NominalPlantIsTheModel) {
 }
 
 TEST(Quadcopter, ErrorDynamicsBetweenWaypointSwitches) {
-  QuadcopterEnv env;
+  QuadcopterParams no_crash;  // these inputs tip it over: test the dynamics, not the crash rule
+  no_crash.crash_tilt = 0.0;
+  no_crash.crash_error = 0.0;
+  QuadcopterEnv env(no_crash);
   const MpcProblem p = env.mpc_problem();
   env.reset(3);
   for (int k = 0; k < 39; ++k) {  // inside the first 40-step segment
@@ -113,11 +116,21 @@ TEST(Quadcopter, BoundsSeedingAndBadActions) {
   EXPECT_EQ(big.reward, clipped.reward);
   EXPECT_THROW(a.step(Eigen::Vector4d(0, NAN, 0, 0)), InputError);
   EXPECT_THROW(a.step(Eigen::Vector3d(0, 0, 0)), InputError);
+  // Open loop (u = 0) the initial tilt drifts it more than 5 m away: lost, terminated. Without
+  // the crash rule it runs to the time limit.
+  QuadcopterParams no_crash;
+  no_crash.crash_tilt = 0.0;
+  no_crash.crash_error = 0.0;
+  QuadcopterEnv d(no_crash);
+  d.reset(7);
   for (int k = 0; k < 200; ++k) {
-    const StepResult r = b.step(Eigen::Vector4d::Zero());
+    const StepResult r = d.step(Eigen::Vector4d::Zero());
     EXPECT_FALSE(r.terminated);
     EXPECT_EQ(r.truncated, k == 199);
   }
+  bool lost = false;
+  for (int k = 0; k < 200 && !lost; ++k) lost = b.step(Eigen::Vector4d::Zero()).terminated;
+  EXPECT_TRUE(lost);
 }
 
 TEST(Quadcopter, CountsAttitudeViolations) {
@@ -147,6 +160,49 @@ TEST(Quadcopter, MpcProblem) {
   EXPECT_TRUE(std::isinf(p.x_max[quad::kZ]));
   EXPECT_EQ(p.theta_max[quad::kPsi], 0.5);
   EXPECT_EQ(p.theta_min[quad::kX], -1.0);
+}
+
+}  // namespace
+}  // namespace plcbc
+
+namespace plcbc {
+namespace {
+
+TEST(Quadcopter, CrashTerminatesWithAPenaltyForTheStepsLeft) {
+  QuadcopterParams p;
+  QuadcopterEnv env(p);
+  env.reset(1);
+  // Full thrust on two opposite rotors, none on the others: the attitude runs away.
+  Eigen::VectorXd u(4);
+  u << 2.4084, -0.9916, 2.4084, -0.9916;
+  double ret = 0.0;
+  int steps = 0;
+  StepResult r;
+  do {
+    r = env.step(u);
+    ret += r.reward;
+    ++steps;
+  } while (!r.terminated && !r.truncated);
+  ASSERT_TRUE(r.terminated) << "the quadcopter should crash within " << p.max_steps << " steps";
+  EXPECT_FALSE(r.truncated);
+  EXPECT_LT(steps, p.max_steps);
+  EXPECT_TRUE(std::isfinite(ret));
+  // Crashing costs at least crash_step_cost for every step left.
+  EXPECT_LE(r.reward, -p.crash_step_cost * (p.max_steps - steps));
+
+  // Disabled crash tests: the same actions run to the time limit.
+  QuadcopterParams off = p;
+  off.crash_tilt = 0.0;
+  off.crash_error = 0.0;
+  QuadcopterEnv free_env(off);
+  free_env.reset(1);
+  int n = 0;
+  do {
+    r = free_env.step(u);
+    ++n;
+  } while (!r.terminated && !r.truncated);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_EQ(n, p.max_steps);
 }
 
 }  // namespace
