@@ -195,44 +195,63 @@ StudyResult analyse_study(const StudySpec& spec, const std::string& out_dir,
   return res;
 }
 
+namespace {
+
+std::string study_section(const StudyResult& s, const std::string& command_line) {
+  std::ostringstream md;
+  md << "\n## " << s.spec.title << " (`" << s.spec.name << "`)\n\nCommand: `" << command_line
+     << "`\n\n";
+  if (!s.missing_runs.empty()) {
+    md << "**Missing runs** (no progress.csv): ";
+    for (const auto& r : s.missing_runs) md << "`" << r << "` ";
+    md << "\n\n";
+  }
+  md << "Threshold: " << s.threshold_rule << " = " << fmt(s.threshold) << ".\n\n"
+     << "| series | seeds | eval, first | eval, last | return, episode 1 | final return | "
+        "episodes to threshold | violations during training | wall time (s) |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& st : s.stats) {
+    md << "| " << st.series << " | " << st.seeds << " | " << fmt_ci(st.first_eval) << " | "
+       << fmt_ci(st.last_eval) << " | " << fmt_ci(st.first_return) << " | "
+       << fmt_ci(st.final_return) << " | " << fmt_ci(st.episodes_to_threshold) << " ("
+       << st.seeds_reaching << "/" << st.seeds << ") | " << fmt_ci(st.violations) << " | "
+       << fmt_ci(st.seconds) << " |\n";
+  }
+  md << "\n";
+  for (const auto& f : s.figures) md << "![" << s.spec.title << "](" << f << ")\n\n";
+  md << "Claims of the paper:\n\n";
+  for (const auto& c : s.claims) {
+    md << "- *" << c.claim << "*: **" << c.verdict << "** (" << c.evidence << ")\n";
+  }
+  if (s.baselines_beating_plcbc.empty()) {
+    md << "\nNo baseline ends above PLCBC here.\n";
+  } else {
+    md << "\nBaselines that beat PLCBC here:\n\n";
+    for (const auto& b : s.baselines_beating_plcbc) md << "- " << b << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace
+
 void write_report(const std::vector<StudyResult>& studies, const std::string& out_dir,
                   const std::string& command_line) {
+  // Each study keeps its section in DIR/<study>/report_section.md, so separate `reproduce`
+  // calls into one DIR (quadcopter, then quadcopter-mass-error) add up in REPORT.md.
+  for (const auto& s : studies) {
+    fs::create_directories(fs::path(out_dir) / s.spec.name);
+    write_file_atomic((fs::path(out_dir) / s.spec.name / "report_section.md").string(),
+                      study_section(s, command_line));
+  }
   std::ostringstream md;
-  md << "# PLCBC reproduction report\n\nCommand: `" << command_line << "`\n\n"
+  md << "# PLCBC reproduction report\n\n"
      << "Returns are per-episode cumulative rewards of the training episodes (exploration on);"
      << " ± is the 95 % confidence half-width across seeds (Student t). \"Final\" is the mean of"
      << " the last 10 % of episodes. \"Eval\" is the mean return of deterministic episodes on"
      << " fixed seeds, before training (first) and at the last evaluation (last).\n";
-  for (const auto& s : studies) {
-    md << "\n## " << s.spec.title << " (`" << s.spec.name << "`)\n\n";
-    if (!s.missing_runs.empty()) {
-      md << "**Missing runs** (no progress.csv): ";
-      for (const auto& r : s.missing_runs) md << "`" << r << "` ";
-      md << "\n\n";
-    }
-    md << "Threshold: " << s.threshold_rule << " = " << fmt(s.threshold) << ".\n\n"
-       << "| series | seeds | eval, first | eval, last | return, episode 1 | final return | "
-          "episodes to threshold | violations during training | wall time (s) |\n"
-          "|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& st : s.stats) {
-      md << "| " << st.series << " | " << st.seeds << " | " << fmt_ci(st.first_eval) << " | "
-         << fmt_ci(st.last_eval) << " | " << fmt_ci(st.first_return) << " | "
-         << fmt_ci(st.final_return) << " | " << fmt_ci(st.episodes_to_threshold) << " ("
-         << st.seeds_reaching << "/" << st.seeds << ") | " << fmt_ci(st.violations) << " | "
-         << fmt_ci(st.seconds) << " |\n";
-    }
-    md << "\n";
-    for (const auto& f : s.figures) md << "![" << s.spec.title << "](" << f << ")\n\n";
-    md << "Claims of the paper:\n\n";
-    for (const auto& c : s.claims) {
-      md << "- *" << c.claim << "*: **" << c.verdict << "** (" << c.evidence << ")\n";
-    }
-    if (s.baselines_beating_plcbc.empty()) {
-      md << "\nNo baseline ends above PLCBC here.\n";
-    } else {
-      md << "\nBaselines that beat PLCBC here:\n\n";
-      for (const auto& b : s.baselines_beating_plcbc) md << "- " << b << "\n";
-    }
+  for (const auto& spec : make_studies("all", 1)) {
+    const fs::path section = fs::path(out_dir) / spec.name / "report_section.md";
+    if (fs::exists(section)) md << read_file(section.string());
   }
   write_file_atomic((fs::path(out_dir) / "REPORT.md").string(), md.str());
 }

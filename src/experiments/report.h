@@ -34,7 +34,8 @@ StudyResult analyse_study(const StudySpec& spec, const std::string& out_dir,
 /// The paper's claims for this study, judged from the series figures.
 std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<SeriesStats>& st);
 
-/// DIR/REPORT.md (atomic write).
+/// DIR/<study>/report_section.md for each study, then DIR/REPORT.md: the sections of every
+/// study present in DIR, in the paper's order (atomic writes).
 void write_report(const std::vector<StudyResult>& studies, const std::string& out_dir,
                   const std::string& command_line);
 

@@ -44,21 +44,14 @@ class OffPolicyAgent : public Agent {
     Eigen::VectorXd x = actor_input(s_, *env, obs);
     int64_t region = region_of(s_, x);
     for (int t = 0; t < env->max_steps(); ++t) {
-      // Act: locate x's region, its policy plus exploration noise (Algorithm 1, lines 8-9).
-      const Eigen::VectorXd u = explore_action(s_, x, region);
-      const StepResult res = env->step(env_action(s_, *env, u));
-      const Eigen::VectorXd x2 = actor_input(s_, *env, res.observation);
-      const int64_t region2 = region_of(s_, x2);
-      // Store in the buffer of x_t's region (line 11), then learn (lines 12-13).
-      add(s_.buffer, {x, u, res.reward, x2, res.terminated, region, region2});
-      ++s_.env_steps;
+      // Act with exploration, store in the buffer of x_t's region (Algorithm 1, lines 8-11),
+      // then learn (lines 12-13).
+      const StepResult res = explore_step(s_, *env, x, region);
       if (s_.buffer.size() >= s_.cfg.learning_starts)
         for (int k = 0; k < s_.cfg.updates_per_step; ++k) update(s_);
       st.ret += res.reward;
       st.violations += env->last_step_violations();
       ++st.steps;
-      x = x2;
-      region = region2;
       if (res.terminated || res.truncated) break;
     }
     return {st};

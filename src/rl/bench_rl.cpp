@@ -50,15 +50,11 @@ double update_only_rate(OffPolicyState s, const Env& proto) {
   Eigen::VectorXd x = actor_input(s, *env, env->reset(7));
   int64_t r = region_of(s, x);
   for (int t = 0; t < env->max_steps(); ++t) {
-    const Eigen::VectorXd u = explore_action(s, x, r);
-    const StepResult res = env->step(env_action(s, *env, u));
-    const Eigen::VectorXd x2 = actor_input(s, *env, res.observation);
-    const int64_t r2 = region_of(s, x2);
-    add(s.buffer, {x, u, res.reward, x2, res.terminated, r, r2});
-    x = x2;
-    r = r2;
-    if (res.terminated || res.truncated)
-      x = actor_input(s, *env, env->reset(8 + t)), r = region_of(s, x);
+    const StepResult res = explore_step(s, *env, x, r);
+    if (res.terminated || res.truncated) {
+      x = actor_input(s, *env, env->reset(8 + t));
+      r = region_of(s, x);
+    }
   }
   for (int k = 0; k < 50; ++k) update(s);  // warm-up
   constexpr int kUpdates = 1000;

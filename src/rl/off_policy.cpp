@@ -156,6 +156,18 @@ Eigen::VectorXd env_action(const OffPolicyState& s, const Env& env, const Eigen:
   return s.plcbc ? env.action_from_mpc(u) : u;
 }
 
+StepResult explore_step(OffPolicyState& s, Env& env, Eigen::VectorXd& x, int64_t& region) {
+  const Eigen::VectorXd u = explore_action(s, x, region);
+  StepResult res = env.step(env_action(s, env, u));
+  Eigen::VectorXd x2 = actor_input(s, env, res.observation);
+  const int64_t region2 = region_of(s, x2);
+  add(s.buffer, {x, u, res.reward, x2, res.terminated, region, region2});
+  ++s.env_steps;
+  x = std::move(x2);
+  region = region2;
+  return res;
+}
+
 void snapshot_reference(OffPolicyState& s) {
   if (s.plcbc) snapshot_reference(*s.plcbc);
 }

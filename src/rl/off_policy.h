@@ -56,6 +56,11 @@ Eigen::VectorXd explore_action(OffPolicyState& s, const Eigen::VectorXd& x, int6
 /// Actor coordinates -> env action.
 Eigen::VectorXd env_action(const OffPolicyState& s, const Env& env, const Eigen::VectorXd& u);
 
+/// One exploring environment step (Algorithm 1, lines 8-11): act on x (in `region`) with
+/// exploration, step the env, and store the transition in the buffer of x's region. Advances x
+/// and region to the next state's; counts the step. No learning.
+StepResult explore_step(OffPolicyState& s, Env& env, Eigen::VectorXd& x, int64_t& region);
+
 /// Sets pi_old of the KL term to the current policy (kl_reference "previous").
 void snapshot_reference(OffPolicyState& s);
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 
+#include "common/atomic_file.h"
 #include "common/errors.h"
 #include "experiments/report.h"
 #include "experiments/run_queue.h"
@@ -141,6 +142,30 @@ TEST(StudyLaws, EachEnvSolvedOnceAndPassedToTheRunsThatNeedIt) {
   const auto written = fs::last_write_time(law);
   prepare_laws(runs, dir.string(), 1);
   EXPECT_EQ(fs::last_write_time(law), written);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace plcbc::exp
+
+namespace plcbc::exp {
+namespace {
+
+TEST(Report, SeparateCallsIntoOneDirAddUp) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "plcbc_report_test";
+  fs::remove_all(dir);
+  StudyResult quad, mass;
+  quad.spec = make_studies("quadcopter", 1)[0];
+  mass.spec = make_studies("quadcopter-mass-error", 1)[0];
+  write_report({quad}, dir.string(), "plcbc reproduce quadcopter");
+  write_report({mass}, dir.string(), "plcbc reproduce quadcopter-mass-error");
+  const std::string md = read_file((dir / "REPORT.md").string());
+  const auto a = md.find(quad.spec.title), b = md.find(mass.spec.title);
+  EXPECT_NE(a, std::string::npos) << md;
+  EXPECT_NE(b, std::string::npos) << md;
+  EXPECT_LT(a, b);  // the paper's order
+  EXPECT_NE(md.find("Command: `plcbc reproduce quadcopter`"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -38,13 +38,7 @@ TEST(PlcbcRouting, TransitionsGoToTheBufferOfTheirStatesRegionAndOnlyOwnersLearn
     int64_t r = region_of(s, x);
     for (int t = 0; t < 200; ++t) {
       EXPECT_EQ(r, law_region(law, x));  // the clone's location = the law's point location
-      const Eigen::VectorXd u = explore_action(s, x, r);
-      const auto res = e->step(env_action(s, *e, u));
-      const Eigen::VectorXd x2 = actor_input(s, *e, res.observation);
-      const int64_t r2 = region_of(s, x2);
-      add(s.buffer, {x, u, res.reward, x2, res.terminated, r, r2});
-      x = x2;
-      r = r2;
+      explore_step(s, *e, x, r);
     }
   }
   int64_t total = 0, nonempty = 0;
@@ -97,14 +91,8 @@ TEST(PlcbcRouting, KlTermHoldsThePolicyNearTheMpc) {
     Eigen::VectorXd x = actor_input(s, *e, e->reset(3));
     int64_t r = region_of(s, x);
     for (int t = 0; t < 200; ++t) {
-      const Eigen::VectorXd u = explore_action(s, x, r);
-      const auto res = e->step(env_action(s, *e, u));
-      const Eigen::VectorXd x2 = actor_input(s, *e, res.observation);
-      const int64_t r2 = region_of(s, x2);
-      add(s.buffer, {x, u, res.reward, x2, res.terminated, r, r2});
+      explore_step(s, *e, x, r);
       if (s.buffer.size() >= cfg.learning_starts) update(s);
-      x = x2;
-      r = r2;
     }
     drift[i++] = (s.plcbc->net->policy->weight.detach() - w0).abs().max().item<double>();
   }
