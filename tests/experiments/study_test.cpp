@@ -119,16 +119,16 @@ TEST(RunQueue, RunsSkipsAndReportsFailures) {
   EXPECT_EQ(b.failed.size(), 1u);
 }
 
-}  // namespace
-}  // namespace plcbc::exp
-
-namespace plcbc::exp {
-namespace {
+/// An empty directory under the system temp dir.
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
 
 TEST(StudyLaws, EachEnvSolvedOnceAndPassedToTheRunsThatNeedIt) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "plcbc_study_laws_test";
-  fs::remove_all(dir);
+  const fs::path dir = fresh_dir("plcbc_study_laws_test");
   std::vector<RunSpec> runs = {{"pendulum", "plcbc", 0, 0, 3, ""},
                                {"pendulum", "mpc", 0, 1, 3, ""},
                                {"pendulum", "ddpg", 0, 0, 3, ""}};
@@ -145,16 +145,9 @@ TEST(StudyLaws, EachEnvSolvedOnceAndPassedToTheRunsThatNeedIt) {
   fs::remove_all(dir);
 }
 
-}  // namespace
-}  // namespace plcbc::exp
-
-namespace plcbc::exp {
-namespace {
-
 TEST(Report, SeparateCallsIntoOneDirAddUp) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "plcbc_report_test";
-  fs::remove_all(dir);
+  const fs::path dir = fresh_dir("plcbc_report_test");
   StudyResult quad, mass;
   quad.spec = make_studies("quadcopter", 1)[0];
   mass.spec = make_studies("quadcopter-mass-error", 1)[0];
