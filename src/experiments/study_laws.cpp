@@ -6,9 +6,7 @@
 #include <map>
 
 #include "common/errors.h"
-#include "control/condense.h"
 #include "envs/make_env.h"
-#include "mpqp/mpqp_solver.h"
 #include "pwa/law_io.h"
 
 namespace plcbc::exp {
@@ -28,19 +26,15 @@ void prepare_laws(std::vector<RunSpec>& runs, const std::string& out_dir, int th
       if (!fs::exists(path)) {
         fs::create_directories(path.parent_path());
         const auto env = make_env(r.env);
-        const MpcProblem problem = env->mpc_problem();
         std::cout << "solving the explicit MPC of " << r.env << " once for all its runs ("
                   << threads << " threads)..." << std::endl;
         MpqpSettings settings;
         settings.threads = threads;
         settings.time_limit_s = 3600;
-        MpqpSolution sol = solve_mpqp(condense(problem), settings);
-        if (sol.info.status != MpqpStatus::Solved)
-          throw InputError("explicit MPC of " + r.env +
-                           " did not finish: " + to_string(sol.info.status));
-        std::cout << "  " << sol.regions.size() << " regions in " << sol.info.solve_time_s
+        const PwaLaw law = solve_complete_law(env->mpc_problem(), r.env, settings);
+        std::cout << "  " << law.regions.size() << " regions in " << law.info.solve_time_s
                   << " s -> " << path.string() << std::endl;
-        save_law(PwaLaw{problem, std::move(sol.regions), sol.info}, path.string());
+        save_law(law, path.string());
       }
       it = path_of.emplace(r.env, path.string()).first;
     }

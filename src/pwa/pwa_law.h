@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Dense>
+#include <string>
 #include <vector>
 
 #include "control/mpc_problem.h"
@@ -18,6 +19,13 @@ struct PwaLaw {
   int nx() const { return problem.nx(); }
   int nu() const { return problem.nu(); }
 };
+
+/// condense(problem) solved by solve_mpqp, as a law, whatever the solver's status (a time or
+/// region limit gives a partial law: check law.info.status).
+PwaLaw solve_law(const MpcProblem& problem, const MpqpSettings& settings = {});
+/// solve_law, or InputError "explicit MPC of <what> did not finish: <status>".
+PwaLaw solve_complete_law(const MpcProblem& problem, const std::string& what,
+                          const MpqpSettings& settings = {});
 
 /// u0 = F_r(0:m, :) x + g_r(0:m) of region r (the first input of the optimal sequence).
 Eigen::VectorXd region_u0(const PwaLaw& law, int r, const Eigen::VectorXd& x);

@@ -7,7 +7,6 @@
 
 #include "clone/build_clone.h"
 #include "common/errors.h"
-#include "control/condense.h"
 #include "envs/make_env.h"
 #include "mpqp/mpqp_solver.h"
 #include "pwa/law_io.h"
@@ -28,12 +27,10 @@ PwaLaw law_of(const Env& env, const std::string& path, double time_limit, double
   if (!path.empty()) {
     law = load_law(path);
   } else {
-    const MpcProblem p = env.mpc_problem();
     MpqpSettings settings;
     settings.threads = 1;
     settings.time_limit_s = time_limit;
-    MpqpSolution s = solve_mpqp(condense(p), settings);
-    law = PwaLaw{p, std::move(s.regions), s.info};
+    law = solve_law(env.mpc_problem(), settings);  // a partial law is fine: speed per region
   }
   if (law.regions.empty())
     throw InputError("bench rl: the explicit law of " + env.name() + " has no regions (solver " +

@@ -9,7 +9,6 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
-#include "control/condense.h"
 #include "mpqp/mpqp_solver.h"
 #include "pwa/law_io.h"
 #include "rl/agent.h"
@@ -35,12 +34,7 @@ PwaLaw law_for_run(const Env& env, const TrainOptions& opts) {
   if (!opts.law_path.empty()) return load_law(opts.law_path);
   const std::string cached = (fs::path(opts.out_dir) / "law.json").string();
   if (fs::exists(cached)) return load_law(cached);
-  const MpcProblem problem = env.mpc_problem();
-  MpqpSolution sol = solve_mpqp(condense(problem));
-  if (sol.info.status != MpqpStatus::Solved)
-    throw InputError(std::string("explicit MPC of ") + env.name() +
-                     " did not finish: " + to_string(sol.info.status));
-  PwaLaw law{problem, std::move(sol.regions), sol.info};
+  PwaLaw law = solve_complete_law(env.mpc_problem(), env.name());
   save_law(law, cached);
   return law;
 }
