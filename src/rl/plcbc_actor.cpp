@@ -76,8 +76,7 @@ int64_t plcbc_region(PlcbcActor& a, const Eigen::VectorXd& x) {
 torch::Tensor target_action(PlcbcActor& a, const torch::Tensor& x, const torch::Tensor& region,
                             double tau) {
   torch::NoGradGuard no_grad;
-  const auto [rows, inverse] = torch::_unique(region, /*sorted=*/true, /*return_inverse=*/true);
-  sync_targets(a, rows, tau);
+  sync_targets(a, std::get<0>(torch::_unique(region, /*sorted=*/true)), tau);
   return affine(a.target_weight.index_select(0, region), a.target_bias.index_select(0, region), x);
 }
 
