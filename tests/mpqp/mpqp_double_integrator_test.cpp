@@ -43,9 +43,7 @@ TEST(MpqpDoubleIntegrator, HorizonFiveMatchesTheOnlineQp) {
   EXPECT_EQ(rep.outside, 0);
   EXPECT_LT(rep.max_law_error, 1e-8);
   // Independent count: every optimal active set the online QP meets is a region.
-  std::set<std::vector<int>> found;
-  for (const auto& r : sol.regions) found.insert(r.active_set);
-  for (const auto& a : rep.qp_active_sets) EXPECT_EQ(found.count(a), 1u);
+  EXPECT_EQ(testing::missing_active_sets(sol, rep).size(), 0u);
   EXPECT_EQ(sol.regions.size(), rep.qp_active_sets.size())
       << "regions never hit by 40000 samples (or sampled sets missing)";
   std::printf("double integrator N=5: %zu regions, %zu sampled active sets, %zu LPs\n",

@@ -31,9 +31,7 @@ TEST(MpqpRoundOff, QuadcopterHorizonOneIsSolvedCompletely) {
   EXPECT_EQ(rep.overlaps, 0);
   EXPECT_EQ(rep.outside, 0);
   EXPECT_LT(rep.max_law_error, 1e-6);
-  std::set<std::vector<int>> found;
-  for (const auto& r : sol.regions) found.insert(r.active_set);
-  for (const auto& a : rep.qp_active_sets) EXPECT_EQ(found.count(a), 1u);
+  EXPECT_EQ(testing::missing_active_sets(sol, rep).size(), 0u);
 }
 
 // Regression: CLP's initialSolve called the Chebyshev LP of this region (radius 0.038)

@@ -63,4 +63,15 @@ inline SampleReport sample_check(const MpQp& qp, const MpqpSolution& sol, int n_
   return rep;
 }
 
+/// Independent count: the optimal active sets the online QP met that are no region's.
+inline std::vector<std::vector<int>> missing_active_sets(const MpqpSolution& sol,
+                                                         const SampleReport& rep) {
+  std::set<std::vector<int>> found;
+  for (const auto& r : sol.regions) found.insert(r.active_set);
+  std::vector<std::vector<int>> missing;
+  for (const auto& a : rep.qp_active_sets)
+    if (found.count(a) == 0) missing.push_back(a);
+  return missing;
+}
+
 }  // namespace plcbc::testing

@@ -14,18 +14,30 @@
 namespace plcbc::rl {
 namespace {
 
+/// The law's own region of x (pwa's rule, least violation outside the domain).
 int law_region(const PwaLaw& law, const Eigen::VectorXd& x) {
-  const int r = locate_sequential(law, x);
-  return r == kOutside ? least_violation_region(law, x) : r;
+  int r = kOutside;
+  law_safe_action(law, x, &r);
+  return r;
 }
 
+/// The pendulum and its explicit law, as `plcbc train` builds them; one thread.
+struct PendulumWithLaw {
+  std::unique_ptr<Env> env = make_env("pendulum");
+  testing::TempDir dir{"plcbc_law"};
+  PwaLaw law;
+  PendulumWithLaw() {
+    torch::set_num_threads(1);
+    TrainOptions o;
+    o.out_dir = dir.str();
+    law = law_for_run(*env, o);
+  }
+};
+
 TEST(PlcbcRouting, TransitionsGoToTheBufferOfTheirStatesRegionAndOnlyOwnersLearn) {
-  torch::set_num_threads(1);
-  const auto env = make_env("pendulum");
-  testing::TempDir dir("routing");
-  TrainOptions o;
-  o.out_dir = dir.str();
-  const PwaLaw law = law_for_run(*env, o);
+  const PendulumWithLaw p;
+  const auto& env = p.env;
+  const PwaLaw& law = p.law;
   OffPolicyConfig cfg = plcbc_defaults();
   cfg.batch_size = 32;
   OffPolicyState s = make_plcbc_off_policy(cfg, *env, build_clone(law), 5);
@@ -73,12 +85,9 @@ TEST(PlcbcRouting, TransitionsGoToTheBufferOfTheirStatesRegionAndOnlyOwnersLearn
 }
 
 TEST(PlcbcRouting, KlTermHoldsThePolicyNearTheMpc) {
-  torch::set_num_threads(1);
-  const auto env = make_env("pendulum");
-  testing::TempDir dir("kl");
-  TrainOptions o;
-  o.out_dir = dir.str();
-  const PwaLaw law = law_for_run(*env, o);
+  const PendulumWithLaw p;
+  const auto& env = p.env;
+  const PwaLaw& law = p.law;
   double drift[2];
   int i = 0;
   for (double lambda : {0.0, 1000.0}) {
