@@ -1,4 +1,4 @@
-// plcbc train: RL training runs (PLCBC-DDPG, DDPG, SP+DDPG, DPPO, and the MPC baseline).
+// plcbc train: RL training runs (PLCBC-DDPG, DDPG, TD3, SP+DDPG, DPPO, and the MPC baseline).
 #include <filesystem>
 #include <iostream>
 
@@ -16,10 +16,20 @@ std::string per_env_config(const std::string& env, const std::string& algo) {
   return std::filesystem::exists(p) ? p.string() : std::string();
 }
 
+/// configs/rl/<env>/variants/<name>.yaml of the source tree: a named variant (e.g. a learner
+/// without the safety filter), applied over the per-env file. InputError if there is none.
+std::string variant_config(const std::string& env, const std::string& name) {
+  const auto p = std::filesystem::path(PLCBC_SOURCE_DIR) / "configs" / "rl" / env / "variants" /
+                 (name + ".yaml");
+  if (!std::filesystem::exists(p))
+    throw plcbc::InputError("--variant '" + name + "': no file " + p.string());
+  return p.string();
+}
+
 static plcbc::cli::Registrar reg([](CLI::App& root) {
   auto* s = root.add_subcommand("train", "Train a policy with RL and log DIR/progress.csv");
   struct Args {
-    std::string env, algo, out, config, law;
+    std::string env, algo, out, config, law, variant;
     plcbc::EnvOptions env_options;
     int64_t episodes = 0;
     std::uint64_t seed = 0;
@@ -27,11 +37,13 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
   };
   auto a = std::make_shared<Args>();
   s->add_option("--env", a->env, "pendulum | quadcopter | traffic")->required();
-  s->add_option("--algo", a->algo, "plcbc | ddpg | sp-ddpg | dppo | mpc")->required();
+  s->add_option("--algo", a->algo, "plcbc | ddpg | td3 | sp-ddpg | dppo | mpc")->required();
   s->add_option("--episodes", a->episodes, "training episodes M")->required();
   s->add_option("--seed", a->seed, "random seed (networks, noise, episode starts)");
   s->add_option("--out", a->out, "run directory DIR")->required();
   s->add_option("--config", a->config, "hyperparameter YAML overriding the defaults");
+  s->add_option("--variant", a->variant,
+                "named variant: configs/rl/ENV/variants/NAME.yaml over the per-env config");
   s->add_option("--law", a->law, "explicit law JSON (default: DIR/law.json, else solved)");
   s->add_option("--mass-error", a->env_options.mass_error,
                 "quadcopter: true mass = (1 - EPS) x model mass (the MPC keeps the model mass)");
@@ -48,6 +60,7 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
     o.show_progress = !a->quiet;
     const auto env = plcbc::make_env(a->env, a->env_options);
     if (auto f = per_env_config(a->env, a->algo); !f.empty()) o.config_files.push_back(f);
+    if (!a->variant.empty()) o.config_files.push_back(variant_config(a->env, a->variant));
     if (!a->config.empty()) o.config_files.push_back(a->config);
     const auto r = plcbc::rl::run_training(*env, o);
     double last_eval = 0.0;

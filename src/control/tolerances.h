@@ -28,4 +28,7 @@ inline constexpr double kRedundancy = 1e-8;
 /// region's other rows): far above round-off, yet small enough not to step over thin regions.
 inline constexpr double kFacetStep = 1e-6;
 
+/// MPC safety filter (control/safety_filter.h): weight of the rest of the horizon in the filter's QP (only to make it strictly convex).
+inline constexpr double kFilterTailWeight = 1e-8;
+
 }  // namespace plcbc::tol

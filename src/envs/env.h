@@ -41,6 +41,9 @@ class Env {
   virtual Eigen::VectorXd mpc_parameter() const = 0;
   /// Maps the MPC's first input u0 (in the MPC's coordinates) to this env's action.
   virtual Eigen::VectorXd action_from_mpc(const Eigen::VectorXd& u0) const = 0;
+  /// The inverse of action_from_mpc: an env action in the MPC's coordinates (the safety filter
+  /// works there for every learner).
+  virtual Eigen::VectorXd action_to_mpc(const Eigen::VectorXd& action) const = 0;
   /// The MPC problem built from this env's model (the engine's problem form).
   virtual MpcProblem mpc_problem() const = 0;
   /// Number of constraint violations of the state in the last step (the safety count).

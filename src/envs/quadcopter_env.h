@@ -59,6 +59,7 @@ class QuadcopterEnv : public Env {
   Eigen::VectorXd state() const override { return x_; }
   Eigen::VectorXd mpc_parameter() const override { return x_ - reference(steps_); }
   Eigen::VectorXd action_from_mpc(const Eigen::VectorXd& u0) const override { return u0; }
+  Eigen::VectorXd action_to_mpc(const Eigen::VectorXd& a) const override { return a; }
   MpcProblem mpc_problem() const override;
   int last_step_violations() const override { return last_violations_; }
   std::unique_ptr<Env> clone() const override { return std::make_unique<QuadcopterEnv>(*this); }

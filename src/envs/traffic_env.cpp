@@ -187,6 +187,10 @@ Eigen::VectorXd TrafficEnv::action_from_mpc(const Eigen::VectorXd& u0) const {
   return u0 + 0.5 * (action_low() + action_high());
 }
 
+Eigen::VectorXd TrafficEnv::action_to_mpc(const Eigen::VectorXd& action) const {
+  return action - 0.5 * (action_low() + action_high());
+}
+
 std::vector<std::string> TrafficEnv::state_names() const {
   std::vector<std::string> n;
   for (int z = 1; z <= net_.n_links(); ++z) n.push_back("x" + std::to_string(z));

@@ -62,6 +62,7 @@ class TrafficEnv : public Env {
   Eigen::VectorXd mpc_parameter() const override { return x_; }
   /// The MPC's input is the deviation of each free green from the equal split (C - L_j) / 2.
   Eigen::VectorXd action_from_mpc(const Eigen::VectorXd& u0) const override;
+  Eigen::VectorXd action_to_mpc(const Eigen::VectorXd& action) const override;
   MpcProblem mpc_problem() const override;
   int last_step_violations() const override { return last_violations_; }
   std::unique_ptr<Env> clone() const override { return std::make_unique<TrafficEnv>(*this); }

@@ -13,6 +13,7 @@ struct ProgressTable {
 
   std::size_t rows() const { return values.empty() ? 0 : values.begin()->second.size(); }
   const std::vector<double>& column(const std::string& name) const;  // InputError if absent
+  bool has(const std::string& name) const { return values.count(name) > 0; }
 };
 
 ProgressTable read_progress_csv(const std::string& path);

@@ -99,16 +99,73 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
                             " seeds), DDPG " + fmt_ci(d->episodes_to_threshold) + " (" +
                             std::to_string(d->seeds_reaching) + "/" + std::to_string(d->seeds) +
                             " seeds)"));
-    out.push_back(claim(
-        "PLCBC is safer while learning (fewer constraint violations than DDPG)", true,
-        p->violations.mean < d->violations.mean,
-        "violations per run: PLCBC " + fmt_ci(p->violations) + ", DDPG " + fmt_ci(d->violations)));
     if (spec.name == "quadcopter") {
       out.push_back(claim(
           "DDPG converges to a worse solution than PLCBC", true,
           clearly_above(p->final_return, d->final_return),
           "final return: PLCBC " + fmt_ci(p->final_return) + ", DDPG " + fmt_ci(d->final_return)));
     }
+  }
+  // The learners from scratch (or from a supervised start) PLCBC is compared with.
+  std::vector<const SeriesStats*> learners;
+  for (const char* name : {"ddpg", "td3", "sp-ddpg", "dppo"})
+    if (const auto* b = find(st, name)) learners.push_back(b);
+  if (p && !learners.empty()) {
+    for (const int e : {10, 20}) {
+      const auto pe = p->eval_at.find(e);
+      if (pe == p->eval_at.end()) continue;
+      bool ok = true;
+      std::string ev = "evaluation before episode " + std::to_string(e) + ": PLCBC " +
+                       fmt_ci(pe->second);
+      for (const auto* b : learners) {
+        const auto be = b->eval_at.find(e);
+        if (be == b->eval_at.end()) continue;
+        ok = ok && clearly_above(pe->second, be->second);
+        ev += ", " + b->series + " " + fmt_ci(be->second);
+      }
+      out.push_back(claim("PLCBC learns faster: after " + std::to_string(e) +
+                              " episodes its evaluation is above every RL baseline's (intervals "
+                              "separated)",
+                          true, ok, ev));
+    }
+    bool ends_ok = true;
+    std::string ev = "last evaluation: PLCBC " + fmt_ci(p->last_eval);
+    for (const auto* b : learners) {
+      if (b->series != "ddpg" && b->series != "td3") continue;
+      ends_ok = ends_ok && !clearly_above(b->last_eval, p->last_eval);
+      ev += ", " + b->series + " " + fmt_ci(b->last_eval);
+    }
+    out.push_back(claim("PLCBC ends at least as well as DDPG and TD3 (its last evaluation is not "
+                        "clearly below theirs)",
+                        true, ends_ok, ev));
+    bool safer = true;
+    std::string sv = "violations per run: PLCBC " + fmt_ci(p->violations);
+    for (const auto* b : learners) {
+      if (b->series == "dppo") continue;
+      safer = safer && clearly_above(b->violations, p->violations);
+      sv += ", " + b->series + " " + fmt_ci(b->violations);
+    }
+    out.push_back(claim("PLCBC is safer while learning: fewer constraint violations than DDPG, "
+                        "TD3 and SP+DDPG (intervals separated)",
+                        true, safer, sv));
+  }
+  if (p && m && spec.name == "quadcopter") {
+    out.push_back(claim("PLCBC ends above the MPC (last evaluation, intervals separated)", true,
+                        clearly_above(p->last_eval, m->last_eval),
+                        "last evaluation: PLCBC " + fmt_ci(p->last_eval) + ", MPC " +
+                            fmt_ci(m->last_eval)));
+    out.push_back(claim("PLCBC never crashes while learning (no training episode ends early)",
+                        p->early_terminations.n > 0,
+                        p->early_terminations.n > 0 && p->early_terminations.mean == 0,
+                        "training episodes ended by a crash, per run: PLCBC " +
+                            fmt_ci(p->early_terminations) + ", MPC " +
+                            fmt_ci(m->early_terminations)));
+  }
+  if (p && m && spec.name == "traffic") {
+    out.push_back(claim("PLCBC ends above the MPC (final return, intervals separated)", true,
+                        clearly_above(p->final_return, m->final_return),
+                        "final return: PLCBC " + fmt_ci(p->final_return) + ", MPC " +
+                            fmt_ci(m->final_return)));
   }
   if (sp && d) {
     out.push_back(claim(
@@ -207,15 +264,21 @@ std::string study_section(const StudyResult& s, const std::string& command_line)
     md << "\n\n";
   }
   md << "Threshold: " << s.threshold_rule << " = " << fmt(s.threshold) << ".\n\n"
-     << "| series | seeds | eval, first | eval, last | return, episode 1 | final return | "
-        "episodes to threshold | violations during training | wall time (s) |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
+     << "| series | seeds | eval, first | eval after 10 / 20 | eval, last | return, episode 1 | "
+        "final return | episodes to threshold | violations during training | crashes | "
+        "filter interventions | wall time (s) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto at = [](const SeriesStats& st, int e) {
+    const auto it = st.eval_at.find(e);
+    return it == st.eval_at.end() ? std::string("n/a") : fmt_ci(it->second);
+  };
   for (const auto& st : s.stats) {
     md << "| " << st.series << " | " << st.seeds << " | " << fmt_ci(st.first_eval) << " | "
-       << fmt_ci(st.last_eval) << " | " << fmt_ci(st.first_return) << " | "
-       << fmt_ci(st.final_return) << " | " << fmt_ci(st.episodes_to_threshold) << " ("
-       << st.seeds_reaching << "/" << st.seeds << ") | " << fmt_ci(st.violations) << " | "
-       << fmt_ci(st.seconds) << " |\n";
+       << at(st, 10) << " / " << at(st, 20) << " | " << fmt_ci(st.last_eval) << " | "
+       << fmt_ci(st.first_return) << " | " << fmt_ci(st.final_return) << " | "
+       << fmt_ci(st.episodes_to_threshold) << " (" << st.seeds_reaching << "/" << st.seeds
+       << ") | " << fmt_ci(st.violations) << " | " << fmt_ci(st.early_terminations) << " | "
+       << fmt_ci(st.interventions) << " | " << fmt_ci(st.seconds) << " |\n";
   }
   md << "\n";
   for (const auto& f : s.figures) md << "![" << s.spec.title << "](" << f << ")\n\n";

@@ -41,6 +41,7 @@ pid_t spawn_run(const RunSpec& r, const fs::path& dir, const std::string& binary
     args.insert(args.end(), {"--mass-error", buf});
   }
   if (!r.law_path.empty()) args.insert(args.end(), {"--law", r.law_path});
+  if (!r.variant.empty()) args.insert(args.end(), {"--variant", r.variant});
   if (has_checkpoint(dir)) args.push_back("--resume");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

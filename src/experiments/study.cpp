@@ -13,16 +13,23 @@ std::string eps_tag(double eps) {
   return buf;
 }
 
+/// A series of a study: an algorithm in its default form, or a named variant of it.
+struct Series {
+  std::string algo, variant;
+  Series(const char* a) : algo(a) {}  // NOLINT: a plain algorithm name
+  Series(const char* a, const char* v) : algo(a), variant(v) {}
+};
+
 StudySpec study(const std::string& name, const std::string& env, int episodes,
-                const std::vector<std::string>& algos, const std::vector<double>& mass_errors,
+                const std::vector<Series>& series, const std::vector<double>& mass_errors,
                 int seeds) {
   StudySpec s;
   s.name = name;
   s.by_mass_error = mass_errors.size() > 1;
   for (double eps : mass_errors) {
-    for (const std::string& algo : algos) {
+    for (const Series& x : series) {
       for (int seed = 0; seed < seeds; ++seed) {
-        s.runs.push_back(RunSpec{env, algo, eps, seed, episodes, ""});
+        s.runs.push_back(RunSpec{env, x.algo, eps, seed, episodes, "", x.variant});
       }
     }
   }
@@ -32,17 +39,20 @@ StudySpec study(const std::string& name, const std::string& env, int episodes,
 }  // namespace
 
 std::string RunSpec::dir_name() const {
-  return env + "__" + algo + (env == "quadcopter" ? "__eps" + eps_tag(mass_error) : "") + "__s" +
+  return env + "__" + (variant.empty() ? algo : variant) + (env == "quadcopter" ? "__eps" + eps_tag(mass_error) : "") + "__s" +
          std::to_string(seed);
 }
 
 std::string RunSpec::series(bool by_mass_error) const {
-  return by_mass_error || mass_error != 0.0 ? algo + "@" + eps_tag(mass_error) : algo;
+  const std::string name = variant.empty() ? algo : variant;
+  return by_mass_error || mass_error != 0.0 ? name + "@" + eps_tag(mass_error) : name;
 }
 
 std::vector<StudySpec> make_studies(const std::string& name, int seeds, int episodes) {
   if (seeds < 1) throw InputError("--seeds must be at least 1");
-  const std::vector<std::string> all = {"ddpg", "mpc", "sp-ddpg", "plcbc", "dppo"};
+  // Every study: the baselines in their default forms, PLCBC as recommended (its per-env config),
+  // and the variants that show what each part of the recommended form contributes.
+  const std::vector<Series> all = {"ddpg", "td3", "mpc", "sp-ddpg", "plcbc", "dppo"};
   auto m = [&](int paper) { return episodes > 0 ? episodes : paper; };
   std::vector<StudySpec> out;
   auto want = [&](const std::string& n) { return name == n || name == "all"; };
@@ -64,7 +74,7 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
   }
   if (want("traffic")) {
     out.push_back(
-        study("traffic", "traffic", m(300), {"ddpg", "mpc", "plcbc", "dppo"}, {0.0}, seeds));
+        study("traffic", "traffic", m(300), {"ddpg", "td3", "mpc", "plcbc", "dppo"}, {0.0}, seeds));
     out.back().figure = "fig5b_traffic.png";
     out.back().title = "Fig. 5b: 5-junction traffic network";
   }

@@ -7,17 +7,19 @@ namespace plcbc::exp {
 /// One training run: `plcbc train` with these arguments, in its own directory.
 struct RunSpec {
   std::string env;          // pendulum | quadcopter | traffic
-  std::string algo;         // plcbc | ddpg | sp-ddpg | dppo | mpc
+  std::string algo;         // plcbc | ddpg | td3 | sp-ddpg | dppo | mpc
   double mass_error = 0.0;  // quadcopter only: the true mass is lower by this fraction
   int seed = 0;
   int episodes = 0;
   std::string law_path;  // explicit law to pass as --law (set by prepare_laws); empty = none
+  std::string variant;   // configs/rl/<env>/variants/<variant>.yaml (`train --variant`), or
+                         // empty for the algorithm's default form; names the series
 
   /// Directory name under DIR/runs/, e.g. "quadcopter__plcbc__eps0.1__s2". Runs shared between
   /// studies (quadcopter eps 0 in Fig. 3b and Fig. 4) have the same name and run once.
   std::string dir_name() const;
-  /// The series this run belongs to in plots and tables: the algorithm, plus "@eps" if eps != 0
-  /// or the study compares mass errors.
+  /// The series this run belongs to in plots and tables: the variant's name, else the
+  /// algorithm, plus "@eps" if eps != 0 or the study compares mass errors.
   std::string series(bool by_mass_error) const;
 };
 

@@ -87,10 +87,28 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
   SeriesStats st;
   st.series = runs.series;
   st.seeds = static_cast<int>(runs.seeds.size());
-  std::vector<double> first, final_, reach, viol, secs, eval0, eval_last;
+  std::vector<double> first, final_, reach, viol, secs, eval0, eval_last, early, interv;
+  std::map<int, std::vector<double>> evals_at;
   for (const auto& t : runs.seeds) {
     const auto& ret = t.column("return");
     if (ret.empty()) continue;
+    const auto& episode = t.column("episode");
+    const auto& eval_col = t.column("eval_return");
+    for (std::size_t i = 0; i < eval_col.size() && i < episode.size(); ++i)
+      if (std::isfinite(eval_col[i])) evals_at[static_cast<int>(episode[i])].push_back(eval_col[i]);
+    // An episode shorter than the longest one ended early (a crash: a true termination).
+    if (t.has("steps")) {
+      const auto& steps = t.column("steps");
+      double longest = 0, short_ = 0;
+      for (double x : steps) longest = std::max(longest, std::isfinite(x) ? x : 0);
+      for (double x : steps) short_ += std::isfinite(x) && x < longest;
+      early.push_back(short_);
+    }
+    if (t.has("interventions")) {
+      double iv = 0;
+      for (double x : t.column("interventions")) iv += std::isfinite(x) ? x : 0;
+      interv.push_back(iv);
+    }
     first.push_back(ret.front());
     const auto evals = finite_values(t.column("eval_return"));
     if (!evals.empty()) {
@@ -125,6 +143,9 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
   st.seeds_reaching = static_cast<int>(reach.size());
   st.violations = mean_ci95(viol);
   st.seconds = mean_ci95(secs);
+  st.early_terminations = mean_ci95(early);
+  st.interventions = mean_ci95(interv);
+  for (const auto& [e, v] : evals_at) st.eval_at[e] = mean_ci95(v);
   return st;
 }
 

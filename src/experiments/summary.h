@@ -38,6 +38,9 @@ struct SeriesStats {
   int seeds_reaching = 0;
   MeanCi violations;  // total constraint violations during training, per run
   MeanCi seconds;     // wall time per run
+  MeanCi early_terminations;  // training episodes that ended before the time limit (crashes)
+  MeanCi interventions;       // safety filter: actions replaced during training, per run
+  std::map<int, MeanCi> eval_at;  // deterministic evaluation before episode e, by e
 };
 
 /// Episodes to threshold: the first episode whose trailing mean return over `window`

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "control/safety_filter.h"
 #include "envs/env.h"
 #include "pwa/flat_locator.h"
 #include "pwa/pwa_law.h"
@@ -17,8 +18,10 @@ namespace plcbc::rl {
 /// What one training episode produced.
 struct EpisodeStats {
   int64_t steps = 0;
-  double ret = 0.0;        // undiscounted return
-  int64_t violations = 0;  // sum of env.last_step_violations() over the episode
+  double ret = 0.0;           // undiscounted return
+  int64_t violations = 0;     // sum of env.last_step_violations() over the episode
+  int64_t interventions = 0;  // steps whose action the safety filter replaced (Projected)
+  int64_t outside = 0;        // steps from states outside the MPC's feasible set (fallback)
 };
 
 /// A learner behind `plcbc train`. The caller (train.cpp) owns the loop: it asks for training
@@ -32,17 +35,37 @@ class Agent {
   /// `max_episodes`; DPPO runs one per worker) with env seeds episode_seed(seed, episode).
   virtual std::vector<EpisodeStats> train(const Env& env, int64_t first_episode,
                                           int64_t max_episodes) = 0;
-  /// The deterministic policy, for evaluation: env action for the env's current state.
-  virtual Eigen::VectorXd act(const Env& env, const Eigen::VectorXd& observation) = 0;
+  /// The deterministic policy, for evaluation: env action for the env's current state, through
+  /// the safety filter when one is set.
+  Eigen::VectorXd act(const Env& env, const Eigen::VectorXd& observation) {
+    return guard(env, policy_action(env, observation), nullptr);
+  }
+  /// Every action the agent applies (training and evaluation) goes through this filter; built
+  /// from env.mpc_problem(). nullptr = none.
+  void set_safety_filter(std::shared_ptr<const SafetyFilter> f) { filter_ = std::move(f); }
   /// Gradient updates so far (actor and critic steps of one update count once).
   virtual int64_t updates() const = 0;
   virtual void save(torch::serialize::OutputArchive& ar) const = 0;
   virtual void load(torch::serialize::InputArchive& ar) = 0;
+
+ protected:
+  /// The policy's own deterministic env action (before the filter).
+  virtual Eigen::VectorXd policy_action(const Env& env, const Eigen::VectorXd& observation) = 0;
+  /// `action` through the safety filter at env's state (unchanged without a filter), counting
+  /// interventions and fallbacks in `stats` (optional).
+  Eigen::VectorXd guard(const Env& env, const Eigen::VectorXd& action, EpisodeStats* stats) const;
+  const SafetyFilter* safety_filter() const { return filter_.get(); }
+
+ private:
+  std::shared_ptr<const SafetyFilter> filter_;
 };
 
 /// The agent of cfg.algo. `law` is needed by plcbc, sp-ddpg and mpc (InputError otherwise).
 std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
                                   const std::optional<PwaLaw>& law, std::uint64_t seed);
+
+/// Counts one filter outcome in an episode's stats.
+void count_filter(EpisodeStats& stats, FilterOutcome what);
 
 /// True for the algorithms that need the explicit law.
 bool needs_law(Algo algo);

@@ -1,11 +1,16 @@
-// The agents of `plcbc train`: off-policy (ddpg, sp-ddpg, plcbc), explicit MPC, and DPPO.
+// The agents of `plcbc train`: off-policy (ddpg, td3, sp-ddpg, plcbc), explicit MPC, and DPPO.
 #include <torch/torch.h>
+
+#include <functional>
 
 #include "clone/build_clone.h"
 #include "common/errors.h"
 #include "pwa/locate.h"
 #include "rl/agent.h"
-#include "rl/off_policy.h"
+#include "envs/safe_action.h"
+#include "rl/explore.h"
+#include "rl/mlp_learner.h"
+#include "rl/plcbc_learner.h"
 #include "rl/ppo.h"
 #include "rl/rl_random.h"
 #include "rl/supervised.h"
@@ -23,32 +28,53 @@ Eigen::VectorXd mpc_u0(const PwaLaw& law, const FlatLocator& locator, const Eige
       .cwiseMin(law.problem.u_max);
 }
 
+Eigen::VectorXd Agent::guard(const Env& env, const Eigen::VectorXd& action,
+                             EpisodeStats* stats) const {
+  if (!filter_) return action;
+  FilterOutcome what = FilterOutcome::Accepted;
+  Eigen::VectorXd a = filtered_action(*filter_, env, action, &what);
+  if (stats) count_filter(*stats, what);
+  return a;
+}
+
+void count_filter(EpisodeStats& st, FilterOutcome what) {
+  st.interventions += what == FilterOutcome::Projected;
+  st.outside += what == FilterOutcome::Outside;
+}
+
 namespace {
 
-/// DDPG, SP+DDPG and PLCBC-DDPG: one environment step, one update (Algorithm 1's inner loop).
+void begin_episode(MlpLearner&) {}
+void begin_episode(PlcbcLearner& l) {
+  if (l.core.cfg.kl_reference == KlReference::Previous) snapshot_reference(l);
+}
+
+/// DDPG, TD3, SP+DDPG and PLCBC-DDPG: one environment step, one update (Algorithm 1's inner
+/// loop), for either actor kind.
+template <class Learner>
 class OffPolicyAgent : public Agent {
  public:
-  OffPolicyAgent(OffPolicyState s, std::uint64_t seed, std::optional<PwaLaw> law,
-                 std::optional<SupervisedConfig> sp)
-      : s_(std::move(s)), seed_(seed), law_(std::move(law)), sp_(sp) {}
+  using Prepare = std::function<void(Learner&, const Env&)>;
+  OffPolicyAgent(Learner l, std::uint64_t seed, Prepare prepare = nullptr)
+      : l_(std::move(l)), seed_(seed), prepare_(std::move(prepare)) {}
 
   void prepare(const Env& env) override {
-    if (sp_) pretrain_actor(s_, env, *law_, *sp_, seed_);
+    if (prepare_) prepare_(l_, env);
   }
 
   std::vector<EpisodeStats> train(const Env& proto, int64_t episode, int64_t) override {
     auto env = proto.clone();
     EpisodeStats st;
-    if (s_.plcbc && s_.cfg.kl_reference == "previous") snapshot_reference(s_);
-    Eigen::VectorXd obs = env->reset(episode_seed(seed_, episode));
-    Eigen::VectorXd x = actor_input(s_, *env, obs);
-    int64_t region = region_of(s_, x);
+    begin_episode(l_);
+    Observation o = observe(l_, *env, env->reset(episode_seed(seed_, episode)));
     for (int t = 0; t < env->max_steps(); ++t) {
-      // Act with exploration, store in the buffer of x_t's region (Algorithm 1, lines 8-11),
-      // then learn (lines 12-13).
-      const StepResult res = explore_step(s_, *env, x, region);
-      if (s_.buffer.size() >= s_.cfg.learning_starts)
-        for (int k = 0; k < s_.cfg.updates_per_step; ++k) update(s_);
+      // Act with exploration (through the safety filter when set), store in the buffer of x_t's
+      // region (Algorithm 1, lines 8-11), then learn (lines 12-13).
+      FilterOutcome what = FilterOutcome::Accepted;
+      const StepResult res = explore_step(l_, *env, o, safety_filter(), &what);
+      count_filter(st, what);
+      if (l_.core.buffer.size() >= l_.core.cfg.learning_starts)
+        for (int k = 0; k < l_.core.cfg.updates_per_step; ++k) update(l_);
       st.ret += res.reward;
       st.violations += env->last_step_violations();
       ++st.steps;
@@ -57,20 +83,19 @@ class OffPolicyAgent : public Agent {
     return {st};
   }
 
-  Eigen::VectorXd act(const Env& env, const Eigen::VectorXd& obs) override {
-    const Eigen::VectorXd x = actor_input(s_, env, obs);
-    return env_action(s_, env, actor_action(s_, x, region_of(s_, x)));
+  int64_t updates() const override { return l_.core.critic_updates; }
+  void save(torch::serialize::OutputArchive& ar) const override { save_learner(ar, l_); }
+  void load(torch::serialize::InputArchive& ar) override { load_learner(ar, l_); }
+
+ protected:
+  Eigen::VectorXd policy_action(const Env& env, const Eigen::VectorXd& obs) override {
+    return to_env_action(l_, env, actor_action(l_, observe(l_, env, obs)));
   }
 
-  int64_t updates() const override { return s_.critic_updates; }
-  void save(torch::serialize::OutputArchive& ar) const override { save_off_policy(ar, s_); }
-  void load(torch::serialize::InputArchive& ar) override { load_off_policy(ar, s_); }
-
  private:
-  OffPolicyState s_;
+  Learner l_;
   std::uint64_t seed_;
-  std::optional<PwaLaw> law_;
-  std::optional<SupervisedConfig> sp_;
+  Prepare prepare_;
 };
 
 /// The explicit law as a policy (the paper's MPC baseline); it does not learn.
@@ -83,7 +108,7 @@ class MpcAgent : public Agent {
     EpisodeStats st;
     Eigen::VectorXd obs = env->reset(episode_seed(seed_, episode));
     for (int t = 0; t < env->max_steps(); ++t) {
-      const StepResult res = env->step(act(*env, obs));
+      const StepResult res = env->step(guard(*env, policy_action(*env, obs), &st));
       st.ret += res.reward;
       st.violations += env->last_step_violations();
       ++st.steps;
@@ -93,13 +118,14 @@ class MpcAgent : public Agent {
     return {st};
   }
 
-  Eigen::VectorXd act(const Env& env, const Eigen::VectorXd&) override {
-    return env.action_from_mpc(mpc_u0(law_, locator_, env.mpc_parameter()));
-  }
-
   int64_t updates() const override { return 0; }
   void save(torch::serialize::OutputArchive& ar) const override { save_int(ar, "mpc", 1); }
   void load(torch::serialize::InputArchive&) override {}
+
+ protected:
+  Eigen::VectorXd policy_action(const Env& env, const Eigen::VectorXd&) override {
+    return env.action_from_mpc(mpc_u0(law_, locator_, env.mpc_parameter()));
+  }
 
  private:
   PwaLaw law_;
@@ -113,25 +139,38 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
                                   const std::optional<PwaLaw>& law, std::uint64_t seed) {
   if (needs_law(cfg.algo) && !law)
     throw InputError(std::string("algorithm ") + to_string(cfg.algo) + " needs the explicit law");
+  std::unique_ptr<Agent> agent;
   switch (cfg.algo) {
     case Algo::Ddpg:
-      return std::make_unique<OffPolicyAgent>(make_off_policy(cfg.off_policy, env, seed), seed,
-                                              std::nullopt, std::nullopt);
-    case Algo::SpDdpg:
-      return std::make_unique<OffPolicyAgent>(make_off_policy(cfg.off_policy, env, seed), seed, law,
-                                              cfg.supervised);
+    case Algo::Td3:
+      agent = std::make_unique<OffPolicyAgent<MlpLearner>>(
+          make_mlp_learner(cfg.off_policy, env, seed), seed);
+      break;
+    case Algo::SpDdpg: {
+      const PwaLaw& mpc = *law;
+      const SupervisedConfig sp = cfg.supervised;
+      agent = std::make_unique<OffPolicyAgent<MlpLearner>>(
+          make_mlp_learner(cfg.off_policy, env, seed), seed,
+          [mpc, sp, seed](MlpLearner& l, const Env& e) { pretrain_actor(l, e, mpc, sp, seed); });
+      break;
+    }
     case Algo::Plcbc: {
       auto locator = std::make_shared<const FlatLocator>(*law);  // cheap per-step location
-      return std::make_unique<OffPolicyAgent>(
-          make_plcbc_off_policy(cfg.off_policy, env, build_clone(*law), seed, std::move(locator)),
-          seed, std::nullopt, std::nullopt);
+      agent = std::make_unique<OffPolicyAgent<PlcbcLearner>>(
+          make_plcbc_learner(cfg.off_policy, env, build_clone(*law), seed, std::move(locator)),
+          seed);
+      break;
     }
     case Algo::Mpc:
-      return std::make_unique<MpcAgent>(*law, seed);
+      agent = std::make_unique<MpcAgent>(*law, seed);
+      break;
     case Algo::Dppo:
-      return make_ppo_agent(cfg.ppo, env, seed);
+      agent = make_ppo_agent(cfg.ppo, env, seed);
+      break;
   }
-  throw InputError("unknown algorithm");
+  if (!agent) throw InputError("unknown algorithm");
+  if (cfg.safety_filter) agent->set_safety_filter(std::make_shared<const SafetyFilter>(env.mpc_problem()));
+  return agent;
 }
 
 }  // namespace plcbc::rl

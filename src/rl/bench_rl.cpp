@@ -11,7 +11,9 @@
 #include "mpqp/mpqp_solver.h"
 #include "pwa/law_io.h"
 #include "rl/agent.h"
-#include "rl/off_policy.h"
+#include "rl/explore.h"
+#include "rl/mlp_learner.h"
+#include "rl/plcbc_learner.h"
 
 namespace plcbc::rl {
 
@@ -42,27 +44,25 @@ PwaLaw law_of(const Env& env, const std::string& path, double time_limit, double
 double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 /// update() alone, 1000 times, on a buffer filled by one exploring episode.
-double update_only_rate(OffPolicyState s, const Env& proto) {
+template <class Learner>
+double update_only_rate(Learner l, const Env& proto) {
   auto env = proto.clone();
-  Eigen::VectorXd x = actor_input(s, *env, env->reset(7));
-  int64_t r = region_of(s, x);
+  Observation o = observe(l, *env, env->reset(7));
   for (int t = 0; t < env->max_steps(); ++t) {
-    const StepResult res = explore_step(s, *env, x, r);
-    if (res.terminated || res.truncated) {
-      x = actor_input(s, *env, env->reset(8 + t));
-      r = region_of(s, x);
-    }
+    const StepResult res = explore_step(l, *env, o);
+    if (res.terminated || res.truncated) o = observe(l, *env, env->reset(8 + t));
   }
-  for (int k = 0; k < 50; ++k) update(s);  // warm-up
+  for (int k = 0; k < 50; ++k) update(l);  // warm-up
   constexpr int kUpdates = 1000;
   const double c0 = cpu_now();
-  for (int k = 0; k < kUpdates; ++k) update(s);
+  for (int k = 0; k < kUpdates; ++k) update(l);
   return kUpdates / (cpu_now() - c0);
 }
 
 BenchCase run_case(const std::string& name, Algo algo, const Env& env,
-                   const std::optional<PwaLaw>& law, int episodes) {
+                   const std::optional<PwaLaw>& law, int episodes, int residual_hidden = 0) {
   TrainConfig cfg = default_config(algo);
+  cfg.off_policy.residual_hidden = residual_hidden;
   cfg.off_policy.hidden = 64;
   cfg.off_policy.batch_size = 64;
   cfg.off_policy.random_steps = 0;
@@ -86,10 +86,10 @@ BenchCase run_case(const std::string& name, Algo algo, const Env& env,
   c.updates_per_second = static_cast<double>(c.updates) / c.seconds;
   const OffPolicyConfig& oc = cfg.off_policy;
   c.update_only_per_cpu_second =
-      law ? update_only_rate(make_plcbc_off_policy(oc, env, build_clone(*law), 1,
-                                                   std::make_shared<const FlatLocator>(*law)),
+      law ? update_only_rate(make_plcbc_learner(oc, env, build_clone(*law), 1,
+                                                std::make_shared<const FlatLocator>(*law)),
                              env)
-          : update_only_rate(make_off_policy(oc, env, 1), env);
+          : update_only_rate(make_mlp_learner(oc, env, 1), env);
   return c;
 }
 
@@ -107,9 +107,12 @@ std::vector<BenchCase> bench_rl(const BenchOptions& opts) {
     double secs = 0.0;
     try {
       const PwaLaw law = law_of(*env, law_path, opts.law_time_limit, secs);
-      out.push_back(run_case(name, Algo::Plcbc, *env, law, opts.episodes));
-      out.back().law_seconds = secs;
-      out.back().law_status = to_string(law.info.status);
+      for (const int residual : {0, 64}) {  // without and with the residual h (64x64)
+        out.push_back(run_case(name + (residual ? "_residual" : ""), Algo::Plcbc, *env, law,
+                               opts.episodes, residual));
+        out.back().law_seconds = secs;
+        out.back().law_status = to_string(law.info.status);
+      }
     } catch (const std::exception& e) {
       BenchCase c;
       c.name = name;

@@ -8,7 +8,7 @@ namespace plcbc::rl {
 /// One case of `plcbc bench rl`: gradient updates per second of the off-policy core inside the
 /// real training loop (env steps, acting, replay sampling, one update per step), one thread.
 struct BenchCase {
-  std::string name;      // ddpg_pendulum, plcbc_pendulum, plcbc_quadcopter
+  std::string name;      // ddpg_pendulum, plcbc_pendulum[_residual], plcbc_quadcopter[_residual]
   int64_t regions = 1;   // replay buffers / policy regions
   int64_t updates = 0;   // updates timed
   double seconds = 0.0;  // wall time of the timed episodes
@@ -32,7 +32,7 @@ struct BenchOptions {
 };
 
 /// DDPG (64x64 MLPs, batch 64) on the pendulum, then PLCBC-DDPG at the pendulum's and the
-/// quadcopter's region counts.
+/// quadcopter's region counts, each without and with the residual network (64x64).
 std::vector<BenchCase> bench_rl(const BenchOptions& opts);
 
 }  // namespace plcbc::rl

@@ -52,8 +52,8 @@ class PpoAgent : public Agent {
     return out;
   }
 
-  Eigen::VectorXd act(const Env&, const Eigen::VectorXd& obs) override {
-    torch::InferenceMode guard;
+  Eigen::VectorXd policy_action(const Env&, const Eigen::VectorXd& obs) override {
+    torch::InferenceMode inference;
     const Eigen::VectorXd mean = forward_mean(obs);
     return to_env(mean);
   }
@@ -100,7 +100,7 @@ class PpoAgent : public Agent {
   }
 
   Rollout collect(const Env& proto, int64_t episode) const {
-    torch::InferenceMode guard;
+    torch::InferenceMode inference;
     auto env = proto.clone();
     std::mt19937_64 noise(mix_seed(seed_, static_cast<std::uint64_t>(episode), 3));
     const auto log_std = log_std_.detach().to(torch::kDouble).contiguous();
@@ -121,7 +121,8 @@ class PpoAgent : public Agent {
       r.act.push_back(a);
       r.logp.push_back(logp);
       r.value.push_back(forward_value(obs));
-      const StepResult res = env->step(to_env(a));
+      // The env gets the filtered action; the likelihood ratio stays the policy's own sample's.
+      const StepResult res = env->step(guard(*env, to_env(a), &r.stats));
       r.reward.push_back(res.reward);
       r.stats.ret += res.reward;
       r.stats.violations += env->last_step_violations();

@@ -8,12 +8,13 @@
 namespace plcbc::rl {
 
 ReplayBuffer make_replay_buffer(int64_t n, int64_t m, int64_t n_regions,
-                                int64_t capacity_per_region) {
-  if (n < 1 || m < 1 || n_regions < 1 || capacity_per_region < 1)
+                                int64_t capacity_per_region, int64_t n_x) {
+  if (n < 1 || m < 1 || n_regions < 1 || capacity_per_region < 1 || n_x < 0)
     throw InputError("replay buffer: sizes must be positive");
   ReplayBuffer b;
   b.n = n;
   b.m = m;
+  b.n_x = n_x;
   b.capacity_per_region = capacity_per_region;
   b.pool = torch::zeros({std::min<int64_t>(1024, n_regions * capacity_per_region), b.width()},
                         torch::kDouble);
@@ -24,7 +25,7 @@ ReplayBuffer make_replay_buffer(int64_t n, int64_t m, int64_t n_regions,
 
 namespace {
 
-Batch split_row(const torch::Tensor& rows, int64_t n, int64_t m) {
+Batch split_row(const torch::Tensor& rows, int64_t n, int64_t m, int64_t n_x) {
   Batch b;
   int64_t c = 0;
   b.state = rows.narrow(1, c, n);
@@ -39,6 +40,9 @@ Batch split_row(const torch::Tensor& rows, int64_t n, int64_t m) {
   c += 1;
   b.region = rows.select(1, c).to(torch::kLong);
   b.next_region = rows.select(1, c + 1).to(torch::kLong);
+  c += 2;
+  b.x = n_x > 0 ? rows.narrow(1, c, n_x) : b.state;
+  b.next_x = n_x > 0 ? rows.narrow(1, c + n_x, n_x) : b.next_state;
   const auto f = rows.to(torch::kFloat);  // one conversion for every critic input
   b.state_f = f.narrow(1, 0, n);
   b.state_action_f = f.narrow(1, 0, n + m);
@@ -54,7 +58,8 @@ void add(ReplayBuffer& buf, const Transition& t) {
   if (t.region < 0 || t.region >= static_cast<int64_t>(buf.rows.size()) || t.next_region < 0 ||
       t.next_region >= static_cast<int64_t>(buf.rows.size()))
     throw InputError("replay buffer: region index out of range");
-  if (t.state.size() != buf.n || t.next_state.size() != buf.n || t.action.size() != buf.m)
+  if (t.state.size() != buf.n || t.next_state.size() != buf.n || t.action.size() != buf.m ||
+      t.x.size() != buf.n_x || t.next_x.size() != buf.n_x)
     throw InputError("replay buffer: transition has the wrong state or action size");
   auto& own = buf.rows[static_cast<std::size_t>(t.region)];
   int64_t row;
@@ -79,6 +84,8 @@ void add(ReplayBuffer& buf, const Transition& t) {
   *p++ = t.terminal ? 0.0 : 1.0;
   *p++ = static_cast<double>(t.region);
   *p++ = static_cast<double>(t.next_region);
+  for (int64_t i = 0; i < buf.n_x; ++i) *p++ = t.x[i];
+  for (int64_t i = 0; i < buf.n_x; ++i) *p++ = t.next_x[i];
 }
 
 Batch sample(const ReplayBuffer& buf, int64_t count, std::mt19937_64& rng) {
@@ -87,13 +94,13 @@ Batch sample(const ReplayBuffer& buf, int64_t count, std::mt19937_64& rng) {
   auto* ip = idx.data_ptr<int64_t>();
   // Modulo of a 64-bit draw: portable across standard libraries (the bias is < 2^-40).
   for (int64_t i = 0; i < count; ++i) ip[i] = static_cast<int64_t>(rng() % buf.used);
-  return split_row(buf.pool.index_select(0, idx), buf.n, buf.m);
+  return split_row(buf.pool.index_select(0, idx), buf.n, buf.m, buf.n_x);
 }
 
 Batch region_contents(const ReplayBuffer& buf, int64_t region) {
   const auto& own = buf.rows.at(static_cast<std::size_t>(region));
   auto idx = torch::tensor(std::vector<int64_t>(own.begin(), own.end()), torch::kLong);
-  return split_row(buf.pool.index_select(0, idx), buf.n, buf.m);
+  return split_row(buf.pool.index_select(0, idx), buf.n, buf.m, buf.n_x);
 }
 
 void save_buffer(torch::serialize::OutputArchive& ar, const std::string& key,

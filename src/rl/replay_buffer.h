@@ -9,43 +9,49 @@
 
 namespace plcbc::rl {
 
-/// One stored transition (x_t, u_t, r_t, x_{t+1}) with the regions of x_t and x_{t+1}
-/// (0 for plain DDPG, whose buffer has one region).
+/// One stored transition (s_t, u_t, r_t, s_{t+1}) with the regions of x_t and x_{t+1}
+/// (0 for plain DDPG, whose buffer has one region). `state` is what the critic sees (the
+/// observation); `x` is the actor's own input when it differs (PLCBC: the MPC parameter), empty
+/// for a buffer without an actor block (the actor then sees `state`).
 struct Transition {
   Eigen::VectorXd state, action;
   double reward = 0.0;
   Eigen::VectorXd next_state;
   bool terminal = false;  // true termination (no bootstrap); time-limit truncation is not
   int64_t region = 0, next_region = 0;
+  Eigen::VectorXd x, next_x;
 };
 
 /// A minibatch as float64 tensors: state [B, n], action [B, m], reward [B, 1],
-/// next_state [B, n], not_done [B, 1]; region, next_region long [B]. The *_f fields are float32
-/// views of one converted copy (critic inputs); state_action_f = [state | action] needs no cat.
+/// next_state [B, n], not_done [B, 1]; region, next_region long [B]; x, next_x [B, n_x] (the
+/// actor's inputs; the same tensors as state, next_state without an actor block). The *_f
+/// fields are float32 views of one converted copy (critic inputs); state_action_f =
+/// [state | action] needs no cat.
 struct Batch {
-  torch::Tensor state, action, reward, next_state, not_done, region, next_region;
+  torch::Tensor state, action, reward, next_state, not_done, region, next_region, x, next_x;
   torch::Tensor state_f, state_action_f, reward_f, next_state_f, not_done_f;
 };
 
 /// One FIFO replay buffer per region (PLCBC-DDPG: a transition goes to the buffer of x_t's
 /// region; DDPG: one region). All regions' rows share one storage pool that grows by doubling,
 /// so a minibatch drawn uniformly from the union of the buffers is one index_select.
-/// Row layout: [x (n) | u (m) | r | x' (n) | not_done | region | next_region].
+/// Row layout: [s (n) | u (m) | r | s' (n) | not_done | region | next_region | x (n_x) | x' (n_x)].
 struct ReplayBuffer {
-  int64_t n = 0, m = 0;                    // state and action sizes
+  int64_t n = 0, m = 0;                    // (critic) state and action sizes
+  int64_t n_x = 0;                         // actor-input size; 0 = the actor sees the state
   int64_t capacity_per_region = 0;         // FIFO capacity of each region's buffer
   torch::Tensor pool;                      // float64 [pool capacity, row width]
   int64_t used = 0;                        // pool rows in use (each in exactly one region)
   std::vector<std::vector<int64_t>> rows;  // pool rows of each region, in insertion order ring
   std::vector<int64_t> next_overwrite;     // per region: ring position replaced when full
 
-  int64_t width() const { return 2 * n + m + 4; }
+  int64_t width() const { return 2 * n + m + 4 + 2 * n_x; }
   int64_t size() const { return used; }
   int64_t region_size(int64_t r) const { return static_cast<int64_t>(rows[r].size()); }
 };
 
 ReplayBuffer make_replay_buffer(int64_t n, int64_t m, int64_t n_regions,
-                                int64_t capacity_per_region);
+                                int64_t capacity_per_region, int64_t n_x = 0);
 /// Stores t in the buffer of t.region; a full region buffer replaces its oldest transition.
 void add(ReplayBuffer& buf, const Transition& t);
 /// `count` rows uniformly (with replacement) from the union of all region buffers.

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <sstream>
+#include <type_traits>
 #include <variant>
 
 #include "common/errors.h"
@@ -17,15 +18,44 @@ struct AlgoName {
 };
 constexpr AlgoName kAlgoNames[] = {{Algo::Plcbc, "plcbc"},
                                    {Algo::Ddpg, "ddpg"},
+                                   {Algo::Td3, "td3"},
                                    {Algo::SpDdpg, "sp-ddpg"},
                                    {Algo::Dppo, "dppo"},
                                    {Algo::Mpc, "mpc"}};
+
+/// The YAML names of the enum keys, in declaration order.
+template <class E>
+struct EnumNames;
+template <>
+struct EnumNames<KlReference> {
+  static constexpr const char* names[] = {"initial", "previous"};
+};
+template <>
+struct EnumNames<CriticInput> {
+  static constexpr const char* names[] = {"observation", "mpc_parameter"};
+};
+
+template <class E>
+const char* enum_name(E e) {
+  return EnumNames<E>::names[static_cast<int>(e)];
+}
+
+template <class E>
+E parse_enum(const std::string& text, const std::string& where) {
+  std::string all;
+  int i = 0;
+  for (const char* n : EnumNames<E>::names) {
+    if (text == n) return static_cast<E>(i);
+    all += std::string(i++ ? ", " : "") + "'" + n + "'";
+  }
+  throw InputError(where + ": must be one of " + all + " (got '" + text + "')");
+}
 
 /// One configurable key: its section, name and the field it writes.
 struct Field {
   const char* section;
   const char* key;
-  std::variant<int*, double*, std::uint64_t*, std::string*> target;
+  std::variant<int*, double*, std::uint64_t*, bool*, KlReference*, CriticInput*> target;
 };
 
 std::vector<Field> fields(TrainConfig& c) {
@@ -37,6 +67,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"train", "eval_episodes", &c.eval_episodes},
       {"train", "eval_seed", &c.eval_seed},
       {"train", "checkpoint_every", &c.checkpoint_every},
+      {"train", "safety_filter", &c.safety_filter},
       {"off_policy", "hidden", &o.hidden},
       {"off_policy", "batch_size", &o.batch_size},
       {"off_policy", "buffer_size", &o.buffer_size},
@@ -55,6 +86,10 @@ std::vector<Field> fields(TrainConfig& c) {
       {"off_policy", "kl_lambda", &o.kl_lambda},
       {"off_policy", "kl_sigma", &o.kl_sigma},
       {"off_policy", "kl_reference", &o.kl_reference},
+      {"off_policy", "critic_input", &o.critic_input},
+      {"off_policy", "region_lr_warmup", &o.region_lr_warmup},
+      {"off_policy", "residual_hidden", &o.residual_hidden},
+      {"off_policy", "residual_lr", &o.residual_lr},
       {"supervised", "rollout_episodes", &s.rollout_episodes},
       {"supervised", "sampled_states", &s.sampled_states},
       {"supervised", "epochs", &s.epochs},
@@ -81,7 +116,10 @@ void set_field(const Field& f, const YAML::Node& v, const std::string& where) {
         [&](auto* ptr) {
           using T = std::remove_pointer_t<decltype(ptr)>;
           if (!v.IsScalar()) throw InputError(where + ": expected a scalar");
-          *ptr = v.as<T>();
+          if constexpr (std::is_enum_v<T>)
+            *ptr = parse_enum<T>(v.Scalar(), where);
+          else
+            *ptr = v.as<T>();
         },
         f.target);
   } catch (const YAML::Exception&) {
@@ -95,6 +133,9 @@ void require(bool ok, const std::string& key, const std::string& why) {
 }
 
 }  // namespace
+
+const char* to_string(KlReference r) { return enum_name(r); }
+const char* to_string(CriticInput c) { return enum_name(c); }
 
 Algo parse_algo(const std::string& name) {
   for (const auto& a : kAlgoNames)
@@ -138,6 +179,7 @@ TrainConfig default_config(Algo algo) {
   TrainConfig c;
   c.algo = algo;
   if (algo == Algo::Plcbc) c.off_policy = plcbc_defaults();
+  if (algo == Algo::Td3) c.off_policy = td3_defaults();
   if (algo == Algo::SpDdpg) c.off_policy.random_steps = 0;  // act with the pre-trained actor
   return c;
 }
@@ -190,9 +232,10 @@ void validate(const TrainConfig& c) {
   require(o.policy_delay >= 1, "off_policy.policy_delay", "must be >= 1");
   require(o.target_noise >= 0 && o.target_noise_clip >= 0, "off_policy.target_noise", ">= 0");
   require(o.kl_lambda >= 0, "off_policy.kl_lambda", "must be >= 0");
-  require(o.kl_sigma >= 0, "off_policy.kl_sigma", "must be >= 0");
-  require(o.kl_reference == "initial" || o.kl_reference == "previous", "off_policy.kl_reference",
-          "must be 'initial' or 'previous' (got '" + o.kl_reference + "')");
+  require(o.kl_sigma > 0, "off_policy.kl_sigma", "must be > 0");
+  require(o.residual_hidden >= 0, "off_policy.residual_hidden", "must be >= 0 (0 = no residual)");
+  require(o.residual_lr > 0, "off_policy.residual_lr", "must be > 0");
+  require(o.region_lr_warmup >= 0, "off_policy.region_lr_warmup", "must be >= 0 (0 = off)");
   const auto& s = c.supervised;
   require(s.rollout_episodes >= 0 && s.sampled_states >= 0, "supervised.*", "must be >= 0");
   require(s.rollout_episodes + s.sampled_states > 0, "supervised", "needs some data");
@@ -222,8 +265,10 @@ std::string to_yaml(const TrainConfig& cfg) {
     std::visit(
         [&](auto* ptr) {
           using T = std::remove_pointer_t<decltype(ptr)>;
-          if constexpr (std::is_same_v<T, std::string>)
-            out << '"' << *ptr << '"';
+          if constexpr (std::is_enum_v<T>)
+            out << '"' << enum_name(*ptr) << '"';
+          else if constexpr (std::is_same_v<T, bool>)
+            out << (*ptr ? "true" : "false");
           else
             out << *ptr;
         },

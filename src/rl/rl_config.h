@@ -6,13 +6,27 @@
 namespace plcbc::rl {
 
 /// The training algorithms of `plcbc train --algo`.
-enum class Algo { Plcbc, Ddpg, SpDdpg, Dppo, Mpc };
+enum class Algo { Plcbc, Ddpg, Td3, SpDdpg, Dppo, Mpc };
 Algo parse_algo(const std::string& name);  // InputError naming the accepted names
 const char* to_string(Algo a);
 std::vector<std::string> algo_names();
 
+/// pi_old of PLCBC's KL term.
+enum class KlReference {
+  Initial,   // the MPC clone, frozen
+  Previous,  // the policy at the start of the current episode (Algorithm 1's previous iterate)
+};
+/// What PLCBC's critic (and its residual) see as the state.
+enum class CriticInput {
+  Observation,   // the env's observation, as DDPG's critic (e.g. the pendulum's cos, sin, thdot)
+  MpcParameter,  // the actor's input, the MPC parameter (e.g. the angle wrapped into [-pi, pi))
+};
+const char* to_string(KlReference r);
+const char* to_string(CriticInput c);
+
 /// The off-policy core (TD3-style). DDPG = ddpg_defaults(): one critic, no policy delay, no
-/// target smoothing. PLCBC-DDPG uses the same core with the PLCBC actor and the plcbc_* fields.
+/// target smoothing; TD3 = td3_defaults(). PLCBC-DDPG uses the same core with the PLCBC actor
+/// and the fields marked PLCBC.
 struct OffPolicyConfig {
   int hidden = 64;             // width of both hidden layers of the MLP actor and of the critic
   int batch_size = 64;         // transitions per gradient update
@@ -31,9 +45,14 @@ struct OffPolicyConfig {
   double target_noise_clip = 0.0;  // its clip (fraction of half range)
   // --- PLCBC-DDPG only ---
   double kl_lambda = 10.0;  // weight of the KL(pi_old || pi) term of the actor loss
-  double kl_sigma = 0.0;    // std of the Gaussian reading of the policy; 0 = exploration std
-  std::string kl_reference = "initial";  // pi_old: "initial" (the MPC clone) | "previous"
-                                         // (the policy at the start of the current episode)
+  double kl_sigma = 0.1;    // std of the Gaussian reading of the policies in the KL term, as a
+                            // fraction of the half action range (independent of noise_std)
+  KlReference kl_reference = KlReference::Initial;  // pi_old of the KL term
+  CriticInput critic_input = CriticInput::Observation;  // the critic's state
+  int region_lr_warmup = 0;    // a region's k-th actor step has size actor_lr * min(1, k / this)
+                               // (per-region Adam warm-up); 0 = off
+  int residual_hidden = 0;     // width of the residual network h's two hidden layers; 0 = off
+  double residual_lr = 1e-3;   // Adam step size of h
 };
 OffPolicyConfig ddpg_defaults();
 OffPolicyConfig td3_defaults();
@@ -72,12 +91,13 @@ struct TrainConfig {
   int eval_episodes = 5;              // deterministic evaluation episodes per evaluation
   std::uint64_t eval_seed = 1000000;  // evaluation episode i uses env seed eval_seed + i
   int checkpoint_every = 10;          // K: checkpoint after every K-th episode (and at the end)
+  bool safety_filter = false;         // act through the MPC safety filter (control/safety_filter.h)
   OffPolicyConfig off_policy;
   SupervisedConfig supervised;
   PpoConfig ppo;
 };
 
-/// Defaults of an algorithm (off_policy = ddpg_defaults() or plcbc_defaults(), ...).
+/// Defaults of an algorithm (off_policy = ddpg_defaults(), td3_defaults() or plcbc_defaults()).
 TrainConfig default_config(Algo algo);
 /// Applies a YAML override document: sections train, off_policy, supervised, ppo. An unknown
 /// section or key, or a value of the wrong type, is an InputError naming origin and key.

@@ -50,16 +50,13 @@ torch::Tensor to_tensor(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
-double pretrain_actor(OffPolicyState& s, const Env& env, const PwaLaw& law,
+double pretrain_actor(MlpLearner& l, const Env& env, const PwaLaw& law,
                       const SupervisedConfig& cfg, std::uint64_t) {
   const SupervisedData d = mpc_dataset(env, law, cfg);
   const auto X = to_tensor(d.observations), U = to_tensor(d.actions);
-  const auto mid = ((s.high_t + s.low_t) * 0.5).to(torch::kFloat);
-  const auto half = ((s.high_t - s.low_t) * 0.5).to(torch::kFloat);
-  auto predict = [&](const torch::Tensor& x) {
-    return mid + half * torch::tanh(mlp_forward(s.actor, x));
-  };
-  AdamState opt = make_adam({s.actor.flat}, cfg.lr);
+  auto predict = [&](const torch::Tensor& x) { return mlp_policy(l, l.actor, x); };
+  auto& s = l.core;
+  AdamState opt = make_adam({l.actor.flat}, cfg.lr);
   const int64_t N = X.size(0), B = std::min<int64_t>(cfg.batch_size, N);
   const int64_t steps_per_epoch = std::max<int64_t>(1, N / B);
   for (int e = 0; e < cfg.epochs; ++e) {
@@ -69,11 +66,11 @@ double pretrain_actor(OffPolicyState& s, const Env& env, const PwaLaw& law,
         idx.data_ptr<int64_t>()[i] = static_cast<int64_t>(s.rng() % static_cast<uint64_t>(N));
       const auto loss =
           (predict(X.index_select(0, idx)) - U.index_select(0, idx)).square().sum(1).mean();
-      adam_step(opt, {s.actor.flat}, torch::autograd::grad({loss}, {s.actor.flat}));
+      adam_step(opt, {l.actor.flat}, torch::autograd::grad({loss}, {l.actor.flat}));
     }
   }
   torch::NoGradGuard no_grad;
-  s.actor_target.flat.copy_(s.actor.flat);
+  l.actor_target.flat.copy_(l.actor.flat);
   return (predict(X) - U).square().sum(1).mean().item<double>();
 }
 

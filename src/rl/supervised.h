@@ -3,7 +3,7 @@
 
 #include "envs/env.h"
 #include "pwa/pwa_law.h"
-#include "rl/off_policy.h"
+#include "rl/mlp_learner.h"
 #include "rl/rl_config.h"
 
 namespace plcbc::rl {
@@ -19,9 +19,9 @@ struct SupervisedData {
 SupervisedData mpc_dataset(const Env& env, const PwaLaw& law, const SupervisedConfig& cfg);
 
 /// SP+DDPG's pre-training: minimises mean ||pi(o) - u_mpc||^2 over the data set with Adam
-/// (minibatches drawn from s.rng), then copies the actor into its target. Returns the final
+/// (minibatches drawn from the learner's rng), then copies the actor into its target. Returns the final
 /// mean squared error over the whole data set.
-double pretrain_actor(OffPolicyState& s, const Env& env, const PwaLaw& law,
+double pretrain_actor(MlpLearner& l, const Env& env, const PwaLaw& law,
                       const SupervisedConfig& cfg, std::uint64_t seed);
 
 }  // namespace plcbc::rl

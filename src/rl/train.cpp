@@ -154,6 +154,8 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
       r.steps = stats[i].steps;
       r.ret = stats[i].ret;
       r.violations = stats[i].violations;
+      r.interventions = stats[i].interventions;
+      r.outside = stats[i].outside;
       r.updates = agent->updates();
       r.seconds = elapsed();
       if (i == 0 && ev) {

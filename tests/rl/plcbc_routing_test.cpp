@@ -6,7 +6,8 @@
 #include "clone/build_clone.h"
 #include "envs/make_env.h"
 #include "pwa/locate.h"
-#include "rl/off_policy.h"
+#include "rl/explore.h"
+#include "rl/plcbc_learner.h"
 #include "rl/rl_random.h"
 #include "rl/train.h"
 #include "rl_test_util.h"
@@ -40,30 +41,32 @@ TEST(PlcbcRouting, TransitionsGoToTheBufferOfTheirStatesRegionAndOnlyOwnersLearn
   const PwaLaw& law = p.law;
   OffPolicyConfig cfg = plcbc_defaults();
   cfg.batch_size = 32;
-  OffPolicyState s = make_plcbc_off_policy(cfg, *env, build_clone(law), 5);
-  const auto w0 = s.plcbc->net->policy->weight.detach().clone();
+  PlcbcLearner s = make_plcbc_learner(cfg, *env, build_clone(law), 5);
+  const auto w0 = s.actor.net->policy->weight.detach().clone();
 
   // Collect 400 steps from several starts; no updates yet.
   auto e = env->clone();
   for (int ep = 0; ep < 2; ++ep) {
-    Eigen::VectorXd x = actor_input(s, *e, e->reset(episode_seed(11, ep)));
-    int64_t r = region_of(s, x);
+    Observation o = observe(s, *e, e->reset(episode_seed(11, ep)));
     for (int t = 0; t < 200; ++t) {
-      EXPECT_EQ(r, law_region(law, x));  // the clone's location = the law's point location
-      explore_step(s, *e, x, r);
+      EXPECT_EQ(o.region, law_region(law, o.x));  // the clone's location = the law's
+      explore_step(s, *e, o);
     }
   }
   int64_t total = 0, nonempty = 0;
   for (int64_t r = 0; r < static_cast<int64_t>(law.regions.size()); ++r) {
-    total += s.buffer.region_size(r);
-    if (s.buffer.region_size(r) == 0) continue;
+    total += s.core.buffer.region_size(r);
+    if (s.core.buffer.region_size(r) == 0) continue;
     ++nonempty;
-    const Batch b = region_contents(s.buffer, r);
-    for (int64_t i = 0; i < b.state.size(0); ++i) {
-      const Eigen::VectorXd x = to_eigen(b.state[i]);
+    const Batch b = region_contents(s.core.buffer, r);
+    for (int64_t i = 0; i < b.x.size(0); ++i) {
+      const Eigen::VectorXd x = to_eigen(b.x[i]);
       EXPECT_EQ(law_region(law, x), r) << "transition stored in the wrong region's buffer";
       EXPECT_EQ(b.region[i].item<int64_t>(), r);
-      EXPECT_EQ(b.next_region[i].item<int64_t>(), law_region(law, to_eigen(b.next_state[i])));
+      EXPECT_EQ(b.next_region[i].item<int64_t>(), law_region(law, to_eigen(b.next_x[i])));
+      // The critic's state is the observation (cos, sin, thetadot) of the same state.
+      EXPECT_NEAR(b.state[i][0].item<double>(), std::cos(x[0]), 1e-6);
+      EXPECT_NEAR(b.state[i][1].item<double>(), std::sin(x[0]), 1e-6);
     }
   }
   EXPECT_EQ(total, 400);
@@ -71,17 +74,17 @@ TEST(PlcbcRouting, TransitionsGoToTheBufferOfTheirStatesRegionAndOnlyOwnersLearn
 
   // Updates: only regions with stored transitions may change.
   for (int k = 0; k < 50; ++k) update(s);
-  const auto w1 = s.plcbc->net->policy->weight.detach();
+  const auto w1 = s.actor.net->policy->weight.detach();
   int64_t changed = 0;
   for (int64_t r = 0; r < w1.size(0); ++r) {
     const bool moved = !torch::equal(w0[r], w1[r]);
-    if (s.buffer.region_size(r) == 0)
+    if (s.core.buffer.region_size(r) == 0)
       EXPECT_FALSE(moved) << "region " << r << " has no data but its policy moved";
     changed += moved;
   }
   EXPECT_GT(changed, 0);
   // The location network stays frozen.
-  EXPECT_TRUE(s.plcbc->net->location_frozen());
+  EXPECT_TRUE(s.actor.net->location_frozen());
 }
 
 TEST(PlcbcRouting, KlTermHoldsThePolicyNearTheMpc) {
@@ -94,16 +97,15 @@ TEST(PlcbcRouting, KlTermHoldsThePolicyNearTheMpc) {
     OffPolicyConfig cfg = plcbc_defaults();
     cfg.kl_lambda = lambda;
     cfg.actor_lr = 1e-2;
-    OffPolicyState s = make_plcbc_off_policy(cfg, *env, build_clone(law), 5);
-    const auto w0 = s.plcbc->net->policy->weight.detach().clone();
+    PlcbcLearner s = make_plcbc_learner(cfg, *env, build_clone(law), 5);
+    const auto w0 = s.actor.net->policy->weight.detach().clone();
     auto e = env->clone();
-    Eigen::VectorXd x = actor_input(s, *e, e->reset(3));
-    int64_t r = region_of(s, x);
+    Observation o = observe(s, *e, e->reset(3));
     for (int t = 0; t < 200; ++t) {
-      explore_step(s, *e, x, r);
-      if (s.buffer.size() >= cfg.learning_starts) update(s);
+      explore_step(s, *e, o);
+      if (s.core.buffer.size() >= cfg.learning_starts) update(s);
     }
-    drift[i++] = (s.plcbc->net->policy->weight.detach() - w0).abs().max().item<double>();
+    drift[i++] = (s.actor.net->policy->weight.detach() - w0).abs().max().item<double>();
   }
   EXPECT_LT(drift[1], 0.5 * drift[0]) << "lambda 0: " << drift[0] << ", lambda 1000: " << drift[1];
 }

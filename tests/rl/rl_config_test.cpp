@@ -24,8 +24,34 @@ TEST(RlConfig, YamlOverridesKnownKeys) {
              "t.yaml");
   EXPECT_EQ(c.eval_every, 3);
   EXPECT_EQ(c.off_policy.kl_lambda, 2.5);
-  EXPECT_EQ(c.off_policy.kl_reference, "previous");
+  EXPECT_EQ(c.off_policy.kl_reference, KlReference::Previous);
   validate(c);
+  apply_yaml(c, "off_policy: {critic_input: mpc_parameter, residual_hidden: 32}\n"
+                "train: {safety_filter: true}\n", "t.yaml");
+  EXPECT_EQ(c.off_policy.critic_input, CriticInput::MpcParameter);
+  EXPECT_EQ(c.off_policy.residual_hidden, 32);
+  EXPECT_TRUE(c.safety_filter);
+}
+
+TEST(RlConfig, EnumKeysRejectUnknownNamesListingTheValidOnes) {
+  TrainConfig c = default_config(Algo::Plcbc);
+  try {
+    apply_yaml(c, "off_policy: {kl_reference: mpc}\n", "k.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("off_policy.kl_reference"), std::string::npos) << m;
+    EXPECT_NE(m.find("'previous'"), std::string::npos) << m;
+  }
+  EXPECT_THROW(apply_yaml(c, "off_policy: {critic_input: both}\n", "k.yaml"), InputError);
+  EXPECT_THROW(apply_yaml(c, "train: {safety_filter: maybe}\n", "k.yaml"), InputError);
+}
+
+TEST(RlConfig, Td3DefaultsAreTd3s) {
+  EXPECT_EQ(parse_algo("td3"), Algo::Td3);
+  const TrainConfig c = default_config(Algo::Td3);
+  EXPECT_EQ(c.off_policy.n_critics, 2);
+  EXPECT_EQ(c.off_policy.policy_delay, 2);
 }
 
 TEST(RlConfig, UnknownKeyOrSectionIsAnInputErrorNamingIt) {
@@ -45,7 +71,10 @@ TEST(RlConfig, ValidateRejectsOutOfRange) {
   c.off_policy.tau = 1.5;
   EXPECT_THROW(validate(c), InputError);
   c = TrainConfig{};
-  c.off_policy.kl_reference = "mpc";
+  c.off_policy.kl_sigma = 0.0;  // the KL term's sigma is explicit now, never 0
+  EXPECT_THROW(validate(c), InputError);
+  c = TrainConfig{};
+  c.off_policy.residual_hidden = -1;
   EXPECT_THROW(validate(c), InputError);
 }
 
@@ -78,15 +107,26 @@ namespace {
 TEST(RlConfig, ShippedPerEnvConfigsParseAndValidate) {
   const auto root = std::filesystem::path(PLCBC_SOURCE_DIR) / "configs" / "rl";
   int files = 0;
+  int variants = 0;
   for (const auto& env : std::filesystem::directory_iterator(root))
     for (const auto& f : std::filesystem::directory_iterator(env.path())) {
+      if (f.is_directory()) {  // variants/: named overrides, valid over any algorithm's defaults
+        for (const auto& v : std::filesystem::directory_iterator(f.path())) {
+          TrainConfig c = default_config(Algo::Plcbc);
+          apply_yaml(c, read_file(v.path().string()), v.path().string());
+          validate(c);
+          ++variants;
+        }
+        continue;
+      }
       const std::string algo = f.path().stem().string();
       TrainConfig c = default_config(parse_algo(algo));
       apply_yaml(c, read_file(f.path().string()), f.path().string());
       validate(c);
       ++files;
     }
-  EXPECT_EQ(files, 15);
+  EXPECT_EQ(files, 18);  // 3 envs x (plcbc, ddpg, td3, sp-ddpg, dppo, mpc)
+  EXPECT_GT(variants, 0);
 }
 
 }  // namespace

@@ -1,0 +1,65 @@
+#include "control/safety_filter.h"
+
+#include <cmath>
+#include <string>
+
+#include "common/errors.h"
+#include "control/active_set_qp.h"
+#include "control/tolerances.h"
+
+namespace plcbc {
+
+SafetyFilter::SafetyFilter(const MpcProblem& problem) {
+  validate(problem);
+  qp_ = condense(problem);
+  const int m = qp_.nu, nv = qp_.n_vars();
+  u_min_ = problem.u_min;
+  u_max_ = problem.u_max;
+  scale_ = Eigen::VectorXd::Ones(m);
+  for (int j = 0; j < m; ++j)
+    if (std::isfinite(u_min_[j]) && std::isfinite(u_max_[j]))
+      scale_[j] = 0.5 * (u_max_[j] - u_min_[j]);
+  H_ = Eigen::MatrixXd::Identity(nv, nv) * tol::kFilterTailWeight;
+  for (int j = 0; j < m; ++j) H_(j, j) = 1.0 / (scale_[j] * scale_[j]);
+}
+
+FilterResult SafetyFilter::filter(const Eigen::VectorXd& x, const Eigen::VectorXd& u) const {
+  if (x.size() != qp_.nx || u.size() != qp_.nu)
+    throw InputError("safety filter: expected a state of size " + std::to_string(qp_.nx) +
+                     " and an input of size " + std::to_string(qp_.nu));
+  if (!x.allFinite() || !u.allFinite())
+    throw InputError("safety filter: the state or the proposed input is not finite");
+  FilterResult out;
+  const Eigen::VectorXd clipped = u.cwiseMax(u_min_).cwiseMin(u_max_);
+  const Eigen::VectorXd rhs = qp_.W + qp_.E * x;
+  if (feasible_with_first_input(rhs, clipped)) {
+    out.u0 = clipped;
+    out.outcome = FilterOutcome::Accepted;
+    return out;
+  }
+  // The nearest first input that keeps the horizon feasible.
+  Eigen::VectorXd lin = Eigen::VectorXd::Zero(qp_.n_vars());
+  lin.head(qp_.nu) = -(H_.diagonal().head(qp_.nu).array() * clipped.array()).matrix();
+  const QpSolution s = solve_qp(H_, lin, qp_.G, rhs);
+  if (s.status != QpStatus::Optimal) {
+    out.u0 = clipped;
+    out.outcome = FilterOutcome::Outside;
+    return out;
+  }
+  out.u0 = s.z.head(qp_.nu).cwiseMax(u_min_).cwiseMin(u_max_);
+  out.outcome = FilterOutcome::Projected;
+  return out;
+}
+
+bool SafetyFilter::feasible_with_first_input(const Eigen::VectorXd& rhs,
+                                             const Eigen::VectorXd& u0) const {
+  const int m = qp_.nu, rest = qp_.n_vars() - m;
+  const Eigen::VectorXd slack = rhs - qp_.G.leftCols(m) * u0;
+  if (rest == 0) return (slack.array() >= -tol::kPrimalFeas).all();
+  // Feasibility of G_rest U_rest <= slack: a strictly convex QP with any PD Hessian answers it.
+  const QpSolution s = solve_qp(Eigen::MatrixXd::Identity(rest, rest), Eigen::VectorXd::Zero(rest),
+                                qp_.G.rightCols(rest), slack);
+  return s.status == QpStatus::Optimal;
+}
+
+}  // namespace plcbc

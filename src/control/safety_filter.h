@@ -1,0 +1,54 @@
+#pragma once
+#include <Eigen/Dense>
+
+#include "control/condense.h"
+#include "control/mpc_problem.h"
+
+namespace plcbc {
+
+/// What the MPC safety filter did with one proposed input.
+enum class FilterOutcome {
+  Accepted,   // the MPC's constraints stay satisfiable over the horizon with u0 as proposed
+  Projected,  // they do not; u0 was replaced by the nearest u0 with which they do
+  Outside,    // x is outside the MPC's feasible set (no U satisfies them): the fallback applies
+};
+
+struct FilterResult {
+  Eigen::VectorXd u0;  // the input to apply, in the MPC's coordinates
+  FilterOutcome outcome = FilterOutcome::Accepted;
+};
+
+/// A safety filter from the MPC itself (a predictive safety filter in the sense of Wabersich &
+/// Zeilinger 2021, with the MPC's own model and constraints): at parameter x it solves
+///   min_U  1/2 sum_j ((U_j - u_j) / s_j)^2 + 1/2 rho ||U_{m:}||^2   s.t.  G U <= W + E x
+/// over the condensed constraints of the MPC (input bounds on every step of the horizon and the
+/// state bounds of the predictions x_1..x_N), where u is the proposed first input and s_j the
+/// half range of input j (so the distance is scale free). The first input of the minimiser is
+/// the nearest u0 for which the rest of the horizon can still satisfy every constraint. The
+/// proposal is accepted unchanged when the constraints with u0 fixed to it are feasible (checked
+/// first, exactly, by a QP over U_{m:} alone); only otherwise is the projection solved. If the QP is infeasible, x is outside the MPC's feasible set: the documented
+/// fallback is to apply the proposal unchanged (clipped to the input box), since the MPC has no
+/// constraint-satisfying alternative to offer there. rho (tol::kFilterTailWeight) only makes the
+/// QP strictly convex; it does not change which u0 are feasible.
+class SafetyFilter {
+ public:
+  explicit SafetyFilter(const MpcProblem& problem);
+
+  /// x: the MPC parameter; u: the proposed first input (MPC coordinates, size nu).
+  /// InputError for wrong sizes or non-finite values.
+  FilterResult filter(const Eigen::VectorXd& x, const Eigen::VectorXd& u) const;
+
+  int n_inputs() const { return qp_.nu; }
+  int n_states() const { return qp_.nx; }
+
+ private:
+  /// True if G U <= rhs has a solution with U's first input fixed to u0.
+  bool feasible_with_first_input(const Eigen::VectorXd& rhs, const Eigen::VectorXd& u0) const;
+
+  MpQp qp_;
+  Eigen::VectorXd scale_;  // half range of each input (1 where a bound is infinite)
+  Eigen::VectorXd u_min_, u_max_;
+  Eigen::MatrixXd H_;      // the filter's Hessian (constant)
+};
+
+}  // namespace plcbc

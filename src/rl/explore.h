@@ -1,0 +1,32 @@
+#pragma once
+#include "control/safety_filter.h"
+#include "envs/env.h"
+#include "envs/safe_action.h"
+#include "rl/off_policy_core.h"
+
+namespace plcbc::rl {
+
+/// One exploring environment step of either off-policy learner kind (Algorithm 1, lines 8-11):
+/// act on o with exploration, pass the env action through the safety filter when one is given,
+/// step the env, and store the transition with the action actually applied in the buffer of o's
+/// region. Advances o to the next state's observation and counts the step. No learning.
+template <class Learner>
+StepResult explore_step(Learner& l, Env& env, Observation& o, const SafetyFilter* filter = nullptr,
+                        FilterOutcome* outcome = nullptr) {
+  Eigen::VectorXd u = explore(l.core, actor_action(l, o));
+  Eigen::VectorXd a = to_env_action(l, env, u);
+  if (filter) {
+    FilterOutcome what = FilterOutcome::Accepted;
+    a = filtered_action(*filter, env, a, &what);
+    if (what == FilterOutcome::Projected) u = from_env_action(l, env, a);
+    if (outcome) *outcome = what;
+  }
+  StepResult res = env.step(a);
+  Observation o2 = observe(l, env, res.observation);
+  add(l.core.buffer, {o.obs, u, res.reward, o2.obs, res.terminated, o.region, o2.region, o.x, o2.x});
+  ++l.core.env_steps;
+  o = std::move(o2);
+  return res;
+}
+
+}  // namespace plcbc::rl

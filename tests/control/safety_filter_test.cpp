@@ -1,0 +1,91 @@
+// The MPC safety filter against an independent oracle: CLP's LPs (mpqp/lp.h, no code shared with
+// the online QP). For one input, the first inputs that keep the condensed constraints
+// G U <= W + E x satisfiable form an interval [lo, hi] = [min u0, max u0] over that polytope, so
+// the nearest admissible input is the proposal clamped into it, and x is outside the MPC's
+// feasible set exactly when the LP is infeasible.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <random>
+
+#include "common/errors.h"
+#include "control/condense.h"
+#include "control/problem_yaml.h"
+#include "control/safety_filter.h"
+#include "mpqp/lp.h"
+
+namespace plcbc {
+namespace {
+
+struct Interval {
+  bool feasible = false;
+  double lo = 0, hi = 0;
+};
+
+/// [min u0, max u0] over {U : G U <= W + E x} by two LPs.
+Interval admissible_first_inputs(const MpQp& qp, const Eigen::VectorXd& x) {
+  const int nv = qp.n_vars();
+  const double inf = std::numeric_limits<double>::infinity();
+  const Eigen::VectorXd lb = Eigen::VectorXd::Constant(nv, -inf), ub = -lb;
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(nv);
+  c[0] = 1.0;
+  const Eigen::VectorXd rhs = qp.W + qp.E * x;
+  const auto lo = lp::solve_lp(c, qp.G, rhs, lb, ub);
+  const auto hi = lp::solve_lp(-c, qp.G, rhs, lb, ub);
+  Interval out;
+  if (lo.status != lp::LpStatus::Optimal || hi.status != lp::LpStatus::Optimal) return out;
+  out.feasible = true;
+  out.lo = lo.objective;
+  out.hi = -hi.objective;
+  return out;
+}
+
+TEST(SafetyFilter, AgreesWithTheLpIntervalOfAdmissibleFirstInputs) {
+  const MpcProblem p = load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/double_integrator_n5.yaml");
+  const SafetyFilter filter(p);
+  const MpQp qp = condense(p);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> state(-6.0, 6.0), input(-1.5, 1.5);
+  int accepted = 0, projected = 0, outside = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector2d x(state(rng), state(rng));
+    const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, input(rng));
+    const FilterResult r = filter.filter(x, u);
+    const Interval I = admissible_first_inputs(qp, x);
+    if (!I.feasible) {
+      EXPECT_EQ(r.outcome, FilterOutcome::Outside) << "x = " << x.transpose();
+      EXPECT_DOUBLE_EQ(r.u0[0], std::clamp(u[0], -1.0, 1.0));  // fallback: the clipped proposal
+      ++outside;
+      continue;
+    }
+    const double nearest = std::clamp(u[0], I.lo, I.hi);
+    EXPECT_NEAR(r.u0[0], nearest, 1e-6) << "x = " << x.transpose() << ", u = " << u[0];
+    const bool inside = u[0] >= I.lo - 1e-9 && u[0] <= I.hi + 1e-9;
+    if (r.outcome == FilterOutcome::Accepted) {
+      EXPECT_TRUE(inside) << "accepted an input the LP says is not admissible";
+      ++accepted;
+    } else {
+      EXPECT_EQ(r.outcome, FilterOutcome::Projected);
+      // Only an input outside [lo, hi] (or beyond the input box) may be replaced.
+      EXPECT_TRUE(!inside || std::abs(u[0]) > 1.0 || I.hi - I.lo < 1e-6);
+      ++projected;
+    }
+  }
+  // The sample must exercise every outcome.
+  EXPECT_GT(accepted, 20);
+  EXPECT_GT(projected, 20);
+  EXPECT_GT(outside, 20);
+}
+
+TEST(SafetyFilter, RejectsWrongSizesAndNonFiniteValues) {
+  const MpcProblem p = load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/double_integrator_n5.yaml");
+  const SafetyFilter filter(p);
+  EXPECT_THROW(filter.filter(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(1)), InputError);
+  EXPECT_THROW(filter.filter(Eigen::Vector2d(0, NAN), Eigen::VectorXd::Zero(1)), InputError);
+  EXPECT_THROW(filter.filter(Eigen::Vector2d(0, 0), Eigen::VectorXd::Constant(1, INFINITY)),
+               InputError);
+}
+
+}  // namespace
+}  // namespace plcbc

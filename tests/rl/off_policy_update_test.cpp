@@ -1,0 +1,145 @@
+// One update of the off-policy core on a tiny case whose every number is computed by hand: the
+// critic's target, the sign of the actor's step, and the KL term's gradient.
+//
+// Set-up: the pendulum's explicit law (PLCBC actor), a replay buffer holding ONE transition (so
+// every minibatch row is that transition) and a critic of width 1 whose weights are set so
+// that, for every observation s,
+//   Q(s, u) = w3 * relu(w2 * relu(a * u + b1)) = -(a * u + b1)        (w2 = 1, w3 = -1)
+// while a * u + b1 > 0. With a = 1 the actor's Q-gradient is dL/du = -dQ/du = +1; with a = 0, Q is
+// constant and only the KL term acts. The critic's step size is 1e-12, so the actor sees the
+// critic as set (to 1e-9). Adam's first moment after its first step is (1 - beta1) * gradient,
+// which reads the actor's gradient off the optimiser state.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "clone/build_clone.h"
+#include "envs/make_env.h"
+#include "pwa/pwa_law.h"
+#include "rl/plcbc_learner.h"
+
+namespace plcbc::rl {
+namespace {
+
+constexpr double kB1 = 10.0, kGamma = 0.9, kReward = -2.0, kBeta1 = 0.9;
+
+struct TinyCase {
+  std::unique_ptr<Env> env = make_env("pendulum");
+  PwaLaw law = solve_complete_law(env->mpc_problem(), "pendulum");
+  PlcbcLearner l;
+  Eigen::Vector2d x{0.05, 0.0}, x2{0.06, 0.2};  // MPC parameters near the upright
+  int64_t r = 0, r2 = 0;
+
+  TinyCase(double a, double kl_lambda, double policy_offset) {
+    torch::set_num_threads(1);
+    OffPolicyConfig cfg = plcbc_defaults();
+    cfg.hidden = 1;
+    cfg.batch_size = 4;
+    cfg.learning_starts = 1;
+    cfg.gamma = kGamma;
+    cfg.critic_lr = 1e-12;
+    cfg.actor_lr = 1e-3;
+    cfg.kl_lambda = kl_lambda;
+    cfg.kl_sigma = 0.25;  // sigma = 0.25 * half range (2) = 0.5
+    l = make_plcbc_learner(cfg, *env, build_clone(law), 3);
+    r = plcbc_region(l.actor, x);
+    r2 = plcbc_region(l.actor, x2);
+    // Region policies by hand: u = 0.5 at x (W = 0, b = 0.5), target of r2 gives u2 = 0.3.
+    {
+      torch::NoGradGuard no_grad;
+      auto& W = l.actor.net->policy->weight;
+      auto& b = l.actor.net->policy->bias;
+      W.zero_();
+      b.fill_(0.5);
+      l.actor.ref_weight.zero_();
+      l.actor.ref_bias.fill_(0.5);
+      b[r].fill_(0.5 + policy_offset);  // pi differs from pi_old by the offset in region r
+      l.actor.target_weight.zero_();
+      l.actor.target_bias.fill_(0.3);
+      // Critic (and its target): sizes {3 + 1, 1, 1, 1}; layer 0 weights [0, 0, 0, a], bias b1.
+      for (auto* net : {&l.core.critics[0], &l.core.critic_targets[0]})
+        net->flat.copy_(torch::tensor({0.f, 0.f, 0.f, float(a), float(kB1), 1.f, 0.f, -1.f, 0.f}));
+    }
+    const Eigen::Vector3d s(std::cos(x[0]), std::sin(x[0]), x[1]);
+    const Eigen::Vector3d s2(std::cos(x2[0]), std::sin(x2[0]), x2[1]);
+    add(l.core.buffer, {s, Eigen::VectorXd::Constant(1, 0.4), kReward, s2, false, r, r2, x, x2});
+  }
+};
+
+TEST(OffPolicyUpdate, CriticTargetIsRewardPlusDiscountedTargetQAtTheTargetPolicysAction) {
+  TinyCase c(/*a=*/1.0, /*kl_lambda=*/0.0, 0.0);
+  ASSERT_EQ(c.l.core.critics[0].flat.numel(), 9);
+  const Batch b = sample(c.l.core.buffer, 4, c.l.core.rng);
+  // Target policy of x''s region: u2 = 0.3 (W = 0); Qbar(s', 0.3) = -(0.3 + 10).
+  const auto u2 = target_action(c.l.actor, b.next_x, b.next_region, c.l.core.cfg.tau);
+  EXPECT_NEAR(u2[0][0].item<double>(), 0.3, 1e-12);
+  const auto y = critic_target(c.l.core, b, u2);
+  const double y_hand = kReward + kGamma * -(0.3 + kB1);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(y[i][0].item<double>(), y_hand, 1e-5);
+  // The critic's loss at the stored action u = 0.4: (y - Q(s, 0.4))^2.
+  const UpdateInfo info = update(c.l);
+  const double q_hand = -(0.4 + kB1);
+  EXPECT_NEAR(info.critic_loss, (y_hand - q_hand) * (y_hand - q_hand), 1e-3);
+  EXPECT_TRUE(info.actor_updated);
+}
+
+TEST(OffPolicyUpdate, ActorStepsTowardHigherQ) {
+  TinyCase c(/*a=*/1.0, /*kl_lambda=*/0.0, 0.0);
+  update(c.l);
+  // dL/db = -dQ/du = +1 for every row; Adam's first step moves b by -lr * sign = -1e-3.
+  EXPECT_NEAR(c.l.actor.m_bias[c.r][0].item<double>(), (1 - kBeta1) * 1.0, 1e-7);
+  EXPECT_NEAR(c.l.actor.net->policy->bias[c.r][0].item<double>(), 0.5 - 1e-3, 1e-9);
+  // dL/dW = x (the region's policy is W x + b): the angle entry x[0] = 0.05, the speed 0.
+  EXPECT_NEAR(c.l.actor.m_weight[c.r][0][0].item<double>(), (1 - kBeta1) * c.x[0], 1e-7);
+  EXPECT_NEAR(c.l.actor.m_weight[c.r][0][1].item<double>(), 0.0, 1e-12);
+  // Q is decreasing in u, so the step lowers the action: Q(s, pi(s)) increased.
+  EXPECT_LT(c.l.actor.net->policy->bias[c.r][0].item<double>(), 0.5);
+}
+
+TEST(OffPolicyUpdate, KlGradientIsLambdaTimesOffsetOverSigmaSquared) {
+  const double lambda = 2.0, offset = 0.1, sigma = 0.5;
+  TinyCase c(/*a=*/0.0, lambda, offset);  // Q constant: only the KL term has a gradient
+  update(c.l);
+  // d/db [lambda * (mu - mu_old)^2 / (2 sigma^2)] = lambda * offset / sigma^2 = 0.8.
+  const double g = lambda * offset / (sigma * sigma);
+  EXPECT_NEAR(c.l.actor.m_bias[c.r][0].item<double>(), (1 - kBeta1) * g, 1e-7);
+  // The step moves the policy back toward pi_old by lr.
+  EXPECT_NEAR(c.l.actor.net->policy->bias[c.r][0].item<double>(), 0.5 + offset - 1e-3, 1e-9);
+  // Regions without samples are untouched.
+  for (int64_t k = 0; k < c.l.actor.net->n_regions(); ++k)
+    if (k != c.r) EXPECT_EQ(c.l.actor.adam_steps[k].item<int64_t>(), 0);
+}
+
+TEST(OffPolicyUpdate, ResidualStartsAtZeroSoTheActorIsTheMpcAndThenLearns) {
+  auto env = make_env("pendulum");
+  const PwaLaw law = solve_complete_law(env->mpc_problem(), "pendulum");
+  OffPolicyConfig cfg = plcbc_defaults();
+  cfg.residual_hidden = 16;
+  PlcbcLearner with = make_plcbc_learner(cfg, *env, build_clone(law), 3);
+  cfg.residual_hidden = 0;
+  PlcbcLearner without = make_plcbc_learner(cfg, *env, build_clone(law), 3);
+  ASSERT_TRUE(with.residual);
+  // Before training both act exactly alike (the residual's output layer is zero).
+  auto e = env->clone();
+  Eigen::VectorXd obs = e->reset(5);
+  for (int t = 0; t < 50; ++t) {
+    const Observation o = observe(with, *e, obs);
+    const Eigen::VectorXd a = actor_action(with, o);
+    EXPECT_EQ(a, actor_action(without, observe(without, *e, obs)));
+    obs = e->step(a).observation;
+  }
+  // After updates, the residual's parameters have moved (it learns).
+  for (int t = 0; t < 100; ++t) {
+    Observation o = observe(with, *e, obs);
+    const StepResult res = e->step(actor_action(with, o));
+    Observation o2 = observe(with, *e, res.observation);
+    add(with.core.buffer, {o.obs, actor_action(with, o), res.reward, o2.obs, false, o.region,
+                           o2.region, o.x, o2.x});
+    obs = res.observation;
+  }
+  const auto h0 = with.residual->net.flat.detach().clone();
+  for (int k = 0; k < 20; ++k) update(with);
+  EXPECT_GT((with.residual->net.flat.detach() - h0).abs().max().item<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace plcbc::rl
