@@ -74,6 +74,32 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
     }
     return out;
   }
+  if (spec.name.find("ablation") != std::string::npos) {
+    // Each variant against the form it varies: the filter's effect on violations, the other
+    // parts' effect on the last evaluation.
+    for (const auto& v : st) {
+      const auto dash = v.series.find('-');
+      if (dash == std::string::npos) continue;
+      const auto* base = find(st, v.series.substr(0, dash));
+      if (!base) continue;
+      const std::string what = v.series.substr(dash + 1);
+      if (what == "filter") {
+        out.push_back(claim("The MPC safety filter lowers " + base->series +
+                                "'s violations while learning (intervals separated)",
+                            true, clearly_above(base->violations, v.violations),
+                            "violations per run: " + base->series + " " +
+                                fmt_ci(base->violations) + ", " + v.series + " " +
+                                fmt_ci(v.violations)));
+      } else {
+        out.push_back(claim(base->series + " as recommended ends at least as well as " +
+                                v.series + " (last evaluation not clearly below)",
+                            true, !clearly_above(v.last_eval, base->last_eval),
+                            "last evaluation: " + base->series + " " + fmt_ci(base->last_eval) +
+                                ", " + v.series + " " + fmt_ci(v.last_eval)));
+      }
+    }
+    return out;
+  }
   const auto *p = find(st, "plcbc"), *m = find(st, "mpc"), *d = find(st, "ddpg");
   const auto *sp = find(st, "sp-ddpg"), *ppo = find(st, "dppo");
   if (p && m) {

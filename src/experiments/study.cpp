@@ -78,9 +78,21 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
     out.back().figure = "fig5b_traffic.png";
     out.back().title = "Fig. 5b: 5-junction traffic network";
   }
+  if (want("pendulum-ablation")) {
+    // What each part contributes: PLCBC as recommended against its variants (each differs from
+    // configs/rl/pendulum/plcbc.yaml in one setting), and the baselines with the safety filter.
+    out.push_back(study("pendulum-ablation", "pendulum", m(200),
+                        {"plcbc", {"plcbc", "plcbc-residual"}, {"plcbc", "plcbc-filter"},
+                         {"plcbc", "plcbc-observation-critic"}, "ddpg", {"ddpg", "ddpg-filter"},
+                         "td3", {"td3", "td3-filter"}},
+                        {0.0}, seeds));
+    out.back().figure = "ablation_pendulum.png";
+    out.back().title = "Pendulum: PLCBC's parts and the safety filter";
+  }
   if (out.empty()) {
     throw InputError("unknown experiment '" + name +
-                     "' (pendulum, quadcopter, quadcopter-mass-error, traffic, all)");
+                     "' (pendulum, pendulum-ablation, quadcopter, quadcopter-mass-error, traffic, "
+                     "all)");
   }
   return out;
 }

@@ -40,8 +40,10 @@ PlcbcLearner make_plcbc_learner(const OffPolicyConfig& cfg, const Env& env, Plcb
       hi[j] = env.action_to_mpc(env.action_high())[j];
   }
   auto box = make_action_box(lo, hi, cfg.noise_std, "plcbc (the law's input bounds)");
-  const int64_t critic_in =
-      cfg.critic_input == CriticInput::Observation ? env.observation_low().size() : n;
+  const int64_t n_obs = env.observation_low().size();
+  const int64_t critic_in = cfg.critic_input == CriticInput::Observation  ? n_obs
+                            : cfg.critic_input == CriticInput::MpcParameter ? n
+                                                                            : n_obs + n;
 
   torch::manual_seed(seed);
   PlcbcLearner l;
@@ -61,7 +63,18 @@ PlcbcLearner make_plcbc_learner(const OffPolicyConfig& cfg, const Env& env, Plcb
 Observation observe(PlcbcLearner& l, const Env& env, const Eigen::VectorXd& obs) {
   Observation o;
   o.x = env.mpc_parameter();
-  o.obs = l.core.cfg.critic_input == CriticInput::Observation ? obs : o.x;
+  switch (l.core.cfg.critic_input) {
+    case CriticInput::Observation:
+      o.obs = obs;
+      break;
+    case CriticInput::MpcParameter:
+      o.obs = o.x;
+      break;
+    case CriticInput::Both:
+      o.obs.resize(obs.size() + o.x.size());
+      o.obs << obs, o.x;
+      break;
+  }
   o.region = plcbc_region(l.actor, o.x);
   return o;
 }

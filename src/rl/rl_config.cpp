@@ -32,7 +32,7 @@ struct EnumNames<KlReference> {
 };
 template <>
 struct EnumNames<CriticInput> {
-  static constexpr const char* names[] = {"observation", "mpc_parameter"};
+  static constexpr const char* names[] = {"observation", "mpc_parameter", "both"};
 };
 
 template <class E>

@@ -20,6 +20,7 @@ enum class KlReference {
 enum class CriticInput {
   Observation,   // the env's observation, as DDPG's critic (e.g. the pendulum's cos, sin, thdot)
   MpcParameter,  // the actor's input, the MPC parameter (e.g. the angle wrapped into [-pi, pi))
+  Both,          // [observation | MPC parameter]
 };
 const char* to_string(KlReference r);
 const char* to_string(CriticInput c);

@@ -18,12 +18,16 @@ namespace {
 
 TEST(Study, PaperSettings) {
   const auto s = make_studies("all", 2);
-  ASSERT_EQ(s.size(), 4u);
+  ASSERT_EQ(s.size(), 5u);
   EXPECT_EQ(s[0].runs.size(), 6u * 2);  // 6 learners x 2 seeds
   EXPECT_EQ(s[0].runs[0].episodes, 200);
   EXPECT_EQ(s[1].runs[0].episodes, 300);
   EXPECT_EQ(s[2].runs.size(), 2u * 3 * 2);  // mpc, plcbc x 3 mass errors x 2 seeds
   EXPECT_EQ(s[3].runs.size(), 5u * 2);
+  // The ablation: PLCBC and three variants, DDPG and TD3 each with and without the filter.
+  EXPECT_EQ(s[4].runs.size(), 8u * 2);
+  EXPECT_EQ(s[4].runs[2].series(false), "plcbc-residual");
+  EXPECT_EQ(s[4].runs[2].algo, "plcbc");
   // The eps = 0 quadcopter runs of Fig. 4 are those of Fig. 3b.
   std::set<std::string> fig3b;
   for (const auto& r : s[1].runs) fig3b.insert(r.dir_name());

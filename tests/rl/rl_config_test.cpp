@@ -43,7 +43,7 @@ TEST(RlConfig, EnumKeysRejectUnknownNamesListingTheValidOnes) {
     EXPECT_NE(m.find("off_policy.kl_reference"), std::string::npos) << m;
     EXPECT_NE(m.find("'previous'"), std::string::npos) << m;
   }
-  EXPECT_THROW(apply_yaml(c, "off_policy: {critic_input: both}\n", "k.yaml"), InputError);
+  EXPECT_THROW(apply_yaml(c, "off_policy: {critic_input: all}\n", "k.yaml"), InputError);
   EXPECT_THROW(apply_yaml(c, "train: {safety_filter: maybe}\n", "k.yaml"), InputError);
 }
 

@@ -9,7 +9,21 @@
 #   lambda 3,  previous:                 -349 / -127 / -123, dips to -317, -120
 #   lambda 1,  previous (chosen):        -182 / -149 / -120 / -119; seeds 1, 2: -155 / -123 / -121
 #                                        and -322 / -121 / -120 (DDPG: -1448 / -878 / -124)
+#
+# Session 3 (the off-policy core split; eval at episodes 10 / 20 / 30, violations per run; 3 seeds
+# unless noted, commands: plcbc train --env pendulum --algo plcbc --episodes E --seed S
+# --config X, X = this file plus the one change):
+#   critic on the observation (cos, sin, thdot), as DDPG's, 2 seeds: -1036 / -238 / -143, then
+#     collapses to -1526 +- 181 at 50 and -1586 at 100 (spinning: 4,656 violations by 140)
+#   critic on the MPC parameter (chosen), 2 seeds: -168 / -136 / -121, -120 at 40, 24 violations
+#     by 40; the same with the safety filter: -229 / -150 / -121, -135 at 80, 83 +- 66 by 120
+#   + residual h 64x64 (lr 1e-3), observation critic: -1020 / -283 / -735, -1308 at 50
+#   + residual h 64x64 (lr 1e-3), MPC-parameter critic: -210 / -715 / -474, -314 at 40
+# So the critic keeps the MPC parameter here (the wrapped angle costs nothing: the critic sees the
+# same state as the actor, and with the observation the per-region affine actor diverged), and the
+# residual is off (it destabilises the learnt swing-up at lr 1e-3).
 off_policy:
   gamma: 0.98
   kl_lambda: 1.0
   kl_reference: previous
+  critic_input: mpc_parameter

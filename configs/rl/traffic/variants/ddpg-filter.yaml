@@ -1,0 +1,3 @@
+# ddpg with the MPC safety filter (control/safety_filter.h) on top of configs/rl/traffic/ddpg.yaml.
+train:
+  safety_filter: true
