@@ -1,20 +1,18 @@
-// plcbc eval LAW.json (--x "x1,x2,..." | --points FILE.csv) [--locator bst|sequential]
+// plcbc eval LAW (--x "x1,x2,..." | --points FILE.csv) [--locator auto|sequential|flat|bst|active-set]
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <memory>
 
 #include "apps/command.h"
 #include "common/errors.h"
-#include "pwa/bst.h"
 #include "pwa/law_io.h"
+#include "pwa/locate.h"
 #include "pwa/state_parse.h"
 
 namespace {
 
 struct EvalArgs {
-  std::string law, x, points;
-  plcbc::Locator locator = plcbc::Locator::Bst;
+  std::string law, x, points, locator = "auto";
 };
 
 // One line per state: "REGION u0_1 ... u0_m" (region 0-based, as stored) or "outside".
@@ -25,13 +23,11 @@ void run_eval(const EvalArgs& a) {
   const std::vector<Eigen::VectorXd> states =
       a.x.empty() ? plcbc::read_states_csv(a.points, law.nx())
                   : std::vector<Eigen::VectorXd>{plcbc::parse_state(a.x, law.nx(), "--x")};
-  std::unique_ptr<plcbc::BstTree> tree;
-  if (a.locator == plcbc::Locator::Bst)
-    tree = std::make_unique<plcbc::BstTree>(plcbc::build_bst(law));
+  const plcbc::PointLocator locator(law, plcbc::locator_from_name(a.locator, law, "--locator"));
   std::string out;
   char buf[40];
   for (const Eigen::VectorXd& x : states) {
-    const int r = plcbc::locate(law, tree.get(), x, a.locator);
+    const int r = locator.locate(x);
     if (r == plcbc::kOutside) {
       out += "outside\n";
       continue;
@@ -50,13 +46,12 @@ void run_eval(const EvalArgs& a) {
 plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<EvalArgs>();
   CLI::App* s = root.add_subcommand("eval", "Evaluate an explicit law at states");
-  s->add_option("law", args->law, "Law file (JSON, from plcbc solve)")->required();
+  s->add_option("law", args->law, "Law file (.json or .bin, from plcbc solve)")->required();
   s->add_option("--x", args->x, "One state, comma-separated: \"x1,x2,...\"");
   s->add_option("--points", args->points, "CSV file, one state per line (header line optional)");
-  const std::map<std::string, plcbc::Locator> locators{{"bst", plcbc::Locator::Bst},
-                                                       {"sequential", plcbc::Locator::Sequential}};
-  s->add_option("--locator", args->locator, "Point location: bst (default) or sequential")
-      ->transform(CLI::CheckedTransformer(locators, CLI::ignore_case));
+  s->add_option("--locator", args->locator,
+                "Point location: auto (default: bst for small laws, else active-set), sequential, "
+                "flat, bst, active-set (all give the same region)");
   s->callback([args] { run_eval(*args); });
 });
 

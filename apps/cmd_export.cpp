@@ -1,6 +1,5 @@
-// plcbc export LAW.json --format c -o law.h [--prefix plcbc] [--locator bst|sequential]
+// plcbc export LAW --format c -o law.h [--prefix plcbc] [--locator auto|bst|sequential]
 #include <iostream>
-#include <map>
 #include <memory>
 
 #include "apps/command.h"
@@ -8,18 +7,30 @@
 #include "common/errors.h"
 #include "pwa/export_c.h"
 #include "pwa/law_io.h"
+#include "pwa/locate.h"
 
 namespace {
 
 struct ExportArgs {
-  std::string law, out, format = "c";
+  std::string law, out, format = "c", locator = "auto";
   plcbc::CExportSettings settings;
 };
 
 void run_export(const ExportArgs& a) {
   if (a.format != "c") throw plcbc::InputError("export: unknown --format '" + a.format + "' (c)");
   const plcbc::PwaLaw law = plcbc::load_law(a.law);
-  plcbc::write_file_atomic(a.out, plcbc::export_c(law, a.settings));
+  plcbc::CExportSettings settings = a.settings;
+  // The C search is a tree or one leaf: "auto" builds a tree only where the BST fits the law.
+  if (a.locator == "auto")
+    settings.locator = plcbc::default_locator(law) == plcbc::Locator::Bst
+                           ? plcbc::Locator::Bst
+                           : plcbc::Locator::Sequential;
+  else if (a.locator == "bst" || a.locator == "sequential")
+    settings.locator = a.locator == "bst" ? plcbc::Locator::Bst : plcbc::Locator::Sequential;
+  else
+    throw plcbc::InputError("export: unknown --locator '" + a.locator +
+                            "' (auto, bst, sequential)");
+  plcbc::write_file_atomic(a.out, plcbc::export_c(law, settings));
   std::cout << a.law << " -> " << a.out << " (" << law.regions.size() << " regions, prefix "
             << a.settings.prefix << ")\n";
 }
@@ -27,14 +38,12 @@ void run_export(const ExportArgs& a) {
 plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* s = root.add_subcommand("export", "Write a law as a self-contained C99 header");
-  s->add_option("law", args->law, "Law file (JSON)")->required();
+  s->add_option("law", args->law, "Law file (.json or .bin)")->required();
   s->add_option("-o,--output", args->out, "Header file to write")->required();
   s->add_option("--format", args->format, "Output format (only c)");
   s->add_option("--prefix", args->settings.prefix, "C identifier prefix (default plcbc)");
-  const std::map<std::string, plcbc::Locator> locators{{"bst", plcbc::Locator::Bst},
-                                                       {"sequential", plcbc::Locator::Sequential}};
-  s->add_option("--locator", args->settings.locator, "Search in C: bst (default) or sequential")
-      ->transform(CLI::CheckedTransformer(locators, CLI::ignore_case));
+  s->add_option("--locator", args->locator,
+                "Search in C: auto (default: bst for small laws, else sequential), bst, sequential");
   s->callback([args] { run_export(*args); });
 });
 

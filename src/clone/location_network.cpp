@@ -9,6 +9,7 @@
 
 #include "common/errors.h"
 #include "control/tolerances.h"
+#include "pwa/least_violation.h"
 
 namespace plcbc {
 
@@ -87,9 +88,15 @@ torch::Tensor LocationNetworkImpl::least_violation_by_row(const torch::Tensor& z
   const auto seg_max = padded_violation.index_select(0, padded_rows.reshape({-1}))
                            .view({n_regions_, padded_rows.size(1), B})
                            .amax(1);  // [N_p, B]: max_i (H_r x - k_r)_i
-  // Near-ties count as ties: regions that share a hyperplane store it with rows a few ulps
-  // apart, so exact equality would make the answer depend on the last bit of rounding.
-  return lowest_index(seg_max <= seg_max.amin(0, /*keepdim=*/true) + tol::kContainment);
+  // pwa's one least-violation rule, column by column, on the per-region violations.
+  const auto v = seg_max.t().contiguous();  // [B, N_p]
+  const auto va = v.accessor<double, 2>();
+  auto region = torch::empty({B}, torch::TensorOptions().dtype(torch::kLong));
+  auto ra = region.accessor<int64_t, 1>();
+  for (int64_t b = 0; b < B; ++b)
+    ra[b] = least_violation_rule(static_cast<int>(n_regions_),
+                                 [&](int r, double) { return va[b][r]; });
+  return region;
 }
 
 torch::Tensor LocationNetworkImpl::least_violation(const torch::Tensor& x) {

@@ -20,9 +20,8 @@ struct Location {
 ///   hidden 2:  z2_r = sum_{i in block r} a1_i - n_c^r (weights 1 on the region's own block,
 ///              done as a segment sum, never as a dense N_p x N_c matrix), a2_r = [z2_r >= 0];
 ///   output:    the one-hot of the LOWEST r with a2_r = 1 (the tie rule of pwa/locate.h).
-/// A state no region contains gets the region of least violation: with v_r = max_i (H_r x - k_r)_i,
-/// the lowest r with v_r <= min_s v_s + tol::kContainment (near-ties go to the lowest index, see
-/// least_violation_region in pwa/locate.h).
+/// A state no region contains gets the region of least violation: pwa's one rule
+/// (least_violation_rule in pwa/least_violation.h, applied to v_r = max_i (H_r x - k_r)_i).
 /// Relaxed mode (for gradients): p = softmax_r( sum_{i in block r} log sigmoid(z1_i / T) ),
 /// i.e. region r's logit is the log of the product of its soft constraint indicators.
 /// All tensors are float64. locate() processes big batches in chunks so that the [B, N_c]

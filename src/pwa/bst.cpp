@@ -2,11 +2,11 @@
 
 #include <climits>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 #include "common/errors.h"
 #include "control/tolerances.h"
+#include "pwa/least_violation.h"
 
 namespace plcbc {
 
@@ -14,12 +14,9 @@ namespace {
 
 bool region_contains(const BstTree& t, int r, const double* x) {
   const int n = t.nx;
-  for (std::int32_t i = t.row_start[r]; i < t.row_start[r + 1]; ++i) {
-    const double* h = &t.rows[static_cast<std::size_t>(i) * (n + 1)];
-    double s = 0.0;
-    for (int j = 0; j < n; ++j) s += h[j] * x[j];
-    if (s > h[n] + tol::kContainment) return false;
-  }
+  for (std::int32_t i = t.row_start[r]; i < t.row_start[r + 1]; ++i)
+    if (row_violation(&t.rows[static_cast<std::size_t>(i) * (n + 1)], x, n) > tol::kContainment)
+      return false;
   return true;
 }
 
@@ -63,12 +60,6 @@ int BstTree::locate(const Eigen::VectorXd& x) const {
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (std::isnan(x(i))) throw InputError("state component " + std::to_string(i) + " is NaN");
   return locate(x.data());
-}
-
-int locate(const PwaLaw& law, const BstTree* tree, const Eigen::VectorXd& x, Locator locator) {
-  if (locator == Locator::Sequential) return locate_sequential(law, x);
-  if (tree == nullptr) throw std::invalid_argument("locate: Locator::Bst needs a built tree");
-  return tree->locate(x);
 }
 
 }  // namespace plcbc

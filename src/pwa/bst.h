@@ -64,8 +64,4 @@ class BstTree {
 
 BstTree build_bst(const PwaLaw& law, const BstSettings& settings = {});
 
-/// One signature over the locators: Sequential ignores `tree`; Bst requires a tree built from
-/// this law (std::invalid_argument if null). Both return the same index.
-int locate(const PwaLaw& law, const BstTree* tree, const Eigen::VectorXd& x, Locator locator);
-
 }  // namespace plcbc

@@ -1,5 +1,4 @@
 #pragma once
-#include <Eigen/Dense>
 #include <cstdint>
 #include <vector>
 
@@ -10,9 +9,8 @@ namespace plcbc {
 /// Sequential point location over all regions' rows packed in one row-major array
 /// [h_1 k_1 | h_2 k_2 | ...], scanned with early exit: a region is abandoned at its first
 /// violated row. Same answers as locate_sequential and least_violation_region (pwa/locate.h),
-/// several times faster on large laws because the scan is contiguous, and the only locator that
-/// stays usable where the BST does not: on the 69,776-region, 12-D quadcopter law the BST hits
-/// its node budget with leaves of ~40k candidates (docs/pwa.md), while this scan costs ~1 ms.
+/// several times faster on large laws because the scan is contiguous. Use it through
+/// PointLocator (Locator::Flat); the active-set locator uses it for membership and fallback.
 class FlatLocator {
  public:
   explicit FlatLocator(const PwaLaw& law);
@@ -20,14 +18,16 @@ class FlatLocator {
   int nx() const { return nx_; }
   int n_regions() const { return static_cast<int>(row_start_.size()) - 1; }
 
-  /// Lowest r with H_r x <= k_r + tol::kContainment, else kOutside. No checks: x has nx
-  /// finite entries.
+  /// No checks below: x has nx finite entries.
+  /// Lowest r with H_r x <= k_r + tol::kContainment, else kOutside.
   int locate(const double* x) const;
-  /// least_violation_region's rule (lowest index within kContainment of the least violation),
-  /// with branch and bound: a region is abandoned once its running violation exceeds the bound.
+  /// least_violation_rule (pwa/least_violation.h), each region abandoned once its running
+  /// violation exceeds the pass's bound.
   int least_violation(const double* x) const;
-  /// locate(x), else least_violation(x). Checks size and NaN (InputError).
-  int safe_region(const Eigen::VectorXd& x, bool* inside = nullptr) const;
+  /// max_i (H_r x - k_r)_i, or a value > bound as soon as one row exceeds `bound`.
+  double violation(int r, const double* x, double bound) const;
+  /// H_r x <= k_r + tol::kContainment.
+  bool contains(int r, const double* x) const;
 
  private:
   int nx_ = 0;

@@ -1,6 +1,5 @@
 #include "pwa/locate.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -8,62 +7,155 @@
 
 #include "common/errors.h"
 #include "control/tolerances.h"
+#include "pwa/active_set_locator.h"
+#include "pwa/bst.h"
+#include "pwa/flat_locator.h"
+#include "pwa/least_violation.h"
 
 namespace plcbc {
 
 namespace {
 
-void check_state(const PwaLaw& law, const Eigen::VectorXd& x) {
-  if (x.size() != law.nx())
+void check_state(int nx, const Eigen::VectorXd& x) {
+  if (x.size() != nx)
     throw InputError("state has " + std::to_string(x.size()) + " components, the law expects " +
-                     std::to_string(law.nx()));
+                     std::to_string(nx));
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (std::isnan(x(i))) throw InputError("state component " + std::to_string(i) + " is NaN");
 }
 
+// v_r of the reference rule, exact (the bound is not used).
+double region_violation(const CriticalRegion& cr, const Eigen::VectorXd& x) {
+  return cr.H.rows() > 0 ? (cr.H * x - cr.k).maxCoeff() : -std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
+const char* to_string(Locator l) {
+  switch (l) {
+    case Locator::Sequential:
+      return "sequential";
+    case Locator::Flat:
+      return "flat";
+    case Locator::Bst:
+      return "bst";
+    case Locator::ActiveSet:
+      return "active-set";
+  }
+  return "sequential";
+}
+
+Locator locator_from_name(const std::string& name, const PwaLaw& law, const std::string& what) {
+  if (name == "auto") return default_locator(law);
+  for (Locator l : {Locator::Sequential, Locator::Flat, Locator::Bst, Locator::ActiveSet})
+    if (name == to_string(l)) return l;
+  throw InputError(what + ": unknown locator '" + name +
+                   "' (auto, sequential, flat, bst, active-set)");
+}
+
+Locator default_locator(const PwaLaw& law) {
+  const std::size_t limit = law.nx() <= 2 ? kBstMaxRegionsPlanar : kBstMaxRegions;
+  return law.regions.size() <= limit ? Locator::Bst : Locator::ActiveSet;
+}
+
 int locate_sequential(const PwaLaw& law, const Eigen::VectorXd& x) {
-  check_state(law, x);
+  check_state(law.nx(), x);
   for (std::size_t r = 0; r < law.regions.size(); ++r) {
     const CriticalRegion& cr = law.regions[r];
     bool inside = true;
     for (Eigen::Index i = 0; i < cr.H.rows() && inside; ++i)
-      inside = cr.H.row(i).dot(x) <= cr.k(i) + tol::kContainment;
+      inside = cr.H.row(i).dot(x) - cr.k(i) <= tol::kContainment;
     if (inside) return static_cast<int>(r);
   }
   return kOutside;
 }
 
 int least_violation_region(const PwaLaw& law, const Eigen::VectorXd& x) {
-  check_state(law, x);
+  check_state(law.nx(), x);
   std::vector<double> v(law.regions.size());
-  double least = std::numeric_limits<double>::infinity();
-  for (std::size_t r = 0; r < law.regions.size(); ++r) {
-    const CriticalRegion& cr = law.regions[r];
-    v[r] =
-        cr.H.rows() > 0 ? (cr.H * x - cr.k).maxCoeff() : -std::numeric_limits<double>::infinity();
-    least = std::min(least, v[r]);
-  }
-  for (std::size_t r = 0; r < v.size(); ++r)
-    if (v[r] <= least + tol::kContainment) return static_cast<int>(r);
-  return kOutside;  // no regions at all
+  for (std::size_t r = 0; r < v.size(); ++r) v[r] = region_violation(law.regions[r], x);
+  return least_violation_rule(static_cast<int>(v.size()),
+                              [&](int r, double) { return v[static_cast<std::size_t>(r)]; });
 }
 
-Eigen::VectorXd law_safe_action(const PwaLaw& law, const Eigen::VectorXd& x, int* region,
-                                bool* inside) {
-  int r = locate_sequential(law, x);
+PointLocator::PointLocator(const PwaLaw& law, Locator kind)
+    : kind_(kind), nx_(law.nx()), n_regions_(static_cast<int>(law.regions.size())) {
+  switch (kind) {
+    case Locator::Sequential:
+      law_ = &law;
+      break;
+    case Locator::Flat:
+      flat_ = std::make_unique<FlatLocator>(law);
+      break;
+    case Locator::Bst:
+      flat_ = std::make_unique<FlatLocator>(law);  // least violation outside the domain
+      bst_ = std::make_unique<BstTree>(build_bst(law));
+      break;
+    case Locator::ActiveSet:
+      flat_ = std::make_unique<FlatLocator>(law);
+      active_set_ = std::make_unique<ActiveSetLocator>(law);
+      break;
+  }
+}
+
+PointLocator::~PointLocator() = default;
+PointLocator::PointLocator(PointLocator&&) noexcept = default;
+PointLocator& PointLocator::operator=(PointLocator&&) noexcept = default;
+
+int PointLocator::locate(const Eigen::VectorXd& x) const {
+  check_state(nx_, x);
+  switch (kind_) {
+    case Locator::Sequential:
+      return locate_sequential(*law_, x);
+    case Locator::Flat:
+      return flat_->locate(x.data());
+    case Locator::Bst:
+      return bst_->locate(x.data());
+    case Locator::ActiveSet:
+      return active_set_->locate(x.data(), *flat_);
+  }
+  return kOutside;
+}
+
+int PointLocator::least_violation(const Eigen::VectorXd& x) const {
+  check_state(nx_, x);
+  switch (kind_) {
+    case Locator::Sequential:
+      return least_violation_region(*law_, x);
+    case Locator::Flat:
+    case Locator::Bst:
+      return flat_->least_violation(x.data());
+    case Locator::ActiveSet:
+      return active_set_->least_violation(x.data(), *flat_);
+  }
+  return kOutside;
+}
+
+int PointLocator::safe_region(const Eigen::VectorXd& x, bool* inside) const {
+  const int r = locate(x);
   if (inside) *inside = r != kOutside;
-  const bool outside = r == kOutside;
-  if (outside) r = least_violation_region(law, x);
+  return r != kOutside ? r : least_violation(x);
+}
+
+Eigen::VectorXd safe_action(const PwaLaw& law, const PointLocator& locator,
+                            const Eigen::VectorXd& x, Clip clip, int* region, bool* inside) {
+  bool in = false;
+  const int r = locator.safe_region(x, &in);
   if (r == kOutside) throw InputError("the law has no regions");
   if (region) *region = r;
+  if (inside) *inside = in;
   Eigen::VectorXd u = region_u0(law, r, x);
-  if (outside) {
+  if (clip == Clip::Always || !in) {
     if (law.problem.u_max.size() == u.size()) u = u.cwiseMin(law.problem.u_max);
     if (law.problem.u_min.size() == u.size()) u = u.cwiseMax(law.problem.u_min);
   }
   return u;
+}
+
+Eigen::VectorXd law_safe_action(const PwaLaw& law, const Eigen::VectorXd& x, int* region,
+                                bool* inside) {
+  return safe_action(law, PointLocator(law, Locator::Sequential), x, Clip::OutsideOnly, region,
+                     inside);
 }
 
 }  // namespace plcbc

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "envs/env.h"
-#include "pwa/flat_locator.h"
+#include "pwa/locate.h"
 #include "pwa/pwa_law.h"
 #include "rl/rl_config.h"
 
@@ -50,6 +50,6 @@ bool needs_law(Algo algo);
 /// Explicit-MPC action at parameter x: u0 of the law's region of x (pwa's rule: lowest
 /// containing index, least violation outside the domain), clipped to the law's input bounds; in
 /// the MPC's coordinates. `locator` must be built from `law`.
-Eigen::VectorXd mpc_u0(const PwaLaw& law, const FlatLocator& locator, const Eigen::VectorXd& x);
+Eigen::VectorXd mpc_u0(const PwaLaw& law, const PointLocator& locator, const Eigen::VectorXd& x);
 
 }  // namespace plcbc::rl

@@ -17,10 +17,8 @@ bool needs_law(Algo algo) {
   return algo == Algo::Plcbc || algo == Algo::SpDdpg || algo == Algo::Mpc;
 }
 
-Eigen::VectorXd mpc_u0(const PwaLaw& law, const FlatLocator& locator, const Eigen::VectorXd& x) {
-  return region_u0(law, locator.safe_region(x), x)
-      .cwiseMax(law.problem.u_min)
-      .cwiseMin(law.problem.u_max);
+Eigen::VectorXd mpc_u0(const PwaLaw& law, const PointLocator& locator, const Eigen::VectorXd& x) {
+  return safe_action(law, locator, x, Clip::Always);
 }
 
 namespace {
@@ -103,7 +101,7 @@ class MpcAgent : public Agent {
 
  private:
   PwaLaw law_;
-  FlatLocator locator_;
+  PointLocator locator_;
   std::uint64_t seed_;
 };
 
@@ -121,7 +119,7 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
       return std::make_unique<OffPolicyAgent>(make_off_policy(cfg.off_policy, env, seed), seed, law,
                                               cfg.supervised);
     case Algo::Plcbc: {
-      auto locator = std::make_shared<const FlatLocator>(*law);  // cheap per-step location
+      auto locator = std::make_shared<const PointLocator>(*law);  // cheap per-step location
       return std::make_unique<OffPolicyAgent>(
           make_plcbc_off_policy(cfg.off_policy, env, build_clone(*law), seed, std::move(locator)),
           seed, std::nullopt, std::nullopt);

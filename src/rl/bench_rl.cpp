@@ -87,7 +87,7 @@ BenchCase run_case(const std::string& name, Algo algo, const Env& env,
   const OffPolicyConfig& oc = cfg.off_policy;
   c.update_only_per_cpu_second =
       law ? update_only_rate(make_plcbc_off_policy(oc, env, build_clone(*law), 1,
-                                                   std::make_shared<const FlatLocator>(*law)),
+                                                   std::make_shared<const PointLocator>(*law)),
                              env)
           : update_only_rate(make_off_policy(oc, env, 1), env);
   return c;

@@ -81,7 +81,7 @@ OffPolicyState make_off_policy(const OffPolicyConfig& cfg, const Env& env, std::
 
 OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env, PlcbcNetwork clone,
                                      std::uint64_t seed,
-                                     std::shared_ptr<const FlatLocator> locator) {
+                                     std::shared_ptr<const PointLocator> locator) {
   torch::manual_seed(seed);
   OffPolicyState s;
   s.cfg = cfg;

@@ -43,7 +43,7 @@ OffPolicyState make_off_policy(const OffPolicyConfig& cfg, const Env& env, std::
 /// `locator` (of the clone's law, optional) makes locating one state cheap at any N_p.
 OffPolicyState make_plcbc_off_policy(const OffPolicyConfig& cfg, const Env& env, PlcbcNetwork clone,
                                      std::uint64_t seed,
-                                     std::shared_ptr<const FlatLocator> locator = nullptr);
+                                     std::shared_ptr<const PointLocator> locator = nullptr);
 
 /// What the actor and the critic see: the observation, or the MPC parameter for PLCBC.
 Eigen::VectorXd actor_input(const OffPolicyState& s, const Env& env, const Eigen::VectorXd& obs);

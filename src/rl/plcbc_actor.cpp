@@ -45,7 +45,7 @@ void adam_rows(torch::Tensor param, torch::Tensor& m, torch::Tensor& v, const to
 
 }  // namespace
 
-PlcbcActor make_plcbc_actor(PlcbcNetwork clone, std::shared_ptr<const FlatLocator> locator) {
+PlcbcActor make_plcbc_actor(PlcbcNetwork clone, std::shared_ptr<const PointLocator> locator) {
   torch::NoGradGuard no_grad;
   PlcbcActor a;
   a.net = clone;

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "clone/plcbc_network.h"
-#include "pwa/flat_locator.h"
+#include "pwa/locate.h"
 
 namespace plcbc::rl {
 
@@ -26,9 +26,9 @@ namespace plcbc::rl {
 ///    target_r <- p_r + (1 - tau)^k (target_r - p_r). A region's target is brought up to date in
 ///    this closed form when it is read or its parameters change (`synced_at` = the actor-update
 ///    count at which it was last brought up to date).
-/// Acting locates one state at a time with the law's FlatLocator when one is given (an
-/// early-exit scan, ~1,000x cheaper than evaluating every row of the location network at 70k
-/// regions; the BST does not scale to that law, see docs/pwa.md). Its answer is the network's:
+/// Acting locates one state at a time with the law's PointLocator when one is given (its
+/// default fits the law: the active-set locator at 70k regions, far cheaper than evaluating
+/// every row of the location network; see docs/pwa.md). Its answer is the network's:
 /// the same rule (lowest containing index, else least violation with near-ties to the lowest).
 struct PlcbcActor {
   PlcbcNetwork net{nullptr};
@@ -38,11 +38,11 @@ struct PlcbcActor {
   torch::Tensor adam_steps;                          // long [N_p]: Adam steps of each region
   torch::Tensor synced_at;                           // long [N_p]: see above
   int64_t clock = 0;                                 // actor updates so far
-  std::shared_ptr<const FlatLocator> locator;        // optional, for acting
+  std::shared_ptr<const PointLocator> locator;       // optional, for acting
 };
 
 PlcbcActor make_plcbc_actor(PlcbcNetwork clone,
-                            std::shared_ptr<const FlatLocator> locator = nullptr);
+                            std::shared_ptr<const PointLocator> locator = nullptr);
 
 /// Region of one state: the locator's answer, or the network's without one.
 int64_t plcbc_region(PlcbcActor& a, const Eigen::VectorXd& x);

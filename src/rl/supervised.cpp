@@ -12,7 +12,7 @@ namespace plcbc::rl {
 SupervisedData mpc_dataset(const Env& proto, const PwaLaw& law, const SupervisedConfig& cfg) {
   auto env = proto.clone();
   std::vector<Eigen::VectorXd> obs, act;
-  const FlatLocator locator(law);
+  const PointLocator locator(law);
   auto label = [&](const Eigen::VectorXd& o) {
     obs.push_back(o);
     act.push_back(env->action_from_mpc(mpc_u0(law, locator, env->mpc_parameter())));

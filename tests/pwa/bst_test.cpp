@@ -102,8 +102,7 @@ TEST(Bst, LocateDispatchAndInputChecks) {
   const PwaLaw law = synthetic::separable_law(2);
   const BstTree tree = build_bst(law);
   const Eigen::VectorXd x = Eigen::Vector2d(2.0, -2.0);
-  EXPECT_EQ(locate(law, &tree, x, Locator::Bst), locate(law, nullptr, x, Locator::Sequential));
-  EXPECT_THROW(locate(law, nullptr, x, Locator::Bst), std::invalid_argument);
+  EXPECT_EQ(PointLocator(law, Locator::Bst).locate(x), locate_sequential(law, x));
   EXPECT_THROW(tree.locate(Eigen::Vector2d(0.0, std::nan(""))), InputError);
   EXPECT_THROW(tree.locate(Eigen::Vector3d(0.0, 0.0, 0.0)), InputError);
 }

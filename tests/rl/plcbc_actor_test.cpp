@@ -115,7 +115,7 @@ TEST(PlcbcActor, CheckpointRestoresEveryTensor) {
 
 TEST(PlcbcActor, LocatorRegionEqualsTheNetworks) {
   const PwaLaw law = synthetic::kuhn_law(2, 3);
-  PlcbcActor with_tree = make_plcbc_actor(build_clone(law), std::make_shared<FlatLocator>(law));
+  PlcbcActor with_tree = make_plcbc_actor(build_clone(law), std::make_shared<PointLocator>(law));
   PlcbcActor without = make_plcbc_actor(build_clone(law));
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> box(-1.5, 1.5);  // beyond the [-1, 1] domain too
