@@ -61,7 +61,7 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* s = root.add_subcommand("solve", "Solve an MPC problem file explicitly (mpQP)");
   s->add_option("problem", args->problem, "MPC problem file (YAML)")->required();
-  s->add_option("-o,--output", args->out, "Law file to write (JSON, atomic)")->required();
+  s->add_option("-o,--output", args->out, "Law file to write (atomic; binary if it ends in .bin, else JSON)")->required();
   s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)");
   s->add_option("--time-limit", args->settings.time_limit_s, "Seconds before giving up");
   s->add_option("--region-limit", args->settings.region_limit, "Regions before giving up");

@@ -61,7 +61,7 @@ void run_verify(const VerifyArgs& a) {
 plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<VerifyArgs>();
   CLI::App* s = root.add_subcommand("verify", "Certify a law against the online QP by sampling");
-  s->add_option("law", args->law, "Law file (JSON)")->required();
+  s->add_option("law", args->law, "Law file (.json or .bin)")->required();
   s->add_option("--samples", args->settings.samples, "Uniform states in the parameter box")
       ->check(CLI::PositiveNumber);
   s->add_option("--seed", args->settings.seed, "Seed of the sample");

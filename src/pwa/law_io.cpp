@@ -5,6 +5,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "pwa/json_eigen.h"
+#include "pwa/law_binary.h"
 
 namespace plcbc {
 
@@ -232,12 +233,18 @@ PwaLaw law_from_json(const json& j, const std::string& origin) {
   return law;
 }
 
+bool is_binary_law_path(const std::string& path) {
+  return path.size() >= 4 && path.compare(path.size() - 4, 4, ".bin") == 0;
+}
+
 void save_law(const PwaLaw& law, const std::string& path) {
-  write_file_atomic(path, law_to_json(law).dump() + "\n");
+  write_file_atomic(path, is_binary_law_path(path) ? law_to_binary(law)
+                                                   : law_to_json(law).dump() + "\n");
 }
 
 PwaLaw load_law(const std::string& path) {
   const std::string text = read_file(path);
+  if (is_binary_law(text)) return law_from_binary(text, path);
   json j;
   try {
     j = json::parse(text);

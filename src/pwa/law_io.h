@@ -13,9 +13,12 @@ namespace plcbc {
 nlohmann::json law_to_json(const PwaLaw& law);
 PwaLaw law_from_json(const nlohmann::json& j, const std::string& origin = "<json>");
 
-/// Atomic write (temporary file + rename); load throws InputError naming the path and field.
+/// Atomic write (temporary file + rename): the binary format (pwa/law_binary.h) when the path
+/// ends in ".bin", else JSON. load_law reads either, told apart by content (the binary magic),
+/// and throws InputError naming the path and what is wrong.
 void save_law(const PwaLaw& law, const std::string& path);
 PwaLaw load_law(const std::string& path);
+bool is_binary_law_path(const std::string& path);
 
 /// The problem as JSON (same field names as the YAML problem file) and back.
 nlohmann::json problem_to_json(const MpcProblem& p);

@@ -40,7 +40,8 @@ void expect_input_error(F f, std::initializer_list<std::string> parts) {
   }
 }
 
-TEST(LawIo, RoundTripIsBitExactIncludingInfinities) {
+// save -> load through a file named *<ext> (".json" or ".bin": the two formats).
+void expect_bit_exact_round_trip(const std::string& ext) {
   PwaLaw law = synthetic::kuhn_law(3, 2, 7);  // random doubles with full mantissas
   law.problem.x_min(1) = -std::numeric_limits<double>::infinity();
   law.problem.c(0) = 0.1 + 1e-17;
@@ -50,7 +51,7 @@ TEST(LawIo, RoundTripIsBitExactIncludingInfinities) {
   law.info.solve_time_s = 1.25;
   law.info.n_lps = 12345;
   law.info.threads = 2;
-  const std::string path = temp_path("roundtrip.json");
+  const std::string path = temp_path("roundtrip" + ext);
   save_law(law, path);
   const PwaLaw back = load_law(path);
   std::remove(path.c_str());
@@ -79,6 +80,9 @@ TEST(LawIo, RoundTripIsBitExactIncludingInfinities) {
   EXPECT_EQ(back.info.threads, 2);
   EXPECT_EQ(back.info.solve_time_s, 1.25);
 }
+
+TEST(LawIo, RoundTripIsBitExactIncludingInfinities) { expect_bit_exact_round_trip(".json"); }
+TEST(LawIo, BinaryRoundTripIsBitExactIncludingInfinities) { expect_bit_exact_round_trip(".bin"); }
 
 TEST(LawIo, InfinityIsWrittenAsString) {
   const nlohmann::json j = problem_to_json(synthetic::separable_problem(2));
