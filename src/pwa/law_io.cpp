@@ -1,5 +1,7 @@
 #include "pwa/law_io.h"
 
+#include <algorithm>
+#include <fstream>
 #include <set>
 
 #include "common/atomic_file.h"
@@ -242,8 +244,23 @@ void save_law(const PwaLaw& law, const std::string& path) {
                                                    : law_to_json(law).dump() + "\n");
 }
 
+namespace {
+
+// The whole file in one read (hundreds of MB for a large law: no stream copies).
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return read_file(path);  // read_file's error names the path and the cause
+  const std::streamsize size = in.tellg();
+  std::string bytes(static_cast<std::size_t>(std::max<std::streamsize>(size, 0)), '\0');
+  in.seekg(0);
+  if (size > 0 && !in.read(bytes.data(), size)) return read_file(path);
+  return bytes;
+}
+
+}  // namespace
+
 PwaLaw load_law(const std::string& path) {
-  const std::string text = read_file(path);
+  const std::string text = read_whole_file(path);
   if (is_binary_law(text)) return law_from_binary(text, path);
   json j;
   try {
