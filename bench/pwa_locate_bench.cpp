@@ -1,9 +1,16 @@
-// Point location speed: ns per query for sequential search and the BST, and the BST build
-// time. Usage: pwa_locate_bench [LAW.json ...]; without arguments it solves every
-// configs/*.yaml (30 s limit each; unsolved ones are skipped) and adds synthetic laws of
-// ~2,000 regions in 2-D..5-D (Kuhn triangulations of a grid, regions in shuffled order).
-// Prints one CSV row per law; query times (thread CPU time) are the best of 5 passes over uniform
-// states.
+// Point location speed of every locator (pwa/locate.h), for states inside and outside the
+// domain, and the BST build. Usage:
+//   pwa_locate_bench [LAW ...] [--sizes 2000,20000]
+// LAW is a .json or .bin law; --sizes adds, for each LAW, the laws of its first N regions
+// (how the figures at ~2k, 20k and 70k regions in 12-D are made from the quadcopter law).
+// Without LAW it solves every configs/*.yaml (30 s limit each) and adds synthetic laws of
+// ~2,000 regions in 2-D..5-D. One CSV row per law and locator: ns/query (thread CPU time,
+// best of 3 passes) over uniform states of the parameter box widened by 25% on each side, split
+// into those some region contains ("inside") and the others ("outside", answered by the
+// least-violation rule; for a law of the first N regions these include states whose region
+// was cut off), the
+// share of inside states the QP route answers itself, and mismatches against the Flat scan
+// (itself tested equal to the sequential reference) on every state, which must be 0.
 #include <time.h>
 
 #include <algorithm>
@@ -17,7 +24,9 @@
 #include "control/condense.h"
 #include "control/problem_yaml.h"
 #include "mpqp/mpqp_solver.h"
-#include "pwa/bst.h"
+#include "pwa/active_set_locator.h"
+#include "pwa/flat_locator.h"
+#include "pwa/locate.h"
 #include "pwa/law_io.h"
 #include "pwa/synthetic_laws.h"
 
@@ -32,9 +41,11 @@ std::chrono::nanoseconds::rep cpu_ns() {
   return static_cast<std::chrono::nanoseconds::rep>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
+// Uniform states in the parameter box widened by a quarter of its width on each side, so that
+// a law covering its whole box still gets states outside the domain.
 std::vector<double> uniform_states(const PwaLaw& law, int count, unsigned seed) {
   std::mt19937_64 gen(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-0.25, 1.25);
   const int n = law.nx();
   std::vector<double> xs(static_cast<std::size_t>(count) * n);
   for (int i = 0; i < count; ++i)
@@ -45,39 +56,73 @@ std::vector<double> uniform_states(const PwaLaw& law, int count, unsigned seed) 
 }
 
 template <class F>
-double best_ns_per_query(int count, F&& locate_all) {
+double best_ns_per_query(std::size_t count, F&& locate_all) {
+  if (count == 0) return 0.0;
   double best = 1e300;
-  for (int pass = 0; pass < 5; ++pass) {
+  for (int pass = 0; pass < 3; ++pass) {
     const auto t0 = cpu_ns();
     locate_all();
-    const double ns = static_cast<double>(cpu_ns() - t0);
-    best = std::min(best, ns / count);
+    best = std::min(best, static_cast<double>(cpu_ns() - t0) / static_cast<double>(count));
   }
   return best;
 }
 
 void run_case(const std::string& name, const PwaLaw& law) {
-  const plcbc::BstTree tree = plcbc::build_bst(law);
+  using plcbc::Locator;
   const int n = law.nx();
-  const int n_bst = 200000, n_seq = 5000;
-  const std::vector<double> xs = uniform_states(law, n_bst, 42);
-  long sink = 0;
-  const double bst_ns = best_ns_per_query(n_bst, [&] {
-    for (int i = 0; i < n_bst; ++i) sink += tree.locate(&xs[static_cast<std::size_t>(i) * n]);
-  });
-  std::vector<Eigen::VectorXd> seq_x;
-  for (int i = 0; i < n_seq; ++i)
-    seq_x.push_back(Eigen::Map<const Eigen::VectorXd>(&xs[static_cast<std::size_t>(i) * n], n));
-  const double seq_ns = best_ns_per_query(n_seq, [&] {
-    for (const auto& x : seq_x) sink += plcbc::locate_sequential(law, x);
-  });
-  int mismatches = 0;
-  for (const auto& x : seq_x) mismatches += tree.locate(x) != plcbc::locate_sequential(law, x);
-  const plcbc::BstStats& s = tree.stats;
-  std::printf("%s,%d,%zu,%.3f,%d,%zu,%.2f,%zu,%zu,%.1f,%.1f,%d\n", name.c_str(), n,
-              law.regions.size(), s.build_seconds, s.depth, s.n_nodes, s.mean_leaf_size,
-              s.max_leaf_size, s.n_lps, seq_ns, bst_ns, mismatches);
-  if (sink == 42) std::printf("#\n");  // keeps the loops from being optimised away
+  const int n_states = law.regions.size() > 20000 ? 600 : 3000;
+  const std::vector<double> xs = uniform_states(law, n_states, 42);
+  const plcbc::FlatLocator flat(law);
+  std::vector<Eigen::VectorXd> inside, outside;
+  std::vector<int> expect_in, expect_out;
+  for (int i = 0; i < n_states; ++i) {
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(&xs[static_cast<std::size_t>(i) * n], n);
+    const int r = flat.locate(x.data());
+    if (r != plcbc::kOutside) {
+      inside.push_back(x);
+      expect_in.push_back(r);
+    } else {
+      outside.push_back(x);
+      expect_out.push_back(flat.least_violation(x.data()));
+    }
+  }
+  std::vector<Locator> kinds = {Locator::Flat, Locator::ActiveSet};
+  if (plcbc::default_locator(law) == Locator::Bst) kinds.push_back(Locator::Bst);
+  for (Locator kind : kinds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const plcbc::PointLocator loc(law, kind);
+    const double build_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    long sink = 0;
+    const double in_ns = best_ns_per_query(inside.size(), [&] {
+      for (const auto& x : inside) sink += loc.safe_region(x);
+    });
+    const double out_ns = best_ns_per_query(outside.size(), [&] {
+      for (const auto& x : outside) sink += loc.safe_region(x);
+    });
+    int mismatches = 0;
+    for (std::size_t i = 0; i < inside.size(); ++i) mismatches += loc.safe_region(inside[i]) != expect_in[i];
+    for (std::size_t i = 0; i < outside.size(); ++i)
+      mismatches += loc.safe_region(outside[i]) != expect_out[i];
+    double qp_share = 0.0;
+    if (kind == Locator::ActiveSet) {
+      const plcbc::ActiveSetLocator qp(law);
+      int answered = 0;
+      for (const auto& x : inside) answered += qp.qp_locate(x.data(), flat) != plcbc::ActiveSetLocator::kNoAnswer;
+      qp_share = inside.empty() ? 0.0 : static_cast<double>(answered) / static_cast<double>(inside.size());
+    }
+    std::printf("%s,%d,%zu,%s,%.3f,%zu,%.1f,%zu,%.1f,%.3f,%d\n", name.c_str(), n,
+                law.regions.size(), plcbc::to_string(kind), build_s, inside.size(), in_ns,
+                outside.size(), out_ns, qp_share, mismatches);
+    if (sink == 42) std::printf("#\n");  // keeps the loops from being optimised away
+  }
+}
+
+PwaLaw first_regions(const PwaLaw& law, std::size_t count) {
+  PwaLaw part{law.problem, {}, law.info};
+  part.regions.assign(law.regions.begin(),
+                      law.regions.begin() + static_cast<std::ptrdiff_t>(std::min(count, law.regions.size())));
+  return part;
 }
 
 }  // namespace
@@ -85,12 +130,30 @@ void run_case(const std::string& name, const PwaLaw& law) {
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as each case finishes
   std::printf(
-      "case,nx,regions,bst_build_s,bst_depth,bst_nodes,bst_mean_leaf,bst_max_leaf,bst_lps,"
-      "sequential_ns,bst_ns,mismatches\n");
-  if (argc > 1) {
-    for (int i = 1; i < argc; ++i) run_case(argv[i], plcbc::load_law(argv[i]));
-    return 0;
+      "case,nx,regions,locator,build_s,inside_states,inside_ns,outside_states,outside_ns,"
+      "qp_route_share,mismatches\n");
+  std::vector<std::string> laws;
+  std::vector<std::size_t> sizes;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--sizes" && i + 1 < argc) {
+      for (std::string list = argv[++i]; !list.empty();) {
+        const std::size_t comma = list.find(',');
+        sizes.push_back(std::stoul(list.substr(0, comma)));
+        list = comma == std::string::npos ? "" : list.substr(comma + 1);
+      }
+    } else {
+      laws.push_back(arg);
+    }
   }
+  for (const std::string& path : laws) {
+    const PwaLaw law = plcbc::load_law(path);
+    for (std::size_t size : sizes)
+      if (size < law.regions.size())
+        run_case(path + "@" + std::to_string(size), first_regions(law, size));
+    run_case(path, law);
+  }
+  if (!laws.empty()) return 0;
   std::vector<std::filesystem::path> configs;
   for (const auto& e : std::filesystem::directory_iterator(PLCBC_SOURCE_DIR "/configs"))
     if (e.path().extension() == ".yaml") configs.push_back(e.path());
