@@ -1,4 +1,5 @@
-// plcbc verify LAW.json [--samples N] [--seed S] [--threads T] [--json]; exit 0 iff passed.
+// plcbc verify LAW [--samples N] [--seed S] [--threads T] [--certify] [--json]; exit 0 iff
+// passed. --certify adds the KKT certificate of every region (pwa/kkt_certificate.h).
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -6,6 +7,7 @@
 #include "apps/command.h"
 #include "control/tolerances.h"
 #include "pwa/certify.h"
+#include "pwa/kkt_certificate.h"
 #include "pwa/law_io.h"
 
 namespace {
@@ -13,7 +15,7 @@ namespace {
 struct VerifyArgs {
   std::string law;
   plcbc::CertifySettings settings;
-  bool json = false;
+  bool json = false, certify = false;
 };
 
 nlohmann::json states_json(const std::vector<Eigen::VectorXd>& xs) {
@@ -22,9 +24,44 @@ nlohmann::json states_json(const std::vector<Eigen::VectorXd>& xs) {
   return out;
 }
 
+nlohmann::json kkt_json(const plcbc::KktCertificate& k) {
+  return {{"regions", k.regions},
+          {"lps", k.lps},
+          {"failed_regions", k.failed_regions},
+          {"dependent_regions", k.dependent_regions},
+          {"lp_failures", k.lp_failures},
+          {"worst_multiplier", k.worst_dual},
+          {"worst_multiplier_region", k.worst_dual_region},
+          {"worst_primal_violation", k.worst_primal},
+          {"worst_primal_region", k.worst_primal_region},
+          {"worst_identity_residual", k.worst_identity},
+          {"worst_identity_region", k.worst_identity_region},
+          {"failed_examples", k.failed_examples},
+          {"tolerance", plcbc::tol::kCertifyKkt},
+          {"seconds", k.seconds},
+          {"passed", k.passed()}};
+}
+
+void print_kkt(const plcbc::KktCertificate& k) {
+  std::cout << "KKT certificate (LPs over every region's polytope): " << k.regions << " regions, "
+            << k.lps << " LPs, " << k.seconds << " s\n"
+            << "  worst multiplier:        " << k.worst_dual << " (region " << k.worst_dual_region
+            << "; must be >= -" << plcbc::tol::kCertifyKkt << ")\n"
+            << "  worst primal violation:  " << k.worst_primal << " (region "
+            << k.worst_primal_region << "; must be <= " << plcbc::tol::kCertifyKkt << ")\n"
+            << "  worst identity residual: " << k.worst_identity << " (region "
+            << k.worst_identity_region << ")\n"
+            << "  failed regions:          " << k.failed_regions << " (dependent active sets "
+            << k.dependent_regions << ", LP failures " << k.lp_failures << ")\n";
+  for (int r : k.failed_examples) std::cout << "  failed region " << r << "\n";
+}
+
 void run_verify(const VerifyArgs& a) {
   const plcbc::PwaLaw law = plcbc::load_law(a.law);
+  plcbc::KktCertificate kkt;
+  if (a.certify) kkt = plcbc::certify_kkt(law, {a.settings.threads, 5});
   const plcbc::Certificate c = plcbc::certify(law, a.settings);
+  const bool passed = c.passed() && (!a.certify || kkt.passed());
   if (a.json) {
     const nlohmann::json j = {{"law", a.law},
                               {"regions", law.regions.size()},
@@ -39,8 +76,11 @@ void run_verify(const VerifyArgs& a) {
                               {"hole_examples", states_json(c.hole_examples)},
                               {"overlap_examples", states_json(c.overlap_examples)},
                               {"seconds", c.seconds},
-                              {"passed", c.passed()}};
-    std::cout << j.dump() << "\n";
+                              {"passed", passed}};
+    nlohmann::json out = j;
+    out["sampled_passed"] = c.passed();
+    if (a.certify) out["kkt"] = kkt_json(kkt);
+    std::cout << out.dump() << "\n";
   } else {
     std::cout << a.law << ": " << law.regions.size() << " regions, " << c.samples
               << " samples (seed " << a.settings.seed << ")\n"
@@ -50,22 +90,35 @@ void run_verify(const VerifyArgs& a) {
               << ")\n"
               << "  infeasible:  " << c.infeasible << "\n"
               << "  qp failures: " << c.qp_failures << "\n"
-              << "  seconds:     " << c.seconds << "\n"
-              << (c.passed() ? "PASSED" : "FAILED") << "\n";
+              << "  seconds:     " << c.seconds << "\n";
     for (const auto& x : c.hole_examples) std::cout << "  hole at " << x.transpose() << "\n";
     for (const auto& x : c.overlap_examples) std::cout << "  overlap at " << x.transpose() << "\n";
+    if (a.certify) print_kkt(kkt);
+    // What each part establishes (docs/pwa.md, "Certification").
+    if (a.certify)
+      std::cout << (kkt.passed() ? "proven" : "NOT proven")
+                << ": on every region the law satisfies the QP's KKT conditions on the whole "
+                   "polytope (it is the optimum there)\n";
+    else
+      std::cout << "not proven: optimality on whole regions (run with --certify)\n";
+    std::cout << "sampled (" << c.samples
+              << " states): coverage (no holes), no overlaps, |u_law - u_qp| at the samples\n"
+              << (passed ? "PASSED" : "FAILED") << "\n";
   }
-  plcbc::cli::set_exit_status(c.passed() ? 0 : 1);
+  plcbc::cli::set_exit_status(passed ? 0 : 1);
 }
 
 plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<VerifyArgs>();
-  CLI::App* s = root.add_subcommand("verify", "Certify a law against the online QP by sampling");
+  CLI::App* s = root.add_subcommand("verify", "Certify a law against the online QP (sampling; --certify: KKT proof per region)");
   s->add_option("law", args->law, "Law file (.json or .bin)")->required();
   s->add_option("--samples", args->settings.samples, "Uniform states in the parameter box")
       ->check(CLI::PositiveNumber);
   s->add_option("--seed", args->settings.seed, "Seed of the sample");
   s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)");
+  s->add_flag("--certify", args->certify,
+              "Also prove, by LPs over every region, that the law meets the QP's KKT conditions "
+              "on the whole region");
   s->add_flag("--json", args->json, "Print the certificate as one JSON object");
   s->callback([args] { run_verify(*args); });
 });

@@ -15,6 +15,10 @@ inline constexpr double kMinChebyshevRadius = 1e-7;
 inline constexpr double kContainment = 1e-9;
 /// Largest |u_law - u_qp| accepted by certification.
 inline constexpr double kLawError = 1e-6;
+/// KKT certificate of a region (pwa/kkt_certificate.h): over the whole region every multiplier,
+/// every inactive row's slack and the residuals of the affine identities (stationarity, active
+/// rows at equality), each divided by max(1, norm of its x-coefficients), must stay within this.
+inline constexpr double kCertifyKkt = 1e-6;
 /// Symmetric-matrix eigenvalue tests (PSD / PD), relative to the largest |eigenvalue|.
 inline constexpr double kEigen = 1e-10;
 /// DARE fixed-point convergence (relative change of P).

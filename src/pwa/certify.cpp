@@ -11,6 +11,7 @@
 #include "control/active_set_qp.h"
 #include "control/condense.h"
 #include "control/tolerances.h"
+#include "pwa/flat_locator.h"
 #include "pwa/locate.h"
 
 namespace plcbc {
@@ -39,16 +40,21 @@ std::vector<Eigen::VectorXd> sample_box(const MpcProblem& p, std::size_t count,
   return xs;
 }
 
-int strictly_containing(const PwaLaw& law, const Eigen::VectorXd& x) {
+// Two regions with x strictly inside (every row below -kContainment): the scan stops at the
+// second, and abandons a region at its first row that is not strictly satisfied.
+bool strictly_inside_two(const FlatLocator& flat, const PwaLaw& law, const Eigen::VectorXd& x) {
   int count = 0;
-  for (const CriticalRegion& r : law.regions)
-    if (r.H.rows() > 0 && (r.H * x - r.k).maxCoeff() < -tol::kContainment) ++count;
-  return count;
+  for (int r = 0; r < flat.n_regions() && count < 2; ++r)
+    if (law.regions[static_cast<std::size_t>(r)].H.rows() > 0 &&
+        flat.violation(r, x.data(), -tol::kContainment) < -tol::kContainment)
+      ++count;
+  return count >= 2;
 }
 
-SampleResult check(const PwaLaw& law, const MpQp& qp, const Eigen::VectorXd& x) {
+SampleResult check(const PwaLaw& law, const MpQp& qp, const PointLocator& locator,
+                   const FlatLocator& flat, const Eigen::VectorXd& x) {
   SampleResult res;
-  res.overlap = strictly_containing(law, x) >= 2;
+  res.overlap = strictly_inside_two(flat, law, x);
   const QpSolution sol = solve_qp(qp.H, qp.F.transpose() * x + qp.f, qp.G, qp.W + qp.E * x);
   if (sol.status == QpStatus::Infeasible) {
     res.outcome = Outcome::Infeasible;
@@ -58,7 +64,7 @@ SampleResult check(const PwaLaw& law, const MpQp& qp, const Eigen::VectorXd& x) 
     res.outcome = Outcome::QpFailure;
     return res;
   }
-  const int r = locate_sequential(law, x);
+  const int r = locator.locate(x);
   if (r == kOutside) {
     res.outcome = Outcome::Hole;
     return res;
@@ -77,13 +83,16 @@ Certificate certify(const PwaLaw& law, const CertifySettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   const MpQp qp = condense(law.problem);
   const std::vector<Eigen::VectorXd> xs = sample_box(law.problem, settings.samples, settings.seed);
+  // Exact location at any size (the default locator; answers equal locate_sequential's).
+  const PointLocator locator(law);
+  const FlatLocator flat(law);
   std::vector<SampleResult> results(xs.size());
   tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, xs.size(), 64),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t i = range.begin(); i < range.end(); ++i)
-                          results[i] = check(law, qp, xs[i]);
+                          results[i] = check(law, qp, locator, flat, xs[i]);
                       });
   });
   // Reduce in sample order: the certificate does not depend on the thread count.

@@ -1,0 +1,145 @@
+#include "pwa/kkt_certificate.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "control/condense.h"
+#include "control/tolerances.h"
+#include "mpqp/lp.h"
+
+namespace plcbc {
+
+namespace {
+
+struct RegionResult {
+  bool failed = false, dependent = false;
+  std::size_t lps = 0, lp_failures = 0;
+  double dual = std::numeric_limits<double>::infinity();    // min normalised multiplier
+  double primal = -std::numeric_limits<double>::infinity(); // max normalised violation
+  double identity = 0.0;
+};
+
+// Bound of |c'x + d| over the parameter box [mid - half, mid + half].
+double box_abs_bound(const Eigen::VectorXd& c, double d, const Eigen::VectorXd& mid,
+                     const Eigen::VectorXd& half) {
+  return std::abs(d + c.dot(mid)) + c.cwiseAbs().dot(half);
+}
+
+RegionResult check_region(const MpQp& qp, const CriticalRegion& cr, const Eigen::VectorXd& mid,
+                          const Eigen::VectorXd& half) {
+  RegionResult res;
+  const int n = qp.nx;
+  const std::vector<int>& A = cr.active_set;
+  const Eigen::Index na = static_cast<Eigen::Index>(A.size());
+  Eigen::MatrixXd GA(na, qp.n_vars()), EA(na, n);
+  Eigen::VectorXd WA(na);
+  for (Eigen::Index a = 0; a < na; ++a) {
+    GA.row(a) = qp.G.row(A[static_cast<std::size_t>(a)]);
+    EA.row(a) = qp.E.row(A[static_cast<std::size_t>(a)]);
+    WA(a) = qp.W(A[static_cast<std::size_t>(a)]);
+  }
+  // Stationarity residual without the multipliers: s(x) = H U(x) + F'x + f = S x + s0.
+  const Eigen::MatrixXd S = qp.H * cr.F + qp.F.transpose();
+  const Eigen::VectorXd s0 = qp.H * cr.g + qp.f;
+  Eigen::MatrixXd Lam = Eigen::MatrixXd::Zero(na, n);
+  Eigen::VectorXd lam0 = Eigen::VectorXd::Zero(na);
+  if (na > 0) {
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(GA.transpose());
+    qr.setThreshold(1e-10);
+    if (qr.rank() < na) {
+      res.dependent = res.failed = true;
+      return res;
+    }
+    Lam = -qr.solve(S);  // least squares: G_A' lambda = -s(x)
+    lam0 = -qr.solve(s0);
+  }
+  auto record_identity = [&](const Eigen::VectorXd& c, double d) {
+    res.identity = std::max(res.identity, box_abs_bound(c, d, mid, half) / std::max(1.0, c.norm()));
+  };
+  // Stationarity with the multipliers, and the active rows at equality.
+  const Eigen::MatrixXd R = S + GA.transpose() * Lam;
+  const Eigen::VectorXd r0 = s0 + GA.transpose() * lam0;
+  for (Eigen::Index i = 0; i < R.rows(); ++i) record_identity(R.row(i).transpose(), r0(i));
+  const Eigen::MatrixXd Q = GA * cr.F - EA;
+  const Eigen::VectorXd q0 = GA * cr.g - WA;
+  for (Eigen::Index a = 0; a < na; ++a) record_identity(Q.row(a).transpose(), q0(a));
+
+  std::unique_ptr<lp::PolytopeLp> lp;
+  // max over P_r of c'x + d, normalised; the box bound first (every region lies in the box).
+  auto worst_max = [&](const Eigen::VectorXd& c, double d) {
+    const double scale = std::max(1.0, c.norm());
+    const double box = d + c.dot(mid) + c.cwiseAbs().dot(half);
+    if (box / scale <= tol::kCertifyKkt) return box / scale;
+    if (!lp) lp = std::make_unique<lp::PolytopeLp>(cr.H, cr.k);
+    ++res.lps;
+    const lp::LpResult r = lp->maximise(c);
+    if (r.status != lp::LpStatus::Optimal) {
+      ++res.lp_failures;
+      return std::numeric_limits<double>::infinity();
+    }
+    return (r.objective + d) / scale;
+  };
+  for (Eigen::Index a = 0; a < na; ++a)  // min lambda_a = -max(-lambda_a)
+    res.dual = std::min(res.dual, -worst_max(-Lam.row(a).transpose(), -lam0(a)));
+  std::vector<char> active(static_cast<std::size_t>(qp.n_constraints()), 0);
+  for (int a : A) active[static_cast<std::size_t>(a)] = 1;
+  for (int i = 0; i < qp.n_constraints(); ++i) {
+    if (active[static_cast<std::size_t>(i)]) continue;
+    const Eigen::VectorXd c = (qp.G.row(i) * cr.F - qp.E.row(i)).transpose();
+    res.primal = std::max(res.primal, worst_max(c, qp.G.row(i).dot(cr.g) - qp.W(i)));
+  }
+  res.failed = res.lp_failures > 0 || res.dual < -tol::kCertifyKkt ||
+               res.primal > tol::kCertifyKkt || res.identity > tol::kCertifyKkt;
+  return res;
+}
+
+}  // namespace
+
+bool KktCertificate::passed() const { return failed_regions == 0; }
+
+KktCertificate certify_kkt(const PwaLaw& law, const KktCertifySettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  const MpQp qp = condense(law.problem);
+  const Eigen::VectorXd mid = 0.5 * (law.problem.theta_min + law.problem.theta_max);
+  const Eigen::VectorXd half = 0.5 * (law.problem.theta_max - law.problem.theta_min);
+  std::vector<RegionResult> results(law.regions.size());
+  tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, law.regions.size(), 16),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t r = range.begin(); r < range.end(); ++r)
+                          results[r] = check_region(qp, law.regions[r], mid, half);
+                      });
+  });
+  // Reduced in region order: the same certificate for any thread count.
+  KktCertificate c;
+  c.regions = law.regions.size();
+  c.worst_dual = std::numeric_limits<double>::infinity();
+  c.worst_primal = -std::numeric_limits<double>::infinity();
+  for (std::size_t r = 0; r < results.size(); ++r) {
+    const RegionResult& x = results[r];
+    const int ri = static_cast<int>(r);
+    c.lps += x.lps;
+    c.lp_failures += x.lp_failures;
+    c.dependent_regions += x.dependent;
+    if (x.failed) {
+      ++c.failed_regions;
+      if (c.failed_examples.size() < settings.max_examples) c.failed_examples.push_back(ri);
+    }
+    if (x.dependent) continue;
+    if (x.dual < c.worst_dual) c.worst_dual = x.dual, c.worst_dual_region = ri;
+    if (x.primal > c.worst_primal) c.worst_primal = x.primal, c.worst_primal_region = ri;
+    if (x.identity > c.worst_identity || c.worst_identity_region < 0)
+      c.worst_identity = x.identity, c.worst_identity_region = ri;
+  }
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return c;
+}
+
+}  // namespace plcbc
