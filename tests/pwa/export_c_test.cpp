@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "control/problem_yaml.h"
 #include "pwa/synthetic_laws.h"
 
 namespace plcbc {
@@ -62,6 +63,11 @@ void compile_and_compare(const PwaLaw& law, Locator locator) {
     std::ofstream in(dir / "points.txt");
     in.precision(17);
     for (const auto& x : pts) in << x.transpose() << "\n";
+    // NaN in each component of an inside state: the C code returns -1 and leaves u alone.
+    for (int j = 0; j < law.nx(); ++j) {
+      for (int i = 0; i < law.nx(); ++i) in << (i == j ? "nan" : "0") << " ";
+      in << "\n";
+    }
   }
   const std::string run = (dir / "eval").string() + " < " + (dir / "points.txt").string() + " > " +
                           (dir / "out.txt").string();
@@ -78,6 +84,14 @@ void compile_and_compare(const PwaLaw& law, Locator locator) {
     for (int i = 0; i < law.nu(); ++i) out >> uc(i);
     if (expect >= 0) EXPECT_LE((uc - region_u0(law, expect, x)).cwiseAbs().maxCoeff(), 1e-12);
   }
+  for (int j = 0; j < law.nx(); ++j) {
+    int region = -2;
+    ASSERT_TRUE(out >> region);
+    EXPECT_EQ(region, kOutside) << "NaN in component " << j;
+    Eigen::VectorXd uc(law.nu());
+    for (int i = 0; i < law.nu(); ++i) out >> uc(i);
+    EXPECT_EQ(uc.cwiseAbs().maxCoeff(), 0.0) << "u must be left untouched";
+  }
   EXPECT_EQ(mismatches, 0);
   EXPECT_GT(outside, 0);
   fs::remove_all(dir);
@@ -90,6 +104,15 @@ TEST(ExportC, CompiledHeaderMatchesLocateWithTree) {
 
 TEST(ExportC, CompiledHeaderMatchesLocateSequential) {
   compile_and_compare(synthetic::kuhn_law(3, 2, 22), Locator::Sequential);
+}
+
+TEST(ExportC, CompiledHeaderOfASolvedLawMatches) {
+  // A law of the mpQP solver, exported both ways (one leaf is what the CLI writes for a law
+  // too large for the BST; the full-size figure is in docs/pwa.md).
+  const PwaLaw law = solve_complete_law(
+      load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/double_integrator_n10.yaml"), "di");
+  compile_and_compare(law, Locator::Sequential);
+  compile_and_compare(law, Locator::Bst);
 }
 
 TEST(ExportC, RejectsBadPrefix) {

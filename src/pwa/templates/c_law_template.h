@@ -8,7 +8,7 @@ inline constexpr const char* kCLawHeader = R"TEMPLATE(
  *   int {{PREFIX}}_eval(const double *x, double *u);
  *     writes u0 (the first optimal input, {{NU}} values) for the state x ({{NX}} values) and
  *     returns the region index (0-based, as in the law file), or {{PREFIX_UPPER}}_OUTSIDE (-1)
- *     when no region contains x (u is then left untouched).
+ *     when no region contains x or a component of x is NaN (u is then left untouched).
  *   int {{PREFIX}}_locate(const double *x);   the region index only.
  *
  * Tie rule: the lowest index r with H_r x <= k_r + {{PREFIX_UPPER}}_CONTAINMENT. Pure C99, no
@@ -46,7 +46,7 @@ static inline int {{PREFIX}}_contains(int r, const double *x) {
     const double *h = &{{PREFIX}}_rows[i * ({{PREFIX_UPPER}}_NX + 1)];
     double s = 0.0;
     for (j = 0; j < {{PREFIX_UPPER}}_NX; ++j) s += h[j] * x[j];
-    if (s > h[{{PREFIX_UPPER}}_NX] + {{PREFIX_UPPER}}_CONTAINMENT) return 0;
+    if (s - h[{{PREFIX_UPPER}}_NX] > {{PREFIX_UPPER}}_CONTAINMENT) return 0;
   }
   return 1;
 }
@@ -54,6 +54,9 @@ static inline int {{PREFIX}}_contains(int r, const double *x) {
 static inline int {{PREFIX}}_locate(const double *x) {
   int pending[{{PREFIX_UPPER}}_MAX_PENDING];
   int n_pending = 0, best = {{PREFIX_UPPER}}_N_REGIONS, ref = {{PREFIX_UPPER}}_ROOT, i, j;
+  /* A NaN component fails every comparison: without this check it would pass for inside. */
+  for (j = 0; j < {{PREFIX_UPPER}}_NX; ++j)
+    if (x[j] != x[j]) return {{PREFIX_UPPER}}_OUTSIDE;
   for (;;) {
     while (ref >= 0) {
       const double *p = &{{PREFIX}}_plane[ref * ({{PREFIX_UPPER}}_NX + 1)];
