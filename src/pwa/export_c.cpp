@@ -55,6 +55,28 @@ std::string comment_safe(const std::string& s) {
   return out;
 }
 
+// The tables of a "tree" that is one leaf holding every region in index order: the C search
+// is then the sequential scan. Built directly (build_bst would bound every region by LPs
+// first: minutes on a 70k-region law).
+BstTree one_leaf(const PwaLaw& law) {
+  BstTree t;
+  t.nx = law.nx();
+  t.root = -1;  // leaf 0
+  t.leaf_start = {0, static_cast<std::int32_t>(law.regions.size())};
+  t.row_start.push_back(0);
+  for (std::size_t r = 0; r < law.regions.size(); ++r) {
+    const CriticalRegion& cr = law.regions[r];
+    t.leaf_regions.push_back(static_cast<std::int32_t>(r));
+    for (Eigen::Index i = 0; i < cr.H.rows(); ++i) {
+      for (Eigen::Index j = 0; j < cr.H.cols(); ++j) t.rows.push_back(cr.H(i, j));
+      t.rows.push_back(cr.k(i));
+    }
+    t.row_start.push_back(t.row_start.back() + static_cast<std::int32_t>(cr.H.rows()));
+  }
+  t.stats.n_leaves = 1;
+  return t;
+}
+
 }  // namespace
 
 std::string render_template(const std::string& text,
@@ -88,9 +110,8 @@ std::string render_template(const std::string& text,
 std::string export_c(const PwaLaw& law, const CExportSettings& settings) {
   if (!is_c_identifier(settings.prefix))
     throw InputError("export: prefix '" + settings.prefix + "' is not a C identifier");
-  BstSettings bs = settings.bst;
-  if (settings.locator == Locator::Sequential) bs.max_depth = 0;  // one leaf, every region
-  const BstTree tree = build_bst(law, bs);
+  const BstTree tree =
+      settings.locator == Locator::Bst ? build_bst(law, settings.bst) : one_leaf(law);
   const int n = law.nx(), m = law.nu();
   std::vector<double> f0, g0;
   for (const CriticalRegion& r : law.regions) {
