@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -41,11 +42,46 @@ class PwaCli : public ::testing::Test {
 
 TEST_F(PwaCli, EvalOneState) {
   // Box (x1 in [-2,2], x2 in [2,4]) = index 1 + 2*3 = 7: u = (-x1/2, -1).
-  for (const char* loc : {"bst", "sequential"}) {
+  for (const char* loc : {"auto", "bst", "sequential", "flat", "active-set"}) {
     const CliRun r = run_cli("eval " + law_ + " --x \"1.0,3.0\" --locator " + loc);
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_EQ(r.out, "7 -0.5 -1\n");
   }
+}
+
+TEST_F(PwaCli, UnknownLocatorIsAUsageError) {
+  const CliRun r = run_cli("eval " + law_ + " --x \"1.0,3.0\" --locator kd-tree");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("kd-tree"), std::string::npos) << r.out;
+}
+
+// solve -> .bin -> eval / verify --certify read it; a corrupted copy is rejected naming it.
+TEST_F(PwaCli, BinaryLawEndToEnd) {
+  const std::string bin = (dir_ / "di.bin").string();
+  CliRun r = run_cli("solve " + std::string(PLCBC_SOURCE_DIR) +
+                     "/configs/double_integrator_n5.yaml -o " + bin);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const PwaLaw law = load_law(bin);
+  const Eigen::Vector2d x = law.regions[0].chebyshev_center;
+  r = run_cli("eval " + bin + " --x \"" + std::to_string(x(0)) + "," + std::to_string(x(1)) +
+              "\"");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.substr(0, 2), "0 ") << r.out;
+  r = run_cli("verify " + bin + " --certify --samples 500");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("proven: on every region"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("PASSED"), std::string::npos) << r.out;
+  std::string bytes;
+  {
+    std::ifstream in(bin, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  bytes[bytes.size() - 100] ^= 0x01;
+  const std::string bad = file("bad.bin", bytes);
+  r = run_cli("eval " + bad + " --x 0,0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find(bad), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("checksum"), std::string::npos) << r.out;
 }
 
 TEST_F(PwaCli, EvalPointsWithHeaderAndOutside) {
