@@ -1,10 +1,13 @@
 #include "pwa/law_io.h"
 
+#include <algorithm>
+#include <fstream>
 #include <set>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "pwa/json_eigen.h"
+#include "pwa/law_binary.h"
 
 namespace plcbc {
 
@@ -232,12 +235,33 @@ PwaLaw law_from_json(const json& j, const std::string& origin) {
   return law;
 }
 
-void save_law(const PwaLaw& law, const std::string& path) {
-  write_file_atomic(path, law_to_json(law).dump() + "\n");
+bool is_binary_law_path(const std::string& path) {
+  return path.size() >= 4 && path.compare(path.size() - 4, 4, ".bin") == 0;
 }
 
+void save_law(const PwaLaw& law, const std::string& path) {
+  write_file_atomic(path, is_binary_law_path(path) ? law_to_binary(law)
+                                                   : law_to_json(law).dump() + "\n");
+}
+
+namespace {
+
+// The whole file in one read (hundreds of MB for a large law: no stream copies).
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return read_file(path);  // read_file's error names the path and the cause
+  const std::streamsize size = in.tellg();
+  std::string bytes(static_cast<std::size_t>(std::max<std::streamsize>(size, 0)), '\0');
+  in.seekg(0);
+  if (size > 0 && !in.read(bytes.data(), size)) return read_file(path);
+  return bytes;
+}
+
+}  // namespace
+
 PwaLaw load_law(const std::string& path) {
-  const std::string text = read_file(path);
+  const std::string text = read_whole_file(path);
+  if (is_binary_law(text)) return law_from_binary(text, path);
   json j;
   try {
     j = json::parse(text);

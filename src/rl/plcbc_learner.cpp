@@ -26,7 +26,7 @@ torch::Tensor plus_residual(const std::optional<Residual>& r, const FlatMlp* whi
 // ---------------------------------------------------------------------------------------------
 
 PlcbcLearner make_plcbc_learner(const OffPolicyConfig& cfg, const Env& env, PlcbcNetwork clone,
-                                std::uint64_t seed, std::shared_ptr<const FlatLocator> locator) {
+                                std::uint64_t seed, std::shared_ptr<const PointLocator> locator) {
   const int64_t n = clone->n_inputs(), m = clone->n_outputs();
   if (env.mpc_parameter().size() != n)
     throw InputError("plcbc: the law's state size differs from " + env.name() + "'s MPC parameter");

@@ -9,7 +9,7 @@
 
 #include "clone/plcbc_network.h"
 #include "envs/env.h"
-#include "pwa/flat_locator.h"
+#include "pwa/locate.h"
 #include "rl/mlp_learner.h"
 #include "rl/off_policy_core.h"
 #include "rl/plcbc_actor.h"
@@ -33,7 +33,7 @@ struct PlcbcLearner {
 /// one state cheap at any N_p. Seeds torch and the core's rng from `seed`.
 PlcbcLearner make_plcbc_learner(const OffPolicyConfig& cfg, const Env& env, PlcbcNetwork clone,
                                 std::uint64_t seed,
-                                std::shared_ptr<const FlatLocator> locator = nullptr);
+                                std::shared_ptr<const PointLocator> locator = nullptr);
 
 Observation observe(PlcbcLearner& l, const Env& env, const Eigen::VectorXd& obs);
 /// Deterministic action in the MPC's coordinates, clipped to the box (the law's input bounds).
