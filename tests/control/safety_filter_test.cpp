@@ -61,14 +61,16 @@ TEST(SafetyFilter, AgreesWithTheLpIntervalOfAdmissibleFirstInputs) {
     }
     const double nearest = std::clamp(u[0], I.lo, I.hi);
     EXPECT_NEAR(r.u0[0], nearest, 1e-6) << "x = " << x.transpose() << ", u = " << u[0];
-    const bool inside = u[0] >= I.lo - 1e-9 && u[0] <= I.hi + 1e-9;
+    // The filter first clips the proposal into the input box [-1, 1], as the plant would.
+    const double clipped = std::clamp(u[0], -1.0, 1.0);
+    const bool inside = clipped >= I.lo - 1e-9 && clipped <= I.hi + 1e-9;
     if (r.outcome == FilterOutcome::Accepted) {
       EXPECT_TRUE(inside) << "accepted an input the LP says is not admissible";
       ++accepted;
     } else {
       EXPECT_EQ(r.outcome, FilterOutcome::Projected);
-      // Only an input outside [lo, hi] (or beyond the input box) may be replaced.
-      EXPECT_TRUE(!inside || std::abs(u[0]) > 1.0 || I.hi - I.lo < 1e-6);
+      // Only an input outside [lo, hi] may be replaced.
+      EXPECT_FALSE(inside) << "projected an admissible input";
       ++projected;
     }
   }

@@ -155,6 +155,50 @@ const char* kSmall =
 
 class Resume : public ::testing::TestWithParam<Algo> {};
 
+TEST(Train, PlcbcWithResidualAndSafetyFilterResumesExactly) {
+  const auto env = make_env("pendulum");
+  TempDir whole("whole_rf"), cut("cut_rf");
+  const std::string yaml =
+      "train: {eval_every: 2, eval_episodes: 1, checkpoint_every: 2, safety_filter: true}\n"
+      "off_policy: {batch_size: 16, learning_starts: 100, buffer_size: 500, "
+      "residual_hidden: 8}\n";
+  auto a = options(Algo::Plcbc, whole, 6, 3);
+  a.config_files = {write_config(whole, "h.yaml", yaml)};
+  const auto full = run_training(*env, a);
+  auto b = options(Algo::Plcbc, cut, 6, 3);
+  b.config_files = a.config_files;
+  b.crash_after = 5;
+  run_training(*env, b);
+  b.crash_after = -1;
+  b.resume = true;
+  const auto resumed = run_training(*env, b);
+  EXPECT_EQ(resumed.resumed_from, 4);
+  expect_same_rows(full.rows, resumed.rows);
+}
+
+TEST(Train, SafetyFilterCountsWhatItDoesInProgressCsv) {
+  // DDPG's first 1,000 steps act uniformly at random: on the pendulum some of those inputs make
+  // the MPC's |thetadot| <= 8 unsatisfiable over its horizon (projected) and some states are
+  // outside its feasible set (fallback). Without the filter both columns stay 0.
+  const auto env = make_env("pendulum");
+  int64_t counted[2][2] = {{0, 0}, {0, 0}};
+  for (int on = 0; on < 2; ++on) {
+    TempDir dir(on ? "filter_on" : "filter_off");
+    auto o = options(Algo::Ddpg, dir, 3, 5);
+    o.config_files = {write_config(dir, "h.yaml",
+                                   std::string("train: {eval_episodes: 1, safety_filter: ") +
+                                       (on ? "true" : "false") + "}\n")};
+    for (const auto& r : run_training(*env, o).rows) {
+      counted[on][0] += r.interventions;
+      counted[on][1] += r.outside;
+    }
+  }
+  EXPECT_EQ(counted[0][0], 0);
+  EXPECT_EQ(counted[0][1], 0);
+  EXPECT_GT(counted[1][0], 0);
+  EXPECT_GT(counted[1][1], 0);
+}
+
 TEST_P(Resume, CrashThenResumeEqualsAnUninterruptedRun) {
   const auto env = make_env("pendulum");
   const Algo algo = GetParam();
@@ -184,7 +228,8 @@ TEST_P(Resume, CrashThenResumeEqualsAnUninterruptedRun) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Algos, Resume,
-                         ::testing::Values(Algo::Ddpg, Algo::Plcbc, Algo::SpDdpg, Algo::Dppo),
+                         ::testing::Values(Algo::Ddpg, Algo::Td3, Algo::Plcbc, Algo::SpDdpg,
+                                           Algo::Dppo),
                          [](const auto& info) {
                            std::string s = to_string(info.param);
                            s.erase(std::remove(s.begin(), s.end(), '-'), s.end());
