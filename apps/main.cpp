@@ -24,7 +24,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help prints and exits 0; every other parse error (unknown flag, bad value, missing
+    // argument) is a usage error: CLI11's message, then the documented exit status 2.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const plcbc::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
