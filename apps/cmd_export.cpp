@@ -6,6 +6,7 @@
 #include "apps/command.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/output_path.h"
 #include "pwa/export_c.h"
 #include "pwa/law_io.h"
 
@@ -18,6 +19,7 @@ struct ExportArgs {
 
 void run_export(const ExportArgs& a) {
   if (a.format != "c") throw plcbc::InputError("export: unknown --format '" + a.format + "' (c)");
+  plcbc::require_distinct(a.out, a.law, "the law file");
   const plcbc::PwaLaw law = plcbc::load_law(a.law);
   plcbc::write_file_atomic(a.out, plcbc::export_c(law, a.settings));
   std::cout << a.law << " -> " << a.out << " (" << law.regions.size() << " regions, prefix "

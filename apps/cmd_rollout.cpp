@@ -8,6 +8,7 @@
 #include "apps/command.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/output_path.h"
 #include "envs/make_env.h"
 #include "envs/problem_yaml_export.h"
 #include "envs/rollout.h"
@@ -23,6 +24,11 @@ struct RolloutArgs {
 };
 
 void run_rollout(const RolloutArgs& a) {
+  for (const std::string* out : {&a.out, &a.write_problem}) {
+    if (out->empty()) continue;
+    if (!a.actions.empty()) plcbc::require_distinct(*out, a.actions, "the actions file");
+    if (!a.law.empty()) plcbc::require_distinct(*out, a.law, "the law file");
+  }
   auto env = plcbc::make_env(a.env, a.options);
   if (!a.write_problem.empty()) {
     const plcbc::MpcProblem p = env->mpc_problem();

@@ -7,6 +7,7 @@
 #include "apps/command.h"
 #include "clone/build_clone.h"
 #include "clone/clone_io.h"
+#include "common/output_path.h"
 #include "pwa/law_io.h"
 
 namespace {
@@ -19,6 +20,7 @@ struct CloneArgs {
 
 int run_clone(const CloneArgs& a) {
   torch::set_num_threads(1);
+  plcbc::require_distinct(a.net_path, a.law_path, "the law file");
   const plcbc::PwaLaw law = plcbc::load_law(a.law_path);
   const plcbc::PlcbcNetwork net = plcbc::build_clone(law);
   plcbc::save_clone(net, a.net_path);
