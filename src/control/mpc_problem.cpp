@@ -80,6 +80,12 @@ void validate(const MpcProblem& p) {
   }
   require_no_nan(p.c, "c", false);
   if (p.horizon < 1) throw InputError("field 'horizon' must be >= 1");
+  if (static_cast<long>(p.horizon) * m > kMaxDecisionVariables)
+    throw InputError("field 'horizon': N = " + std::to_string(p.horizon) + " with " +
+                     std::to_string(m) + " input(s) gives " +
+                     std::to_string(static_cast<long>(p.horizon) * m) +
+                     " condensed decision variables; at most " +
+                     std::to_string(kMaxDecisionVariables) + " are supported");
   if (relative_min_eigenvalue(p.Q, "Q") < -tol::kEigen) {
     throw InputError("field 'Q' must be positive semidefinite");
   }

@@ -31,7 +31,14 @@ struct MpcProblem {
   int nu() const { return static_cast<int>(B.cols()); }
 };
 
-/// Checks sizes, symmetry, Q PSD, R PD, P PSD, bound ordering, a finite non-empty parameter box.
+/// The bound on the horizon: N m <= kMaxDecisionVariables, so an absurd N is an InputError
+/// naming the field instead of an out-of-memory failure. The condensed QP has N m decision
+/// variables, a dense N m x N m Hessian and 2 N (n + m) constraint rows of N m entries
+/// (N m = 1000, n = 2: about 50 MB).
+inline constexpr long kMaxDecisionVariables = 1000;
+
+/// Checks sizes, the horizon bound above, symmetry, Q PSD, R PD, P PSD, bound ordering,
+/// a finite non-empty parameter box.
 /// Throws InputError naming the field on the first problem found.
 void validate(const MpcProblem& p);
 

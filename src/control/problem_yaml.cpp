@@ -8,6 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/yaml_keys.h"
 #include "control/dare.h"
 
 namespace plcbc {
@@ -90,6 +91,7 @@ MpcProblem parse_problem(const std::string& yaml_text, const std::string& origin
     throw InputError(origin + ": malformed YAML: " + e.what());
   }
   if (!root.IsMap()) throw InputError(origin + ": expected a YAML mapping of problem fields");
+  reject_duplicate_keys(root, origin);
   const Reader r{origin};
   static const std::set<std::string> known = {
       "name",         "A",        "B",     "c",     "Q",     "R",
@@ -101,7 +103,12 @@ MpcProblem parse_problem(const std::string& yaml_text, const std::string& origin
   }
 
   MpcProblem p;
-  p.name = root["name"] ? root["name"].as<std::string>() : std::string("unnamed");
+  if (const YAML::Node name = root["name"]) {
+    if (!name.IsScalar()) r.fail("name", "expected a string");
+    p.name = name.Scalar();
+  } else {
+    p.name = "unnamed";
+  }
   p.A = r.matrix(r.required(root, "A"), "A");
   p.B = r.matrix(r.required(root, "B"), "B");
   const Eigen::Index n = p.A.rows();
