@@ -1,6 +1,8 @@
 #include "pwa/law_io.h"
 
 #include <set>
+#include <string>
+#include <vector>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
@@ -126,6 +128,73 @@ MpqpInfo info_from_json(const json& j, const std::string& origin) {
   return info;
 }
 
+/// Where the parser is: one frame per open object (its keys so far, the current key) or array
+/// (elements started so far), so an error can name the field, e.g. regions[3].k[1].
+struct JsonCursor {
+  struct Frame {
+    bool object = true;
+    std::set<std::string> keys;
+    std::string key;
+    long elements = 0;
+  };
+  std::vector<Frame> frames;
+
+  std::string path() const {
+    std::string p;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const Frame& f = frames[i];
+      if (f.object) {
+        if (!f.key.empty()) p += (p.empty() ? "" : ".") + f.key;
+      } else {  // inner frames: the element holding the next frame; the top: the one being read
+        p += "[" + std::to_string(i + 1 < frames.size() ? f.elements - 1 : f.elements) + "]";
+      }
+    }
+    return p;
+  }
+  void element_starts() {
+    if (!frames.empty() && !frames.back().object) ++frames.back().elements;
+  }
+};
+
+/// json::parse, but a key repeated in one object is an error (nlohmann silently keeps the last)
+/// and a number outside the double range (1e400) names its field.
+json parse_strict(const std::string& text, const std::string& origin) {
+  JsonCursor cur;
+  const json::parser_callback_t track = [&](int, json::parse_event_t ev, json& parsed) {
+    using E = json::parse_event_t;
+    switch (ev) {
+      case E::object_start:
+      case E::array_start:
+        cur.element_starts();
+        cur.frames.push_back({ev == E::object_start, {}, {}, 0});
+        break;
+      case E::object_end:
+      case E::array_end:
+        if (!cur.frames.empty()) cur.frames.pop_back();
+        break;
+      case E::key: {
+        JsonCursor::Frame& f = cur.frames.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          throw InputError(origin + ": duplicate key '" + cur.path() + "'");
+        break;
+      }
+      case E::value:
+        cur.element_starts();
+        break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(text, track);
+  } catch (const json::exception& e) {
+    const std::string where = cur.path();
+    throw InputError(origin + ": malformed JSON" +
+                     (where.empty() ? std::string() : " in field '" + where + "'") + ": " +
+                     e.what());
+  }
+}
+
 }  // namespace
 
 json problem_to_json(const MpcProblem& p) {
@@ -238,13 +307,7 @@ void save_law(const PwaLaw& law, const std::string& path) {
 
 PwaLaw load_law(const std::string& path) {
   const std::string text = read_file(path);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(path + ": malformed JSON: " + e.what());
-  }
-  return law_from_json(j, path);
+  return law_from_json(parse_strict(text, path), path);
 }
 
 }  // namespace plcbc

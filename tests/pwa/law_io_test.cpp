@@ -133,6 +133,34 @@ TEST(LawIo, OtherBadFieldsAreNamed) {
   expect_input_error([&] { law_from_json(j, "x.json"); }, {"field 'format'"});
 }
 
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return pos == std::string::npos ? s : s.replace(pos, from.size(), to);
+}
+
+TEST(LawIo, DuplicateKeysAreRejectedWithTheirPath) {
+  // nlohmann::json keeps the last of two equal keys silently; the law reader refuses them.
+  const std::string text = law_to_json(synthetic::separable_law(2)).dump();
+  const std::string path = temp_path("dup.json");
+  write_text(path, replaced(text, "\"solver\":{", "\"solver\":{\"threads\":7,"));
+  expect_input_error([&] { load_law(path); }, {path, "duplicate key 'solver.threads'"});
+  write_text(path, text.substr(0, text.size() - 1) + ",\"format\":\"plcbc-law\"}");
+  expect_input_error([&] { load_law(path); }, {path, "duplicate key 'format'"});
+  write_text(path, text);
+  EXPECT_EQ(load_law(path).regions.size(), 9u);
+  std::remove(path.c_str());
+}
+
+TEST(LawIo, ANumberBeyondTheDoubleRangeNamesFileAndField) {
+  nlohmann::json j = law_to_json(synthetic::separable_law(2));
+  j["regions"][1]["k"][2] = 12345.5;
+  const std::string path = temp_path("overflow.json");
+  write_text(path, replaced(j.dump(), "12345.5", "1e400"));
+  expect_input_error([&] { load_law(path); }, {path, "field 'regions[1].k[2]'", "1e400"});
+  std::remove(path.c_str());
+}
+
 TEST(LawIo, SaveIntoMissingDirectoryIsInputError) {
   EXPECT_THROW(save_law(synthetic::separable_law(1), "/nonexistent/dir/law.json"), InputError);
 }
