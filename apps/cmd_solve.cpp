@@ -1,9 +1,16 @@
-// plcbc solve PROBLEM.yaml -o LAW.json [--threads T] [--json]
+// plcbc solve PROBLEM.yaml -o LAW.json [--threads T] [--time-limit S] [--region-limit R] [--json]
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
 #include <iostream>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <thread>
 
+#include "apps/cli_limits.h"
 #include "apps/command.h"
 #include "common/errors.h"
+#include "common/output_path.h"
 #include "control/condense.h"
 #include "control/problem_yaml.h"
 #include "mpqp/mpqp_solver.h"
@@ -17,10 +24,53 @@ struct SolveArgs {
   bool json = false;
 };
 
+using Clock = std::chrono::steady_clock;
+
+/// --time-limit is a deadline for the whole command. The solver stops itself between region
+/// batches; set-up steps it cannot interrupt (condensing, the first LPs and the first region
+/// of a long horizon) are covered by this watchdog, which ends the process with status 3 one
+/// second after the deadline. Nothing has been written then, so nothing is lost. Disarmed
+/// (by destruction) as soon as the solver returns, before the law is written.
+class Watchdog {
+ public:
+  Watchdog(const std::string& problem, double seconds) : thread_([this, problem, seconds] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (cv_.wait_for(lock, std::chrono::duration<double>(seconds + 1.0), [this] { return done_; }))
+        return;
+      std::cerr << "error: " << problem << ": stopped at the time limit (" << seconds
+                << " s) during set-up; no law written (raise --time-limit)\n";
+      std::_Exit(3);
+    }) {}
+  ~Watchdog() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_one();
+    thread_.join();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread thread_;
+};
+
 void run_solve(const SolveArgs& a) {
-  const plcbc::MpcProblem problem = plcbc::load_problem(a.problem);
-  const plcbc::MpQp qp = plcbc::condense(problem);
-  plcbc::MpqpSolution sol = plcbc::solve_mpqp(qp, a.settings);
+  const Clock::time_point t0 = Clock::now();
+  plcbc::require_distinct(a.out, a.problem, "the problem file");
+  plcbc::output_target(a.out);  // refuse a device, FIFO or directory before solving
+  plcbc::MpqpSolution sol;
+  plcbc::MpcProblem problem;
+  {
+    const Watchdog watchdog(a.problem, a.settings.time_limit_s);
+    problem = plcbc::load_problem(a.problem);
+    const plcbc::MpQp qp = plcbc::condense(problem);
+    plcbc::MpqpSettings settings = a.settings;  // the solver's limit counts from the command's start
+    settings.time_limit_s -= std::chrono::duration<double>(Clock::now() - t0).count();
+    sol = plcbc::solve_mpqp(qp, settings);
+  }
   const plcbc::MpqpInfo& info = sol.info;
   switch (info.status) {
     case plcbc::MpqpStatus::Solved:
@@ -62,9 +112,13 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   CLI::App* s = root.add_subcommand("solve", "Solve an MPC problem file explicitly (mpQP)");
   s->add_option("problem", args->problem, "MPC problem file (YAML)")->required();
   s->add_option("-o,--output", args->out, "Law file to write (JSON, atomic)")->required();
-  s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)");
-  s->add_option("--time-limit", args->settings.time_limit_s, "Seconds before giving up");
-  s->add_option("--region-limit", args->settings.region_limit, "Regions before giving up");
+  s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
+  s->add_option("--time-limit", args->settings.time_limit_s,
+                "Seconds for the whole command, set-up included, before giving up (default 600)")
+      ->check(plcbc::cli::positive_finite());
+  s->add_option("--region-limit", args->settings.region_limit, "Regions before giving up")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100'000'000}));
   s->add_flag("--json", args->json, "Print the summary as one JSON object");
   s->callback([args] { run_solve(*args); });
 });

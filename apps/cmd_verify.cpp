@@ -3,6 +3,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "apps/cli_limits.h"
 #include "apps/command.h"
 #include "control/tolerances.h"
 #include "pwa/certify.h"
@@ -62,8 +63,7 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<VerifyArgs>();
   CLI::App* s = root.add_subcommand("verify", "Certify a law against the online QP by sampling");
   s->add_option("law", args->law, "Law file (JSON)")->required();
-  s->add_option("--samples", args->settings.samples, "Uniform states in the parameter box")
-      ->check(CLI::PositiveNumber);
+  plcbc::cli::add_samples_option(s, args->settings.samples, "Uniform states in the parameter box");
   s->add_option("--seed", args->settings.seed, "Seed of the sample");
   s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)");
   s->add_flag("--json", args->json, "Print the certificate as one JSON object");

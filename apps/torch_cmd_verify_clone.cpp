@@ -4,6 +4,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "apps/cli_limits.h"
 #include "apps/command.h"
 #include "clone/clone_io.h"
 #include "clone/verify_clone.h"
@@ -21,7 +22,6 @@ struct VerifyArgs {
 
 int run_verify(const VerifyArgs& a) {
   torch::set_num_threads(1);
-  if (a.settings.samples == 0) throw plcbc::InputError("--samples must be positive");
   plcbc::PlcbcNetwork net = plcbc::load_clone(a.net_path);
   const plcbc::PwaLaw law = plcbc::load_law(a.law_path);
   const plcbc::CloneCheck c = plcbc::verify_clone(net, law, a.settings);
@@ -44,7 +44,8 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
       "verify-clone", "Check a cloned network against its law at sampled states (exit 1 if not)");
   s->add_option("network", args->net_path, "network file (NET.pt from plcbc clone)")->required();
   s->add_option("law", args->law_path, "explicit law (LAW.json)")->required();
-  s->add_option("--samples", args->settings.samples, "states to compare")->capture_default_str();
+  plcbc::cli::add_samples_option(s, args->settings.samples, "states to compare")
+      ->capture_default_str();
   s->add_option("--seed", args->settings.seed, "sampling seed")->capture_default_str();
   s->add_option("--tolerance", args->settings.action_tolerance, "largest accepted action error")
       ->capture_default_str();
