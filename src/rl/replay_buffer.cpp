@@ -2,6 +2,12 @@
 
 #include <torch/torch.h>
 
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <tuple>
+#include <vector>
+
 #include "common/errors.h"
 #include "rl/tensor_net.h"
 
@@ -111,6 +117,79 @@ void save_buffer(torch::serialize::OutputArchive& ar, const std::string& key,
   ar.write(key, sub);
 }
 
+namespace {
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// Every size and index of a loaded buffer against the others and the buffer made from the
+/// config (`buf`: n, m, regions, capacity); an InputError naming what is wrong otherwise.
+/// Indices are used unchecked by add() and sample(), so a bad one would be a crash.
+void check_loaded(const ReplayBuffer& buf, const std::string& key, const torch::Tensor& pool,
+                  const torch::Tensor& lengths, const torch::Tensor& flat,
+                  const torch::Tensor& next) {
+  auto bad = [&](const std::string& what) {
+    return InputError("checkpoint: replay buffer '" + key + "': " + what);
+  };
+  const auto n_regions = static_cast<int64_t>(buf.rows.size());
+  if (pool.scalar_type() != torch::kDouble || pool.dim() != 2 || pool.size(1) != buf.width())
+    throw bad("the pool is not a float64 [rows, " + std::to_string(buf.width()) +
+              "] table (state size " + std::to_string(buf.n) + ", action size " +
+              std::to_string(buf.m) + " in this config)");
+  for (const auto& [t, name, count] : {std::tuple{&lengths, "lengths", n_regions},
+                                       {&next, "next_overwrite", n_regions},
+                                       {&flat, "rows", pool.size(0)}})
+    if (t->scalar_type() != torch::kLong || t->dim() != 1 || t->numel() != count)
+      throw bad("'" + std::string(name) + "' must hold " + std::to_string(count) +
+                " integers (one per " + (count == n_regions ? "region" : "pool row") +
+                "), it holds " + std::to_string(t->numel()));
+  const auto* lp = lengths.data_ptr<int64_t>();
+  const auto* np = next.data_ptr<int64_t>();
+  const auto* fp = flat.data_ptr<int64_t>();
+  const int64_t used = pool.size(0);
+  int64_t total = 0;
+  for (int64_t r = 0; r < n_regions; ++r) {
+    if (lp[r] < 0 || lp[r] > buf.capacity_per_region)
+      throw bad("region " + std::to_string(r) + " holds " + std::to_string(lp[r]) +
+                " transitions, outside [0, " + std::to_string(buf.capacity_per_region) +
+                "] (off_policy.buffer_size)");
+    const int64_t limit = lp[r] == buf.capacity_per_region ? buf.capacity_per_region : 1;
+    if (np[r] < 0 || np[r] >= limit)
+      throw bad("region " + std::to_string(r) + "'s write position " + std::to_string(np[r]) +
+                " is outside [0, " + std::to_string(limit) + ")");
+    total += lp[r];
+  }
+  if (total != used)
+    throw bad("the regions hold " + std::to_string(total) + " transitions but the pool has " +
+              std::to_string(used) + " rows");
+  // Each pool row in exactly one region's list, and its stored region columns consistent.
+  std::vector<char> seen(static_cast<std::size_t>(used), 0);
+  const auto* pp = pool.data_ptr<double>();
+  const int64_t w = buf.width(), c_region = w - 2;
+  for (int64_t r = 0, at = 0; r < n_regions; ++r) {
+    for (int64_t k = 0; k < lp[r]; ++k, ++at) {
+      const int64_t row = fp[at];
+      if (row < 0 || row >= used || seen[static_cast<std::size_t>(row)]++)
+        throw bad("region " + std::to_string(r) + " lists pool row " + std::to_string(row) +
+                  (row < 0 || row >= used ? " outside [0, " + std::to_string(used) + ")"
+                                          : " that another entry lists too"));
+      const double* p = pp + row * w;
+      const double nd = p[c_region - 1], reg = p[c_region], next_reg = p[c_region + 1];
+      if (reg != static_cast<double>(r) || !(next_reg >= 0 && next_reg < n_regions) ||
+          next_reg != std::floor(next_reg) || (nd != 0.0 && nd != 1.0))
+        throw bad("pool row " + std::to_string(row) + " of region " + std::to_string(r) +
+                  " has region " + number(reg) + ", next region " + number(next_reg) +
+                  ", not_done " + number(nd) + " (regions must be in [0, " +
+                  std::to_string(n_regions) + "), not_done 0 or 1)");
+    }
+  }
+}
+
+}  // namespace
+
 void load_buffer(torch::serialize::InputArchive& ar, const std::string& key, ReplayBuffer& buf) {
   torch::serialize::InputArchive sub;
   ar.read(key, sub);
@@ -119,9 +198,11 @@ void load_buffer(torch::serialize::InputArchive& ar, const std::string& key, Rep
   sub.read("lengths", lengths);
   sub.read("rows", flat);
   sub.read("next_overwrite", next);
-  if (pool.dim() != 2 || pool.size(1) != buf.width() ||
-      lengths.numel() != static_cast<int64_t>(buf.rows.size()))
-    throw InputError("checkpoint: replay buffer '" + key + "' does not match this config");
+  pool = pool.contiguous();
+  lengths = lengths.contiguous();
+  flat = flat.contiguous();
+  next = next.contiguous();
+  check_loaded(buf, key, pool, lengths, flat, next);
   buf.used = pool.size(0);
   buf.pool = torch::zeros({std::max<int64_t>(1024, 2 * buf.used), buf.width()}, torch::kDouble);
   buf.pool.narrow(0, 0, buf.used).copy_(pool);

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <string>
 
+#include "common/errors.h"
+
 namespace plcbc::rl {
 
 /// Uniform in [0, 1) from the 53 high bits of one draw (portable, stateless).
@@ -38,7 +40,9 @@ inline std::string rng_to_string(const std::mt19937_64& rng) {
 }
 inline void rng_from_string(std::mt19937_64& rng, const std::string& text) {
   std::istringstream s(text);
-  s >> rng;
+  std::mt19937_64 loaded;
+  if (!(s >> loaded)) throw InputError("checkpoint: a random generator state is unreadable");
+  rng = loaded;
 }
 
 }  // namespace plcbc::rl
