@@ -28,20 +28,24 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
   auto a = std::make_shared<Args>();
   s->add_option("--env", a->env, "pendulum | quadcopter | traffic")->required();
   s->add_option("--algo", a->algo, "plcbc | ddpg | sp-ddpg | dppo | mpc")->required();
-  s->add_option("--episodes", a->episodes, "training episodes M")->required();
+  s->add_option("--episodes", a->episodes, "training episodes M")
+      ->required()
+      ->check(CLI::Range(int64_t{0}, int64_t{10'000'000}));
   s->add_option("--seed", a->seed, "random seed (networks, noise, episode starts)");
   s->add_option("--out", a->out, "run directory DIR")->required();
   s->add_option("--config", a->config, "hyperparameter YAML overriding the defaults");
   s->add_option("--law", a->law, "explicit law JSON (default: DIR/law.json, else solved)");
   s->add_option("--mass-error", a->env_options.mass_error,
                 "quadcopter: true mass = (1 - EPS) x model mass (the MPC keeps the model mass)");
-  s->add_flag("--resume", a->resume, "continue from DIR/checkpoint.pt");
+  s->add_flag("--resume", a->resume,
+              "continue the run in DIR (same options and config; fresh if no checkpoint yet)");
   s->add_flag("--quiet", a->quiet, "no progress output");
   s->callback([a] {
     plcbc::rl::TrainOptions o;
     o.algo = plcbc::rl::parse_algo(a->algo);
     o.episodes = a->episodes;
     o.seed = a->seed;
+    o.env_options = a->env_options;
     o.out_dir = a->out;
     o.resume = a->resume;
     o.law_path = a->law;

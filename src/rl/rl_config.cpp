@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "common/errors.h"
+#include "common/yaml_keys.h"
 
 namespace plcbc::rl {
 
@@ -151,6 +152,7 @@ void apply_yaml(TrainConfig& cfg, const std::string& yaml_text, const std::strin
   }
   if (root.IsNull()) return;
   if (!root.IsMap()) throw InputError(origin + ": expected a mapping of sections");
+  reject_duplicate_keys(root, origin);
   const auto table = fields(cfg);
   for (const auto& sec : root) {
     const std::string section = sec.first.as<std::string>();

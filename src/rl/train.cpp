@@ -4,14 +4,18 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "common/run_lock.h"
+#include "common/yaml_keys.h"
 #include "mpqp/mpqp_solver.h"
 #include "pwa/law_io.h"
 #include "rl/agent.h"
+#include "rl/checkpoint_file.h"
 #include "rl/evaluate.h"
 #include "rl/tensor_net.h"
 
@@ -47,38 +51,82 @@ struct Checkpoint {
   std::vector<ProgressRow> rows;
 };
 
-void save_checkpoint(const std::string& path, const Agent& agent, const Checkpoint& c) {
+/// What makes a run the run it is besides its config: compared on --resume (DIR/run.yaml) and
+/// stored in each checkpoint.
+std::string run_identity(const Env& env, const TrainOptions& opts,
+                         const std::optional<PwaLaw>& law) {
+  std::ostringstream s;
+  s << "# written by plcbc train; --resume must give the same values\n"
+    << "env: " << env.name() << "\nalgo: " << to_string(opts.algo) << "\nseed: " << opts.seed
+    << "\nmass_error: " << opts.env_options.mass_error
+    << "\ndemand_noise: " << opts.env_options.demand_noise << "\n";
+  if (law) s << "law_regions: " << law->regions.size() << "\n";
+  return s.str();
+}
+
+/// Throws InputError naming the first field where `stored` (the text of `stored_origin`)
+/// and `now` differ.
+void require_same(const std::string& stored, const std::string& now,
+                  const std::string& stored_origin, const std::string& now_what) {
+  const FieldDifference d = first_difference(stored, now);
+  if (d.any())
+    throw InputError(stored_origin + ": field '" + d.field + "' is " + d.first +
+                     " in the run, but " + d.second + " from " + now_what +
+                     " (resume with the options and config the run was started with)");
+}
+
+void save_checkpoint(const std::string& path, const Agent& agent, const Checkpoint& c,
+                     const std::string& config, const std::string& identity) {
   torch::serialize::OutputArchive ar;
-  save_int(ar, "format_version", 1);
+  save_int(ar, "format_version", 2);
   save_int(ar, "episode", c.episode);
   ar.write("seconds", torch::tensor({c.seconds}, torch::kDouble));
   save_string(ar, "progress", progress_csv(c.rows));
+  save_string(ar, "config", config);
+  save_string(ar, "run", identity);
   torch::serialize::OutputArchive sub;
   agent.save(sub);
   ar.write("agent", sub);
   std::ostringstream bytes;
   ar.save_to(bytes);
-  write_file_atomic(path, bytes.str());  // temp file + fsync + rename: never a partial file
+  write_checkpoint_file(path, bytes.str());  // header + CRC-32, temp file + fsync + rename
 }
 
-Checkpoint load_checkpoint(const std::string& path, Agent& agent) {
-  std::istringstream bytes(read_file(path));
+/// Loads and checks a checkpoint: its checksum, its config and identity against the run's,
+/// its counters against its progress rows; the agent checks its own sizes and indices.
+Checkpoint load_checkpoint(const std::string& path, Agent& agent, const std::string& config,
+                           const std::string& identity) {
+  std::istringstream bytes(read_checkpoint_file(path));
   Checkpoint c;
   try {
     torch::serialize::InputArchive ar;
     ar.load_from(bytes);
-    if (load_int(ar, "format_version") != 1)
-      throw InputError("checkpoint '" + path + "': unknown format version");
+    if (load_int(ar, "format_version") != 2) throw InputError("unknown format version");
+    require_same(load_string(ar, "config"), config, "its config", "the run's config.yaml");
+    require_same(load_string(ar, "run"), identity, "its run record", "the run's run.yaml");
     c.episode = load_int(ar, "episode");
     torch::Tensor secs;
     ar.read("seconds", secs);
     c.seconds = secs.item<double>();
     c.rows = parse_progress_csv(load_string(ar, "progress"));
+    if (c.episode < 0 || c.episode != static_cast<int64_t>(c.rows.size()))
+      throw InputError("episode counter " + std::to_string(c.episode) + " but " +
+                       std::to_string(c.rows.size()) + " progress rows");
+    for (std::size_t i = 0; i < c.rows.size(); ++i)
+      if (c.rows[i].episode != static_cast<int64_t>(i))
+        throw InputError("progress row " + std::to_string(i) + " is numbered episode " +
+                         std::to_string(c.rows[i].episode));
+    if (!std::isfinite(c.seconds) || c.seconds < 0)
+      throw InputError("elapsed seconds " + std::to_string(c.seconds) + " is not a duration");
     torch::serialize::InputArchive sub;
     ar.read("agent", sub);
     agent.load(sub);
   } catch (const c10::Error& e) {
     throw InputError("checkpoint '" + path + "' is unreadable: " + e.what_without_backtrace());
+  } catch (const InputError& e) {
+    std::string what = e.what();
+    if (what.rfind("checkpoint: ", 0) == 0) what.erase(0, 12);  // the agents' own prefix
+    throw InputError("checkpoint '" + path + "': " + what);
   }
   return c;
 }
@@ -89,33 +137,43 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
   if (opts.episodes < 0) throw InputError("--episodes must be >= 0");
   if (opts.out_dir.empty()) throw InputError("--out is required");
   torch::set_num_threads(1);
-  fs::create_directories(opts.out_dir);
+  const DirLock lock(opts.out_dir, "train");  // one process per run directory, held to the end
   const fs::path dir(opts.out_dir);
   const std::string ckpt = checkpoint_path(opts.out_dir);
   const std::string config_file = (dir / "config.yaml").string();
+  const std::string run_file = (dir / "run.yaml").string();
   const bool have_ckpt = fs::exists(ckpt);
-  if (have_ckpt && !opts.resume)
+  const bool have_run = have_ckpt || fs::exists(run_file);
+  if (have_run && !opts.resume)
     throw InputError("'" + opts.out_dir + "' already holds a run; pass --resume or another --out");
 
-  // Config: a resumed run uses the resolved config it was started with.
+  // Config and identity: a resumed run must be resolved to exactly what it was started with.
   TrainResult result;
-  if (opts.resume && have_ckpt) {
-    result.config = default_config(opts.algo);
-    apply_yaml(result.config, read_file(config_file), config_file);
-    validate(result.config);
-  } else {
-    result.config = resolve_config(opts);
-    write_file_atomic(config_file, to_yaml(result.config));
-  }
+  result.config = resolve_config(opts);
   const TrainConfig& cfg = result.config;
+  const std::string config_text = to_yaml(cfg);
+  if (have_run)
+    require_same(read_file(config_file), config_text, config_file,
+                 "the defaults and --config files of this command");
+  else
+    write_file_atomic(config_file, config_text);
 
   std::optional<PwaLaw> law;
   if (needs_law(cfg.algo)) law = law_for_run(env, opts);
+  const std::string identity = run_identity(env, opts, law);
+  if (have_run)
+    require_same(read_file(run_file), identity, run_file, "this command");
+  else
+    write_file_atomic(run_file, identity);
   auto agent = make_agent(cfg, env, law, opts.seed);
 
   Checkpoint state;
-  if (opts.resume && have_ckpt) {
-    state = load_checkpoint(ckpt, *agent);
+  if (have_ckpt) {
+    state = load_checkpoint(ckpt, *agent, config_text, identity);
+    if (state.episode > opts.episodes)
+      throw InputError("--episodes " + std::to_string(opts.episodes) + " is fewer than the " +
+                       std::to_string(state.episode) + " episodes '" + opts.out_dir +
+                       "' has done; give --episodes >= " + std::to_string(state.episode));
     result.resumed = true;
     result.resumed_from = state.episode;
   } else {
@@ -178,7 +236,7 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
     if (ckpt_due) {
       state.episode = episode;
       state.seconds = elapsed();
-      save_checkpoint(ckpt, *agent, state);
+      save_checkpoint(ckpt, *agent, state, config_text, identity);
     }
   }
   finish(display);

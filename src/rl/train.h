@@ -5,24 +5,28 @@
 #include <vector>
 
 #include "envs/env.h"
+#include "envs/make_env.h"
 #include "pwa/pwa_law.h"
 #include "rl/progress.h"
 #include "rl/rl_config.h"
 
 namespace plcbc::rl {
 
-/// What `plcbc train` asks for. Files in DIR: config.yaml (resolved), law.json (plcbc, sp-ddpg,
-/// mpc), progress.csv (after every episode), checkpoint.pt (every K episodes and at the end),
-/// final_episode.csv (the trained policy's evaluation episode on seed eval_seed, in
-/// `plcbc rollout`'s trajectory format, written when the run completes).
+/// What `plcbc train` asks for. Files in DIR: plcbc.lock (held while a process works on the
+/// run), config.yaml (resolved), run.yaml (env, algo, seed, env options, law size: --resume
+/// must match it and config.yaml), law.json (plcbc, sp-ddpg, mpc), progress.csv (after every
+/// episode), checkpoint.pt (every K episodes and at the end), final_episode.csv (the trained
+/// policy's evaluation episode on seed eval_seed, in `plcbc rollout`'s trajectory format, written
+/// when the run completes).
 struct TrainOptions {
   Algo algo = Algo::Ddpg;
   int64_t episodes = 0;  // M
   std::uint64_t seed = 0;
+  EnvOptions env_options;  // what the env was made with (recorded in run.yaml)
   std::string out_dir;
   std::vector<std::string> config_files;  // YAML overrides applied in order over the defaults
-  bool resume = false;                    // continue from DIR/checkpoint.pt (fresh if none)
-  std::string law_path;                   // explicit law JSON; else DIR/law.json, else solved
+  bool resume = false;   // continue the run in DIR (from DIR/checkpoint.pt; fresh if none)
+  std::string law_path;  // explicit law JSON; else DIR/law.json, else solved
   bool show_progress = true;
   /// Testing hook: stop after this many episodes of THIS invocation without the final
   /// checkpoint, as a crash would (-1 = never).

@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 
 #include "common/errors.h"
+#include "common/run_lock.h"
 #include "envs/make_env.h"
 #include "envs/rollout.h"
+#include "rl/checkpoint_file.h"
 #include "rl_test_util.h"
 
 namespace plcbc::rl {
@@ -220,6 +223,135 @@ TEST(Train, UnknownConfigKeyIsRejected) {
   auto o = options(Algo::Ddpg, dir, 1, 1);
   o.config_files = {write_config(dir, "h.yaml", "off_policy: {batchsize: 3}\n")};
   EXPECT_THROW(run_training(*env, o), InputError);
+}
+
+/// The InputError message of run_training(env, o), or "" if it succeeds.
+std::string train_error(const Env& env, const TrainOptions& o) {
+  try {
+    run_training(env, o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_contains(const std::string& msg, const std::string& fragment) {
+  EXPECT_NE(msg.find(fragment), std::string::npos) << "message: '" << msg << "'";
+}
+
+/// A finished 2-episode DDPG run (checkpoint at 2) in dir, and the options that made it.
+TrainOptions finished_run(const Env& env, const TempDir& dir) {
+  auto o = options(Algo::Ddpg, dir, 2, 1);
+  o.config_files = {write_config(dir, "h.yaml", kSmall)};
+  run_training(env, o);
+  o.resume = true;
+  return o;
+}
+
+TEST(TrainResume, AnotherSeedIsRefusedNamingTheField) {
+  const auto env = make_env("pendulum");
+  TempDir dir("seed");
+  auto o = finished_run(*env, dir);
+  o.seed = 2;
+  o.episodes = 4;
+  const std::string msg = train_error(*env, o);
+  expect_contains(msg,
+                  dir.file("run.yaml") + ": field 'seed' is 1 in the run, but 2 from this command");
+}
+
+TEST(TrainResume, AnEditedConfigIsRefusedNamingTheField) {
+  const auto env = make_env("pendulum");
+  TempDir dir("config");
+  auto o = finished_run(*env, dir);
+  o.episodes = 4;
+  write_config(dir, "h.yaml", std::string(kSmall) + "train: {eval_every: 3}\n");
+  expect_contains(train_error(*env, o), "duplicate key 'train'");  // a repeated section
+  write_config(dir, "h.yaml",
+               std::string(kSmall).replace(std::string(kSmall).find("batch_size: 16"), 14,
+                                           "batch_size: 32"));
+  expect_contains(
+      train_error(*env, o),
+      "field 'off_policy.batch_size' is 16 in the run, but 32 from the defaults and --config "
+      "files of this command");
+  // Editing the run's own config.yaml instead is caught the same way.
+  write_config(dir, "h.yaml", kSmall);
+  const std::string stored = read_file(dir.file("config.yaml"));
+  write_config(dir, "config.yaml",
+               std::string(stored).replace(stored.find("batch_size: 16"), 14, "batch_size: 8"));
+  expect_contains(train_error(*env, o),
+                  dir.file("config.yaml") + ": field 'off_policy.batch_size' is 8");
+  write_config(dir, "config.yaml", stored);
+  EXPECT_EQ(train_error(*env, o), "");  // the same options resume (to 4 episodes)
+}
+
+TEST(TrainResume, FewerEpisodesThanDoneIsAnError) {
+  const auto env = make_env("pendulum");
+  TempDir dir("fewer");
+  auto o = finished_run(*env, dir);
+  o.episodes = 1;
+  expect_contains(train_error(*env, o), "--episodes 1 is fewer than the 2 episodes");
+  o.episodes = 2;  // as many as done: nothing to add, accepted
+  EXPECT_EQ(train_error(*env, o), "");
+}
+
+TEST(TrainResume, AStartedRunWithoutCheckpointIsNotOverwrittenByAFreshOne) {
+  const auto env = make_env("pendulum");
+  TempDir dir("nockpt");
+  auto o = options(Algo::Ddpg, dir, 5, 1);
+  o.config_files = {write_config(dir, "h.yaml", kSmall)};
+  o.crash_after = 1;  // killed after episode 0, before the first checkpoint (at 2)
+  run_training(*env, o);
+  ASSERT_FALSE(std::filesystem::exists(checkpoint_path(dir.str())));
+  o.crash_after = -1;
+  o.seed = 9;
+  expect_contains(train_error(*env, o), "already holds a run; pass --resume");
+  o.resume = true;
+  expect_contains(train_error(*env, o), "field 'seed' is 1 in the run, but 9 from this command");
+}
+
+TEST(TrainCheckpoint, AFlippedByteIsAChecksumMismatch) {
+  const auto env = make_env("pendulum");
+  TempDir dir("flip");
+  auto o = finished_run(*env, dir);
+  o.episodes = 3;
+  const std::string ck = checkpoint_path(dir.str());
+  std::string bytes = read_file(ck);
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x10);
+  write_file_atomic(ck, bytes);
+  const std::string msg = train_error(*env, o);
+  expect_contains(msg, "checkpoint '" + ck + "'");
+  expect_contains(msg, "checksum mismatch");
+}
+
+TEST(TrainCheckpoint, AResealedDamagedPayloadIsUnreadableNotACrash) {
+  // Whoever recomputes the checksum still meets libtorch's parser and the size checks.
+  const auto env = make_env("pendulum");
+  TempDir dir("reseal");
+  auto o = finished_run(*env, dir);
+  o.episodes = 3;
+  const std::string ck = checkpoint_path(dir.str());
+  const std::string payload = read_checkpoint_file(ck);
+  write_checkpoint_file(ck, payload.substr(0, payload.size() - 100));
+  expect_contains(train_error(*env, o), "checkpoint '" + ck + "'");
+}
+
+TEST(TrainCheckpoint, AnUnsealedFileIsRefused) {
+  const auto env = make_env("pendulum");
+  TempDir dir("unsealed");
+  auto o = finished_run(*env, dir);
+  o.episodes = 3;
+  const std::string ck = checkpoint_path(dir.str());
+  write_file_atomic(ck, read_checkpoint_file(ck));  // the bare torch archive, no header
+  expect_contains(train_error(*env, o), "not a plcbc checkpoint");
+}
+
+TEST(TrainLock, ALockedRunDirectoryIsRefused) {
+  const auto env = make_env("pendulum");
+  TempDir dir("locked");
+  auto o = options(Algo::Mpc, dir, 1, 1);
+  const DirLock other(dir.str(), "train");  // as another process would hold it
+  expect_contains(train_error(*env, o), "is in use by another plcbc train (pid ");
+  EXPECT_FALSE(std::filesystem::exists(dir.file("config.yaml")));  // nothing was written
 }
 
 }  // namespace
