@@ -1,10 +1,12 @@
 // plcbc reproduce pendulum|quadcopter|quadcopter-mass-error|traffic|all --seeds K --out DIR
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <thread>
 
 #include "apps/command.h"
 #include "common/atomic_file.h"
+#include "common/run_lock.h"
 #include "experiments/report.h"
 #include "experiments/run_queue.h"
 #include "experiments/study.h"
@@ -21,7 +23,7 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
   namespace fs = std::filesystem;
   using namespace plcbc::exp;
   const std::vector<StudySpec> studies = make_studies(a.experiment, a.seeds, a.episodes);
-  fs::create_directories(a.out);
+  const plcbc::DirLock lock(a.out, "reproduce");  // one reproduce per DIR (runs lock their own)
   const std::string runs_dir = (fs::path(a.out) / "runs").string();
   std::vector<RunSpec> runs;  // studies share runs (quadcopter eps 0): each runs once
   for (const auto& s : studies) {
@@ -39,6 +41,14 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
   const QueueResult q = run_all(runs, runs_dir, self_executable(), jobs);
   std::cout << q.finished << " runs finished, " << q.skipped << " already done, " << q.failed.size()
             << " failed" << std::endl;
+  if (q.stopped_by_signal != 0) {
+    std::cerr << "reproduce: stopped by " << (q.stopped_by_signal == SIGINT ? "SIGINT" : "SIGTERM")
+              << "; " << q.stopped.size()
+              << " running train processes were stopped (their last checkpoints are kept); run "
+                 "the same command again to resume\n";
+    plcbc::cli::set_exit_status(128 + q.stopped_by_signal);
+    return;
+  }
 
   std::vector<StudyResult> results;
   for (const auto& s : studies) {
@@ -72,9 +82,12 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   s->add_option("experiment", args->experiment,
                 "pendulum | quadcopter | quadcopter-mass-error | traffic | all")
       ->required();
-  s->add_option("--seeds", args->seeds, "Seeds per learner (default 5)");
-  s->add_option("--episodes", args->episodes, "Override the paper's episode count M");
-  s->add_option("--jobs", args->jobs, "Runs in parallel (default: all cores)");
+  s->add_option("--seeds", args->seeds, "Seeds per learner (default 5)")
+      ->check(CLI::Range(1, 1000));
+  s->add_option("--episodes", args->episodes, "Override the paper's episode count M")
+      ->check(CLI::Range(1, 1'000'000));
+  s->add_option("--jobs", args->jobs, "Runs in parallel (default: all cores)")
+      ->check(CLI::Range(1, 1024));
   s->add_option("--out", args->out, "Output directory")->required();
   s->callback([args] {
     std::string cl = "plcbc reproduce " + args->experiment + " --seeds " +

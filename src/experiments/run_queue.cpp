@@ -1,14 +1,19 @@
 #include "experiments/run_queue.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <thread>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
@@ -19,13 +24,30 @@ namespace plcbc::exp {
 namespace fs = std::filesystem;
 namespace {
 
-bool has_checkpoint(const fs::path& dir) {
-  if (!fs::exists(dir)) return false;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().filename().string().rfind("checkpoint", 0) == 0) return true;
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void note_stop_signal(int sig) { g_stop_signal = sig; }
+
+/// SIGINT and SIGTERM set g_stop_signal while the queue runs (the previous handlers come back
+/// afterwards), so the queue can stop its children instead of leaving them running.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = note_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, &old_int_);
+    ::sigaction(SIGTERM, &sa, &old_term_);
   }
-  return false;
-}
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
+};
 
 pid_t spawn_run(const RunSpec& r, const fs::path& dir, const std::string& binary) {
   fs::create_directories(dir);
@@ -41,7 +63,7 @@ pid_t spawn_run(const RunSpec& r, const fs::path& dir, const std::string& binary
     args.insert(args.end(), {"--mass-error", buf});
   }
   if (!r.law_path.empty()) args.insert(args.end(), {"--law", r.law_path});
-  if (has_checkpoint(dir)) args.push_back("--resume");
+  args.push_back("--resume");  // continues a started run (checked against its run.yaml), else fresh
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -76,13 +98,31 @@ QueueResult run_all(const std::vector<RunSpec>& runs, const std::string& runs_di
   std::map<pid_t, const RunSpec*> running;
   std::size_t next = 0;
   const std::size_t total = todo.size();
+  const StopSignals signals;
   while (next < total || !running.empty()) {
+    if (g_stop_signal != 0) {
+      // Stop the children (their last checkpoints stay: a rerun resumes them) and report.
+      res.stopped_by_signal = g_stop_signal;
+      for (const auto& kv : running) ::kill(kv.first, SIGTERM);
+      for (const auto& kv : running) {
+        int st = 0;
+        while (::waitpid(kv.first, &st, 0) < 0 && errno == EINTR) {
+        }
+        res.stopped.push_back(kv.second->dir_name());
+      }
+      return res;
+    }
     while (next < total && static_cast<int>(running.size()) < std::max(1, jobs)) {
       const RunSpec* r = todo[next++];
       running[spawn_run(*r, fs::path(runs_dir) / r->dir_name(), plcbc_binary)] = r;
     }
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    // Polled so that a signal arriving just before the wait is not missed.
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid == 0 || (pid < 0 && errno == EINTR)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
     if (pid < 0) break;
     const auto it = running.find(pid);
     if (it == running.end()) continue;

@@ -9,11 +9,16 @@ namespace plcbc::exp {
 /// Runs `plcbc train` for every run not yet finished, `jobs` at a time, each as its own
 /// process (one torch thread each: parallelism is across runs, as the guide recommends).
 /// A run directory holds progress.csv, the run's checkpoints, train.log and, once the run
-/// exits cleanly, DONE. An interrupted run is continued with `--resume`; a DONE run is skipped,
-/// so an interrupted `reproduce` resumes where it stopped. Returns the runs that failed.
+/// exits cleanly, DONE. Every run is started with `--resume` (a started run continues, a new
+/// one starts fresh) and a DONE run is skipped, so an interrupted `reproduce` resumes where it
+/// stopped. Returns the runs that failed.
+/// SIGINT or SIGTERM while the queue runs: every running child gets SIGTERM and is waited for,
+/// no further run starts, and the result names the signal and the stopped runs.
 struct QueueResult {
   int finished = 0, skipped = 0;
-  std::vector<std::string> failed;  // run directory names
+  std::vector<std::string> failed;   // run directory names
+  int stopped_by_signal = 0;         // SIGINT / SIGTERM that stopped the queue, else 0
+  std::vector<std::string> stopped;  // runs that were running then
 };
 
 QueueResult run_all(const std::vector<RunSpec>& runs, const std::string& runs_dir,
