@@ -33,14 +33,16 @@ using Clock = std::chrono::steady_clock;
 /// (by destruction) as soon as the solver returns, before the law is written.
 class Watchdog {
  public:
-  Watchdog(const std::string& problem, double seconds) : thread_([this, problem, seconds] {
-      std::unique_lock<std::mutex> lock(mutex_);
-      if (cv_.wait_for(lock, std::chrono::duration<double>(seconds + 1.0), [this] { return done_; }))
-        return;
-      std::cerr << "error: " << problem << ": stopped at the time limit (" << seconds
-                << " s) during set-up; no law written (raise --time-limit)\n";
-      std::_Exit(3);
-    }) {}
+  Watchdog(const std::string& problem, double seconds)
+      : thread_([this, problem, seconds] {
+          std::unique_lock<std::mutex> lock(mutex_);
+          if (cv_.wait_for(lock, std::chrono::duration<double>(seconds + 1.0),
+                           [this] { return done_; }))
+            return;
+          std::cerr << "error: " << problem << ": stopped at the time limit (" << seconds
+                    << " s) during set-up; no law written (raise --time-limit)\n";
+          std::_Exit(3);
+        }) {}
   ~Watchdog() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -67,7 +69,8 @@ void run_solve(const SolveArgs& a) {
     const Watchdog watchdog(a.problem, a.settings.time_limit_s);
     problem = plcbc::load_problem(a.problem);
     const plcbc::MpQp qp = plcbc::condense(problem);
-    plcbc::MpqpSettings settings = a.settings;  // the solver's limit counts from the command's start
+    plcbc::MpqpSettings settings =
+        a.settings;  // the solver's limit counts from the command's start
     settings.time_limit_s -= std::chrono::duration<double>(Clock::now() - t0).count();
     sol = plcbc::solve_mpqp(qp, settings);
   }

@@ -33,7 +33,8 @@ std::string output_target(const std::string& path) {
   fs::path p = path;
   std::error_code ec;
   for (int hops = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
-    if (hops == 40) throw InputError("cannot write '" + path + "': too many levels of symbolic links");
+    if (hops == 40)
+      throw InputError("cannot write '" + path + "': too many levels of symbolic links");
     const fs::path to = fs::read_symlink(p, ec);
     if (ec) throw InputError("cannot write '" + path + "': " + ec.message());
     p = to.is_absolute() ? to : p.parent_path() / to;
@@ -47,7 +48,8 @@ std::string output_target(const std::string& path) {
   return p.string();
 }
 
-void require_distinct(const std::string& output, const std::string& input, const std::string& what) {
+void require_distinct(const std::string& output, const std::string& input,
+                      const std::string& what) {
   std::error_code ec;
   if (fs::equivalent(output, input, ec) && !ec)
     throw InputError("refusing to write '" + output + "': it is " + what + " ('" + input +

@@ -25,9 +25,7 @@ TEST(YamlKeys, ARepeatedKeyIsNamedWithItsLines) {
             "f.yaml: duplicate key 'l[1].a' (lines 1 and 1)");
 }
 
-TEST(YamlKeys, DistinctKeysPass) {
-  EXPECT_EQ(duplicate_error("a: 1\nb: {a: 2}\nc: [1, 1]\n"), "");
-}
+TEST(YamlKeys, DistinctKeysPass) { EXPECT_EQ(duplicate_error("a: 1\nb: {a: 2}\nc: [1, 1]\n"), ""); }
 
 TEST(YamlKeys, FirstDifferenceNamesTheField) {
   const auto d = first_difference("t: {x: 1, y: 2}\nz: [1, 2]\n", "t: {x: 1, y: 3}\nz: [1, 2]\n");

@@ -120,8 +120,9 @@ TEST(ProblemYaml, MissingFileNamesThePath) {
 TEST(ProblemYaml, DuplicateKeysAreRejected) {
   // yaml-cpp would let the first 'horizon' win silently.
   expect_error(std::string(kGood) + "horizon: 50\n", "duplicate key 'horizon'");
-  expect_error(replace(kGood, "{min: [-5, -5], max: [5, 5]}", "{min: [-5, -5], min: [-1, -1], max: [5, 5]}"),
-               "duplicate key 'parameter_box.min'");
+  expect_error(
+      replace(kGood, "{min: [-5, -5], max: [5, 5]}", "{min: [-5, -5], min: [-1, -1], max: [5, 5]}"),
+      "duplicate key 'parameter_box.min'");
 }
 
 TEST(ProblemYaml, ANameThatIsNotAStringNamesTheField) {
@@ -131,13 +132,15 @@ TEST(ProblemYaml, ANameThatIsNotAStringNamesTheField) {
 TEST(ProblemYaml, TheHorizonIsBoundedByTheCondensedSize) {
   // m = 1: N = kMaxDecisionVariables is the largest accepted horizon.
   const int n_max = static_cast<int>(kMaxDecisionVariables);
-  EXPECT_EQ(parse_problem(replace(kGood, "horizon: 5", "horizon: " + std::to_string(n_max)))
-                .horizon,
-            n_max);
+  EXPECT_EQ(
+      parse_problem(replace(kGood, "horizon: 5", "horizon: " + std::to_string(n_max))).horizon,
+      n_max);
   expect_error(replace(kGood, "horizon: 5", "horizon: " + std::to_string(n_max + 1)),
                "test.yaml: field 'horizon'");
-  expect_error(replace(kGood, "horizon: 5", "horizon: 10000"), "10000 condensed decision variables");
-  expect_error(replace(kGood, "horizon: 5", "horizon: 1e20"), "field 'horizon': expected an integer");
+  expect_error(replace(kGood, "horizon: 5", "horizon: 10000"),
+               "10000 condensed decision variables");
+  expect_error(replace(kGood, "horizon: 5", "horizon: 1e20"),
+               "field 'horizon': expected an integer");
   expect_error(replace(kGood, "horizon: 5", "horizon: 0"), "field 'horizon' must be >= 1");
   // Two inputs: the bound is on N m.
   std::string two = replace(kGood, "B: [[1], [0.5]]", "B: [[1, 0], [0.5, 1]]");
