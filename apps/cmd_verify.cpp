@@ -4,6 +4,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "apps/cli_limits.h"
 #include "apps/command.h"
 #include "control/tolerances.h"
 #include "pwa/certify.h"
@@ -110,10 +111,10 @@ void run_verify(const VerifyArgs& a) {
 
 plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<VerifyArgs>();
-  CLI::App* s = root.add_subcommand("verify", "Certify a law against the online QP (sampling; --certify: KKT proof per region)");
+  CLI::App* s = root.add_subcommand(
+      "verify", "Certify a law against the online QP (sampling; --certify: KKT proof per region)");
   s->add_option("law", args->law, "Law file (.json or .bin)")->required();
-  s->add_option("--samples", args->settings.samples, "Uniform states in the parameter box")
-      ->check(CLI::PositiveNumber);
+  plcbc::cli::add_samples_option(s, args->settings.samples, "Uniform states in the parameter box");
   s->add_option("--seed", args->settings.seed, "Seed of the sample");
   s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)");
   s->add_flag("--certify", args->certify,
