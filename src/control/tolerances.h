@@ -9,8 +9,12 @@ inline constexpr double kZero = 1e-12;
 inline constexpr double kPrimalFeas = 1e-9;
 /// A Lagrange multiplier below this is treated as zero (weakly active constraint).
 inline constexpr double kDual = 1e-9;
-/// A critical region whose Chebyshev radius is below this is lower-dimensional and dropped.
-inline constexpr double kMinChebyshevRadius = 1e-7;
+/// Lower-dimensional polytopes (scale-free rule, lp::has_interior): {x : A x <= b} with rows
+/// of unit norm has no interior when the radius of its Chebyshev ball, re-measured at the LP's
+/// centre c as r = min_i (b_i - A_i c), is at most kRadiusRoundOff * max(|b_i| + |A_i|_1 |c|)
+/// over the binding rows (slack <= 2 r): the round-off of the numbers that define the slacks.
+/// Neither the region's width nor the parameter box's enters, so slivers are kept.
+inline constexpr double kRadiusRoundOff = 1e-10;
 /// Point-in-region test: H x <= k + kContainment (regions are closed; facets are shared).
 inline constexpr double kContainment = 1e-9;
 /// Largest |u_law - u_qp| accepted by certification.
@@ -27,5 +31,7 @@ inline constexpr double kRedundancy = 1e-8;
 /// beyond a point of the facet's relative interior (capped at half that point's slack to the
 /// region's other rows): far above round-off, yet small enough not to step over thin regions.
 inline constexpr double kFacetStep = 1e-6;
+/// Smallest such step (far above round-off on [-1,1]^n).
+inline constexpr double kMinFacetStep = 1e-9;
 
 }  // namespace plcbc::tol

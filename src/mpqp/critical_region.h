@@ -16,7 +16,7 @@ struct CriticalRegion {
   Eigen::VectorXd g;  // N m
   std::vector<int> active_set;
   Eigen::VectorXd chebyshev_center;  // n, centre of the largest ball inside the region
-  double chebyshev_radius = 0.0;     // its radius (> tol::kMinChebyshevRadius)
+  double chebyshev_radius = 0.0;     // its radius (> 0: lp::has_interior in theta)
 
   int n_constraints() const { return static_cast<int>(H.rows()); }
 };

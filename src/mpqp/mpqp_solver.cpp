@@ -9,7 +9,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
+#include <utility>
 
 #include "control/tolerances.h"
 #include "mpqp/lp.h"
@@ -24,6 +26,8 @@ const char* to_string(MpqpStatus s) {
   switch (s) {
     case MpqpStatus::Solved:
       return "solved";
+    case MpqpStatus::Incomplete:
+      return "incomplete";
     case MpqpStatus::TimeLimit:
       return "time limit";
     case MpqpStatus::RegionLimit:
@@ -130,54 +134,75 @@ Eigen::VectorXd seed_point(const lp::ChebyshevBall& ball, int k) {
   return p.cwiseMax(-1.0).cwiseMin(1.0);
 }
 
+// Facet links (FacetCrossing reduced to one int per facet): an id of an examined active set,
+// or one of these.
+constexpr int kLinkBox = -1, kLinkInfeasible = -2, kLinkQpFailure = -3;
+
+// What an examined active set turned out to be.
+struct Outcome {
+  BuildStatus status = BuildStatus::Empty;
+  int region = -1;    // Ok: index into the explorer's regions
+  int redirect = -1;  // Redirect: id of the active set without the weakly active rows
+};
+
+// A facet (region, row) and the set optimal just across its point q (see repair()).
+struct NearLink {
+  std::size_t region;
+  int facet, id;
+};
+
 class Explorer {
  public:
   Explorer(const ScaledMpqp& sp, const MpqpSettings& settings, Clock::time_point t0,
            tbb::task_arena& arena)
       : sp_(sp), settings_(settings), t0_(t0), arena_(arena) {}
 
-  // Explores from `start`; returns the status (Solved, TimeLimit or RegionLimit).
+  // Explores from `start` until every facet is crossed or no new set appears; returns the
+  // status (Solved, TimeLimit or RegionLimit).
   MpqpStatus run(const ActiveSet& start) {
-    std::vector<ActiveSet> level;
-    if (visited_.insert(start).second) level.push_back(start);
+    std::vector<int> level;
+    intern(start, level);
     while (!level.empty()) {
-      if (out_of_time()) return MpqpStatus::TimeLimit;
-      n_explored_ += level.size();
-      std::vector<BuildResult> built(level.size());
-      arena_.execute([&] {
-        tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
-          if (!out_of_time()) built[i] = build_region(sp_, level[i]);
-        });
-      });
-      std::vector<ActiveSet> next;
-      const std::size_t first_new = regions_.size();
-      for (BuildResult& b : built) {  // merge in level order: deterministic
-        n_lps_ += b.n_lps;
-        if (b.status == BuildStatus::Ok) regions_.push_back(std::move(b.region));
-        if (b.status == BuildStatus::Redirect) next.push_back(std::move(b.redirect));
-      }
-      if (regions_.size() > settings_.region_limit) {
-        regions_.resize(settings_.region_limit);
-        return MpqpStatus::RegionLimit;
-      }
-      if (out_of_time()) return MpqpStatus::TimeLimit;
-      std::vector<std::vector<ActiveSet>> neighbours(regions_.size() - first_new);
-      arena_.execute([&] {
-        tbb::parallel_for(std::size_t{0}, neighbours.size(), [&](std::size_t i) {
-          neighbours[i] = neighbour_active_sets(sp_, regions_[first_new + i]);
-        });
-      });
-      for (auto& list : neighbours) {
-        for (auto& a : list) next.push_back(std::move(a));
-      }
-      std::sort(next.begin(), next.end());
-      next.erase(std::unique(next.begin(), next.end()), next.end());
-      level.clear();
-      for (auto& a : next) {
-        if (visited_.insert(a).second) level.push_back(std::move(a));
-      }
+      const MpqpStatus status = explore(std::move(level));
+      if (status != MpqpStatus::Solved) return status;
+      level = repair();
     }
     return MpqpStatus::Solved;
+  }
+
+  // The facet-completeness check (after a finished exploration): classifies every facet of
+  // every region into info's facet counts and returns the number of uncovered facets.
+  std::size_t check_facets(MpqpInfo& info) {
+    for (std::size_t r = 0; r < regions_.size(); ++r) {
+      const std::vector<int>& links = links_[r];
+      for (std::size_t f = 0; f < links.size(); ++f) {
+        ++info.facets;
+        const int link = links[f];
+        if (link == kLinkBox) {
+          ++info.facets_box;
+        } else if (link == kLinkInfeasible) {
+          ++info.facets_infeasible;
+        } else if (link == kLinkQpFailure) {
+          ++info.facets_uncovered;
+          ++info.facets_qp_failed;
+        } else if (crossed_[r][f]) {
+          ++info.facets_crossed;
+        } else {
+          ++info.facets_uncovered;
+        }
+      }
+    }
+    return info.facets_uncovered;
+  }
+
+  // Candidates that gave no region, by reason.
+  void count_discards(MpqpInfo& info) const {
+    for (const Outcome& o : outcomes_) {
+      info.n_dependent += o.status == BuildStatus::Dependent;
+      info.n_lower_dimensional += o.status == BuildStatus::LowerDimensional;
+      info.n_empty += o.status == BuildStatus::Empty;
+      info.n_redirected += o.status == BuildStatus::Redirect;
+    }
   }
 
   std::vector<ThetaRegion>& regions() { return regions_; }
@@ -187,12 +212,151 @@ class Explorer {
  private:
   bool out_of_time() const { return seconds_since(t0_) > settings_.time_limit_s; }
 
+  // Builds the level and every level it leads to across facets.
+  MpqpStatus explore(std::vector<int> level) {
+    while (!level.empty()) {
+      if (out_of_time()) return MpqpStatus::TimeLimit;
+      n_explored_ += level.size();
+      std::vector<BuildResult> built(level.size());
+      arena_.execute([&] {
+        tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
+          if (!out_of_time()) built[i] = build_region(sp_, sets_[level[i]]);
+        });
+      });
+      std::vector<int> next;
+      const std::size_t first_new = regions_.size();
+      for (std::size_t i = 0; i < level.size(); ++i) {  // merge in level order: deterministic
+        BuildResult& b = built[i];
+        const std::size_t id = static_cast<std::size_t>(level[i]);
+        outcomes_[id].status = b.status;
+        n_lps_ += b.n_lps;
+        if (b.status == BuildStatus::Ok) {
+          outcomes_[id].region = static_cast<int>(regions_.size());
+          regions_.push_back(std::move(b.region));
+        }
+        if (b.status == BuildStatus::Redirect) {
+          const int target = intern(b.redirect, next);  // may grow outcomes_
+          outcomes_[id].redirect = target;
+        }
+      }
+      if (regions_.size() > settings_.region_limit) {
+        regions_.resize(settings_.region_limit);
+        return MpqpStatus::RegionLimit;
+      }
+      if (out_of_time()) return MpqpStatus::TimeLimit;
+      std::vector<std::vector<FacetCrossing>> crossings(regions_.size() - first_new);
+      arena_.execute([&] {
+        tbb::parallel_for(std::size_t{0}, crossings.size(), [&](std::size_t i) {
+          crossings[i] = cross_facets(sp_, regions_[first_new + i]);
+        });
+      });
+      for (const auto& list : crossings) {  // in region order: deterministic ids
+        std::vector<int> links;
+        links.reserve(list.size());
+        for (const FacetCrossing& c : list) {
+          switch (c.kind) {
+            case CrossingKind::Box:
+            case CrossingKind::OutsideBox:
+              links.push_back(kLinkBox);
+              break;
+            case CrossingKind::Infeasible:
+              links.push_back(kLinkInfeasible);
+              break;
+            case CrossingKind::QpFailure:
+              links.push_back(kLinkQpFailure);
+              break;
+            case CrossingKind::Neighbour:
+              links.push_back(intern(c.active, next));
+              break;
+          }
+          if (c.has_thin_guess && settings_.search_thin_regions) intern(c.thin_guess, next);
+        }
+        crossed_.emplace_back(links.size(), 0);
+        links_.push_back(std::move(links));
+      }
+      // Canonical level order (by active set), as the sets would be visited in a sorted queue.
+      std::sort(next.begin(), next.end(), [&](int a, int b) { return sets_[a] < sets_[b]; });
+      level = std::move(next);
+    }
+    return MpqpStatus::Solved;
+  }
+
+  // Checks every facet not yet known to be crossed: the region its link names must hold the
+  // step-out point p and touch the facet at its point q (a region thinner than the step, met
+  // in neither way, leaves q outside). A facet that fails is probed once more just across q
+  // (q + tol::kMinFacetStep a_f): the set optimal there, if new, is returned for exploration;
+  // the facet counts as crossed when that set's region holds the probe point.
+  std::vector<int> repair() {
+    std::vector<int> next;
+    for (std::size_t r = 0; r < regions_.size(); ++r) {
+      for (std::size_t f = 0; f < links_[r].size(); ++f) {
+        const int link = links_[r][f];
+        if (link < 0 || crossed_[r][f]) continue;
+        const ThetaRegion& reg = regions_[r];
+        const Eigen::VectorXd& q = reg.facet_points[f];
+        if (holds(link, step_out_point(reg, static_cast<int>(f))) && holds(link, q)) {
+          crossed_[r][f] = 1;
+          continue;
+        }
+        if (!settings_.search_thin_regions || probed_.count({r, f})) continue;
+        probed_.insert({r, f});
+        const Eigen::VectorXd near = q + tol::kMinFacetStep * reg.A.row(f).transpose();
+        ActiveSet a;
+        if (active_set_at(sp_, near, a) != QpAt::Optimal) continue;
+        near_.push_back({r, static_cast<int>(f), intern(a, next)});
+      }
+    }
+    for (const NearLink& n : near_) {
+      if (crossed_[n.region][n.facet]) continue;
+      const ThetaRegion& reg = regions_[n.region];
+      const Eigen::VectorXd near = reg.facet_points[static_cast<std::size_t>(n.facet)] +
+                                   tol::kMinFacetStep * reg.A.row(n.facet).transpose();
+      const bool built = outcomes_[static_cast<std::size_t>(n.id)].status != BuildStatus::Empty ||
+                         std::find(next.begin(), next.end(), n.id) == next.end();
+      if (built && holds(n.id, near)) crossed_[n.region][n.facet] = 1;
+    }
+    std::sort(next.begin(), next.end(), [&](int a, int b) { return sets_[a] < sets_[b]; });
+    return next;
+  }
+
+  // True if the region that set `id` names (following redirects) holds x.
+  bool holds(int id, const Eigen::VectorXd& x) const {
+    for (std::size_t hops = 0; hops <= outcomes_.size(); ++hops) {
+      const Outcome& o = outcomes_[static_cast<std::size_t>(id)];
+      if (o.status == BuildStatus::Redirect) {
+        id = o.redirect;
+        continue;
+      }
+      if (o.status != BuildStatus::Ok) return false;
+      const ThetaRegion& t = regions_[static_cast<std::size_t>(o.region)];
+      return (t.A * x - t.b).maxCoeff() <= tol::kContainment;
+    }
+    return false;
+  }
+
+  // Id of `a`; a set seen for the first time is queued into `queue`.
+  int intern(const ActiveSet& a, std::vector<int>& queue) {
+    const auto [it, inserted] = ids_.emplace(a, static_cast<int>(sets_.size()));
+    if (inserted) {
+      sets_.push_back(a);
+      outcomes_.emplace_back();
+      queue.push_back(it->second);
+    }
+    return it->second;
+  }
+
   const ScaledMpqp& sp_;
   const MpqpSettings& settings_;
   Clock::time_point t0_;
   tbb::task_arena& arena_;
-  std::set<ActiveSet> visited_;
+  std::map<ActiveSet, int> ids_;   // every active set met, by id
+  std::vector<ActiveSet> sets_;    // by id
+  std::vector<Outcome> outcomes_;  // by id
   std::vector<ThetaRegion> regions_;
+  std::vector<std::vector<int>> links_;     // per region, per facet: kLink* or the set across
+  std::vector<std::vector<char>> crossed_;  // per region, per facet: known to be crossed
+  std::set<std::pair<std::size_t, std::size_t>> probed_;  // facets probed just across q
+  std::vector<NearLink> near_;
   std::size_t n_lps_ = 0, n_explored_ = 0;
 };
 
@@ -224,12 +388,16 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
   MpqpStatus status = MpqpStatus::Infeasible;  // until a full-dimensional region is found
   for (int k = 0; k < kSeedTries && explorer.regions().empty(); ++k) {
     ActiveSet start;
-    if (!active_set_at(sp, seed_point(ball, k), start)) continue;
+    if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
     status = explorer.run(start);
     if (status != MpqpStatus::Solved) break;
   }
   if (explorer.regions().empty() && status == MpqpStatus::Solved) status = MpqpStatus::Infeasible;
   n_lps += explorer.n_lps();
+  explorer.count_discards(sol.info);
+  if (status == MpqpStatus::Solved && explorer.check_facets(sol.info) > 0) {
+    status = MpqpStatus::Incomplete;
+  }
 
   std::vector<ThetaRegion>& found = explorer.regions();
   sol.regions.resize(found.size());

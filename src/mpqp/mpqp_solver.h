@@ -12,9 +12,17 @@ struct MpqpSettings {
   int threads = 0;                       // worker threads; 0 = all cores (result is the same)
   double time_limit_s = 600;             // exceeded -> MpqpStatus::TimeLimit
   std::size_t region_limit = 1'000'000;  // exceeded -> MpqpStatus::RegionLimit
+  /// Look for regions thinner than the facet step: explore the textbook neighbour across a
+  /// facet also when the step-out point lies beyond it, and probe just across every facet the
+  /// check finds uncrossed. Off is the first explorer, which lost such regions; kept to show
+  /// that the facet check reports them (status Incomplete).
+  bool search_thin_regions = true;
 };
 
-enum class MpqpStatus { Solved, TimeLimit, RegionLimit, EmptyParameterSet, Infeasible };
+/// Solved: the exploration ended and every facet of every region is either on the border of the
+/// feasible set (or the box) or crossed into a region of the law (MpqpInfo::facets_uncovered
+/// is 0). Incomplete: the exploration ended but some facets lead nowhere (holes possible).
+enum class MpqpStatus { Solved, Incomplete, TimeLimit, RegionLimit, EmptyParameterSet, Infeasible };
 const char* to_string(MpqpStatus s);
 
 /// Solver statistics, built in one place by the solver.
@@ -25,6 +33,18 @@ struct MpqpInfo {
   std::size_t n_lps = 0;       // LPs solved (Chebyshev, redundancy, feasibility)
   std::size_t n_explored = 0;  // candidate active sets examined
   int threads = 1;
+  // Every examined candidate that gave no region, by reason (n_explored = n_regions + these).
+  std::size_t n_dependent = 0;          // active rows linearly dependent (LICQ fails) or > n_vars
+  std::size_t n_lower_dimensional = 0;  // region without interior (lp::has_interior)
+  std::size_t n_empty = 0;              // region empty
+  std::size_t n_redirected = 0;         // weakly active rows: the same region has a smaller name
+  // The facet-completeness check, one entry per facet of every region.
+  std::size_t facets = 0;
+  std::size_t facets_box = 0;         // a row of the parameter box, or ending at the box
+  std::size_t facets_infeasible = 0;  // border of the feasible set: the QP is infeasible across
+  std::size_t facets_crossed = 0;     // the point across lies in the neighbour's region
+  std::size_t facets_uncovered = 0;   // none of these: the law may have a hole there
+  std::size_t facets_qp_failed = 0;   // of the uncovered: the QP across did not converge
 };
 
 struct MpqpSolution {

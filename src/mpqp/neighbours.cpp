@@ -7,31 +7,39 @@
 
 namespace plcbc {
 
-bool active_set_at(const ScaledMpqp& sp, const Eigen::VectorXd& theta, std::vector<int>& active) {
+QpAt active_set_at(const ScaledMpqp& sp, const Eigen::VectorXd& theta, std::vector<int>& active) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(sp.n_vars());
   const QpSolution sol = solve_qp(sp.H, zero, sp.G, sp.w + sp.S * theta);
-  if (sol.status != QpStatus::Optimal) return false;
+  if (sol.status == QpStatus::Infeasible) return QpAt::Infeasible;
+  if (sol.status != QpStatus::Optimal) return QpAt::Failure;
   active = sol.active;
   std::sort(active.begin(), active.end());
-  return true;
+  return QpAt::Optimal;
 }
 
-std::vector<std::vector<int>> neighbour_active_sets(const ScaledMpqp& sp, const ThetaRegion& reg) {
-  std::vector<std::vector<int>> out;
-  const Eigen::Index nf = reg.A.rows();
-  for (Eigen::Index f = 0; f < nf; ++f) {
-    const RowTag tag = reg.tags[static_cast<std::size_t>(f)];
-    if (tag.kind == RowKind::Box) continue;
-    const Eigen::VectorXd& q = reg.facet_points[static_cast<std::size_t>(f)];
-    const Eigen::VectorXd slack = reg.b - reg.A * q;
-    double min_slack = tol::kFacetStep * 2.0;
-    for (Eigen::Index j = 0; j < nf; ++j) {
-      if (j != f) min_slack = std::min(min_slack, slack[j]);
-    }
-    const double eps = std::max(std::min(tol::kFacetStep, 0.5 * min_slack), 1e3 * tol::kZero);
-    const Eigen::VectorXd p = q + eps * reg.A.row(f).transpose();
-    if (p.cwiseAbs().maxCoeff() > 1.0) continue;  // beyond the parameter box
+Eigen::VectorXd step_out_point(const ThetaRegion& reg, int f) {
+  const Eigen::VectorXd& q = reg.facet_points[static_cast<std::size_t>(f)];
+  const Eigen::VectorXd slack = reg.b - reg.A * q;
+  double min_slack = tol::kFacetStep * 2.0;
+  for (Eigen::Index j = 0; j < reg.A.rows(); ++j) {
+    if (j != f) min_slack = std::min(min_slack, slack[j]);
+  }
+  const double eps = std::max(std::min(tol::kFacetStep, 0.5 * min_slack), tol::kMinFacetStep);
+  return q + eps * reg.A.row(f).transpose();
+}
 
+std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion& reg) {
+  const Eigen::Index nf = reg.A.rows();
+  std::vector<FacetCrossing> out(static_cast<std::size_t>(nf));
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    FacetCrossing& c = out[static_cast<std::size_t>(f)];
+    const RowTag tag = reg.tags[static_cast<std::size_t>(f)];
+    if (tag.kind == RowKind::Box) continue;  // kind Box
+    const Eigen::VectorXd p = step_out_point(reg, static_cast<int>(f));
+    if (p.cwiseAbs().maxCoeff() > 1.0) {
+      c.kind = CrossingKind::OutsideBox;
+      continue;
+    }
     std::vector<int> guess = reg.active;
     if (tag.kind == RowKind::Dual) {
       guess.erase(std::find(guess.begin(), guess.end(), tag.index));
@@ -39,14 +47,24 @@ std::vector<std::vector<int>> neighbour_active_sets(const ScaledMpqp& sp, const 
       guess.insert(std::upper_bound(guess.begin(), guess.end(), tag.index), tag.index);
     }
     if (kkt_at(sp, guess, p).optimal) {
-      out.push_back(std::move(guess));
+      c.kind = CrossingKind::Neighbour;
+      c.active = std::move(guess);
       continue;
     }
-    std::vector<int> active;
-    if (active_set_at(sp, p, active)) out.push_back(std::move(active));
+    switch (active_set_at(sp, p, c.active)) {
+      case QpAt::Optimal:
+        c.kind = CrossingKind::Neighbour;
+        break;
+      case QpAt::Infeasible:
+        c.kind = CrossingKind::Infeasible;
+        break;
+      case QpAt::Failure:
+        c.kind = CrossingKind::QpFailure;
+        break;
+    }
+    c.thin_guess = std::move(guess);
+    c.has_thin_guess = true;
   }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 

@@ -1,22 +1,41 @@
 #pragma once
+#include <Eigen/Dense>
 #include <vector>
 
 #include "mpqp/region_builder.h"
 
 namespace plcbc {
 
-/// The active sets of the regions across each non-box facet of `region`. For facet f with a
-/// point q in its relative interior, the neighbour is the optimal active set at
-/// p = q + eps * a_f (just outside the facet; eps = tol::kFacetStep, capped at half of q's slack
-/// to the other facets). The textbook guess (drop the row whose multiplier vanishes on f, or add
-/// the row that becomes primal-tight) is accepted if its KKT conditions hold at p; otherwise
-/// (LICQ failure, degenerate facet) the QP is solved at p and its active set is taken.
-/// Facets on the border of the feasible parameter set (QP infeasible at p) give nothing.
-/// The result is sorted and unique.
-std::vector<std::vector<int>> neighbour_active_sets(const ScaledMpqp& sp,
-                                                    const ThetaRegion& region);
+/// What lies across one facet of a region, seen from the step-out point p (step_out_point).
+enum class CrossingKind : char {
+  Box,          // a row of the parameter box: nothing to explore
+  OutsideBox,   // p is outside the parameter box (the facet ends at the box)
+  Infeasible,   // the QP is infeasible at p: the facet is on the border of the feasible set
+  QpFailure,    // the QP at p did not converge: the facet cannot be crossed (counted, incomplete)
+  Neighbour,    // `active` is optimal at p
+};
 
-/// Optimal active set of the QP at theta (solve_qp), or false if the QP is infeasible there.
-bool active_set_at(const ScaledMpqp& sp, const Eigen::VectorXd& theta, std::vector<int>& active);
+struct FacetCrossing {
+  CrossingKind kind = CrossingKind::Box;
+  std::vector<int> active;  // Neighbour: the active set optimal at p (sorted)
+  /// When the textbook guess (the region's set with the facet's row dropped or added) was not
+  /// optimal at p: that guess. It can still name a region thinner than the step, lying between
+  /// the facet and p, so it is explored too (empty when the guess was the neighbour).
+  std::vector<int> thin_guess;
+  bool has_thin_guess = false;
+};
+
+/// p = q + eps * a_f for facet f with its relative-interior point q: eps = tol::kFacetStep,
+/// capped at half of q's slack to the other facets, at least tol::kMinFacetStep.
+Eigen::VectorXd step_out_point(const ThetaRegion& region, int facet);
+
+/// One crossing per row of region.A. For a non-box facet the neighbour is the optimal active
+/// set at p: the textbook guess if its KKT conditions hold there, otherwise the QP's (solve_qp)
+/// active set at p (LICQ failure, degenerate facet, or a region thinner than the step between).
+std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion& region);
+
+enum class QpAt { Optimal, Infeasible, Failure };
+/// Optimal active set of the QP at theta (solve_qp).
+QpAt active_set_at(const ScaledMpqp& sp, const Eigen::VectorXd& theta, std::vector<int>& active);
 
 }  // namespace plcbc

@@ -99,6 +99,24 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   return ball;
 }
 
+bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevBall& ball) {
+  if (!ball.feasible || !std::isfinite(ball.radius) || A.rows() == 0) return ball.feasible;
+  const Eigen::VectorXd slack = b - A * ball.center;
+  ball.radius = slack.minCoeff();
+  if (!(ball.radius > 0.0)) return false;
+  // The magnitude of the numbers the binding rows' slacks are computed from: the radius is
+  // compared with their round-off, so a sliver near the origin of a huge box is as full-
+  // dimensional as the same sliver in a unit box.
+  const double c_norm = ball.center.cwiseAbs().maxCoeff();
+  double data = 0.0;
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    if (slack[i] <= 2.0 * ball.radius) {
+      data = std::max(data, std::abs(b[i]) + A.row(i).lpNorm<1>() * c_norm);
+    }
+  }
+  return ball.radius > tol::kRadiusRoundOff * data;
+}
+
 Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
                    const Eigen::VectorXd& center, std::size_t& n_lps) {
   const Eigen::Index m = H.rows();
@@ -225,10 +243,8 @@ std::vector<int> nonredundant_rows(const Eigen::MatrixXd& H, const Eigen::Vector
     kn[static_cast<Eigen::Index>(r)] = rhs[r];
   }
   const Eigen::VectorXd inf_box = Eigen::VectorXd::Constant(n, kInf);
-  const ChebyshevBall ball = chebyshev_ball(Hn, kn, -inf_box, inf_box, n_lps);
-  if (!ball.feasible || !(ball.radius > tol::kMinChebyshevRadius) || !std::isfinite(ball.radius)) {
-    return {};
-  }
+  ChebyshevBall ball = chebyshev_ball(Hn, kn, -inf_box, inf_box, n_lps);
+  if (!std::isfinite(ball.radius) || !has_interior(Hn, kn, ball)) return {};
   const Facets facets = find_facets(Hn, kn, ball.center, n_lps);
   std::vector<int> out;
   for (int r : facets.rows) {

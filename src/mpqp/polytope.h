@@ -18,6 +18,12 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
                              const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
                              std::size_t& n_lps);
 
+/// The one lower-dimensionality rule (tol::kRadiusRoundOff) for {x : A x <= b}, rows of unit
+/// norm, given its Chebyshev ball from chebyshev_ball (lo/hi infinite): re-measures the radius
+/// at the ball's centre from the rows themselves (into ball.radius) and returns true if the
+/// set has an interior, i.e. that radius is above the round-off of A, b and the centre.
+bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevBall& ball);
+
 /// The facets of P = {x : H x <= k}, for P bounded with a known interior point `center` whose
 /// ball of radius `radius` lies in P, and rows of H of unit norm with no duplicates. Row i is
 /// redundant iff max { H_i x : x in P without row i } <= k_i + tol::kRedundancy. Rows are

@@ -142,12 +142,12 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active) {
     b[r] = rows.k[static_cast<std::size_t>(r)];
   }
   const Eigen::VectorXd unbounded = Eigen::VectorXd::Constant(n, kInf);
-  const lp::ChebyshevBall ball = lp::chebyshev_ball(A, b, -unbounded, unbounded, out.n_lps);
+  lp::ChebyshevBall ball = lp::chebyshev_ball(A, b, -unbounded, unbounded, out.n_lps);
   if (!ball.feasible) {
     out.status = BuildStatus::Empty;
     return out;
   }
-  if (!(ball.radius >= tol::kMinChebyshevRadius)) {
+  if (!lp::has_interior(A, b, ball)) {
     out.status = BuildStatus::LowerDimensional;
     return out;
   }

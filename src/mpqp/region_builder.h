@@ -31,7 +31,7 @@ struct ThetaRegion {
 };
 
 /// Dependent: the active rows are linearly dependent (LICQ fails) or more than nv.
-/// Empty / LowerDimensional: no region (radius < tol::kMinChebyshevRadius).
+/// Empty / LowerDimensional: no region (lp::has_interior, the scale-free tol::kRadiusRoundOff).
 /// Redirect: some active row has a multiplier that is zero on the whole region (weakly active);
 /// the region is that of `redirect` (the active set without those rows), which is canonical.
 enum class BuildStatus { Ok, Dependent, Empty, LowerDimensional, Redirect };

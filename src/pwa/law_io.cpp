@@ -21,6 +21,8 @@ const char* status_name(MpqpStatus s) {
   switch (s) {
     case MpqpStatus::Solved:
       return "solved";
+    case MpqpStatus::Incomplete:
+      return "incomplete";
     case MpqpStatus::TimeLimit:
       return "time_limit";
     case MpqpStatus::RegionLimit:
@@ -34,8 +36,9 @@ const char* status_name(MpqpStatus s) {
 }
 
 MpqpStatus status_from_name(const std::string& s, const std::string& origin) {
-  for (MpqpStatus v : {MpqpStatus::Solved, MpqpStatus::TimeLimit, MpqpStatus::RegionLimit,
-                       MpqpStatus::EmptyParameterSet, MpqpStatus::Infeasible})
+  for (MpqpStatus v : {MpqpStatus::Solved, MpqpStatus::Incomplete, MpqpStatus::TimeLimit,
+                       MpqpStatus::RegionLimit, MpqpStatus::EmptyParameterSet,
+                       MpqpStatus::Infeasible})
     if (s == status_name(v)) return v;
   throw InputError(origin + ": field 'solver.status': unknown status \"" + s + "\"");
 }

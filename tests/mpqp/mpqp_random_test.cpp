@@ -46,7 +46,7 @@ TEST_P(RandomMpqp, NoHolesNoOverlapsExactLaw) {
   EXPECT_EQ(rep.outside, 0);
   EXPECT_LT(rep.max_law_error, 1e-8);
   for (const auto& r : sol.regions) {
-    EXPECT_GE(r.chebyshev_radius, 1e-7);
+    EXPECT_GT(r.chebyshev_radius, 0.0);
     EXPECT_LE(testing::violation(r, r.chebyshev_center), -r.chebyshev_radius + 1e-9);
   }
   // Regions come sorted by active set, each active set once.

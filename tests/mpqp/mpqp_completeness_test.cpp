@@ -1,0 +1,145 @@
+// Completeness (issue 13): slivers are kept whatever the box's scale, every discarded candidate
+// is counted, the facet check decides `solved`, and an independent brute-force oracle finds no
+// full-dimensional region the law lacks on the held-out mass-spring family.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "brute_force_oracle.h"
+#include "control/condense.h"
+#include "control/problem_yaml.h"
+#include "mpqp/mpqp_solver.h"
+#include "mpqp/polytope.h"
+#include "sampling_check.h"
+
+namespace plcbc {
+namespace {
+
+// min 1/2 u^2 + x u  s.t.  |u| <= w/2,  x in [-L, L]:  u* = clip(-x, -w/2, w/2). The
+// unconstrained region is the sliver |x| <= w/2, of Chebyshev radius w/2 in x.
+MpQp sliver_problem(double w, double L) {
+  MpQp qp;
+  qp.H = Eigen::MatrixXd::Identity(1, 1);
+  qp.F = Eigen::MatrixXd::Ones(1, 1);
+  qp.G.resize(2, 1);
+  qp.G << 1, -1;
+  qp.W = Eigen::Vector2d::Constant(w / 2);
+  qp.E = Eigen::MatrixXd::Zero(2, 1);
+  qp.theta_min = Eigen::VectorXd::Constant(1, -L);
+  qp.theta_max = Eigen::VectorXd::Constant(1, L);
+  return qp;
+}
+
+TEST(MpqpCompleteness, SliverIsKeptWhateverTheBoxScale) {
+  // w = 1e-6: in the solver's normalised box the sliver's radius is w / (2L) = 5e-7, 5e-8 and
+  // 5e-10; the former absolute rule (1e-7) dropped the last two and left a hole at x = 0.
+  for (double L : {1.0, 10.0, 1000.0}) {
+    const MpqpSolution sol = solve_mpqp(sliver_problem(1e-6, L));
+    ASSERT_EQ(sol.info.status, MpqpStatus::Solved) << "L = " << L;
+    ASSERT_EQ(sol.regions.size(), 3u) << "L = " << L;
+    const CriticalRegion& mid = sol.regions[0];  // active set {} sorts first
+    EXPECT_TRUE(mid.active_set.empty());
+    EXPECT_NEAR(mid.chebyshev_radius, 0.5e-6, 1e-12) << "L = " << L;
+    EXPECT_NEAR(mid.F(0, 0), -1.0, 1e-9);
+    EXPECT_LE(testing::violation(mid, Eigen::VectorXd::Zero(1)), 0.0);
+  }
+}
+
+TEST(MpqpCompleteness, LowerDimensionalRuleIsRelativeToTheRowsNotTheBox) {
+  // A slab {|x_1| <= h} in the unit box: full-dimensional for h well above the round-off of
+  // its rows (1e-10 relative), also when it sits far from the origin; h = 0 (a face) is not.
+  const Eigen::MatrixXd A = (Eigen::MatrixXd(4, 2) << 1, 0, -1, 0, 0, 1, 0, -1).finished();
+  std::size_t n_lps = 0;
+  const Eigen::VectorXd inf = Eigen::VectorXd::Constant(2, std::numeric_limits<double>::infinity());
+  auto interior = [&](double h, double offset) {
+    const Eigen::Vector4d b(offset + h, -offset + h, 1, 1);
+    lp::ChebyshevBall ball = lp::chebyshev_ball(A, b, -inf, inf, n_lps);
+    return lp::has_interior(A, b, ball);
+  };
+  EXPECT_TRUE(interior(1e-8, 0.0));
+  EXPECT_TRUE(interior(1e-8, 0.5));
+  EXPECT_FALSE(interior(0.0, 0.0));
+  EXPECT_FALSE(interior(0.0, 0.5));
+}
+
+TEST(MpqpCompleteness, DiscardedCandidatesAreCounted) {
+  // Duplicate-free problem with LICQ failures (two upper bounds through one line, see
+  // MpqpDegenerate.MoreActiveRowsThanVariablesOnASharedFacet): the dependent candidate is
+  // examined and counted; every examined set is a region or a counted discard.
+  MpQp qp;
+  qp.H = Eigen::MatrixXd::Identity(1, 1);
+  qp.F = Eigen::MatrixXd::Zero(2, 1);
+  qp.f = Eigen::VectorXd::Constant(1, -3.0);
+  qp.G.resize(3, 1);
+  qp.G << 1, 1, -1;
+  qp.W = Eigen::Vector3d(1, 1, 5);
+  qp.E.resize(3, 2);
+  qp.E << 1, 0, 0, 1, 0, 0;
+  qp.theta_min = -Eigen::Vector2d::Ones();
+  qp.theta_max = Eigen::Vector2d::Ones();
+  const MpqpSolution sol = solve_mpqp(qp);
+  ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
+  const MpqpInfo& i = sol.info;
+  EXPECT_GE(i.n_dependent, 1u);  // {0, 1}
+  EXPECT_EQ(i.n_explored,
+            i.n_regions + i.n_dependent + i.n_lower_dimensional + i.n_empty + i.n_redirected);
+  EXPECT_EQ(i.facets, i.facets_box + i.facets_infeasible + i.facets_crossed + i.facets_uncovered);
+  EXPECT_EQ(i.facets_uncovered, 0u);
+  EXPECT_GT(i.facets_crossed, 0u);
+}
+
+TEST(MpqpCompleteness, FacetCheckReportsTheHolesOfTheFirstExplorer) {
+  // Without the search for thin regions the explorer steps over the held-out case's four thin
+  // regions (below); the facet check must see the facets that lead past them.
+  const MpQp qp = condense(load_problem(std::string(PLCBC_SOURCE_DIR) +
+                                        "/tests/mpqp/fixtures/mass_spring_2m1u_n5.yaml"));
+  MpqpSettings s;
+  s.threads = 1;
+  s.search_thin_regions = false;
+  const MpqpSolution sol = solve_mpqp(qp, s);
+  EXPECT_EQ(sol.info.status, MpqpStatus::Incomplete);
+  EXPECT_GT(sol.info.facets_uncovered, 0u);
+  EXPECT_EQ(sol.info.facets, sol.info.facets_box + sol.info.facets_infeasible +
+                                 sol.info.facets_crossed + sol.info.facets_uncovered);
+  EXPECT_STREQ(to_string(sol.info.status), "incomplete");
+}
+
+// Regions of the law as a set of active sets.
+std::set<std::vector<int>> law_sets(const MpqpSolution& sol) {
+  std::set<std::vector<int>> s;
+  for (const CriticalRegion& r : sol.regions) s.insert(r.active_set);
+  return s;
+}
+
+TEST(MpqpCompleteness, HeldOutMassSpringOneInputHasEveryOracleRegion) {
+  // The issue's held-out case (2 masses, 4 states, one input, N = 5). A peer solver found 4
+  // full-dimensional regions plcbc lacked (thinner than the 1e-6 exploration step); the oracle
+  // finds the same four (radius 9.6e-7 and 2.3e-6 in x). No code shared with the solver.
+  const MpQp qp = condense(load_problem(std::string(PLCBC_SOURCE_DIR) +
+                                        "/tests/mpqp/fixtures/mass_spring_2m1u_n5.yaml"));
+  MpqpSettings s;
+  s.threads = 1;
+  const MpqpSolution sol = solve_mpqp(qp, s);
+  ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
+  EXPECT_EQ(sol.info.facets_uncovered, 0u);
+  const testing::OracleResult oracle = testing::brute_force_regions(qp, qp.n_vars(), 1e-12);
+  const std::set<std::vector<int>> law = law_sets(sol);
+  std::set<std::vector<int>> oracle_sets;
+  for (const testing::OracleRegion& r : oracle.regions) {
+    oracle_sets.insert(r.active_set);
+    EXPECT_GT(r.min_lambda, 0.0);
+    EXPECT_TRUE(law.count(r.active_set)) << "oracle region of radius " << r.radius
+                                         << " missing from the law";
+  }
+  for (const auto& a : law) EXPECT_TRUE(oracle_sets.count(a)) << "law region not in the oracle";
+  EXPECT_EQ(law.size(), oracle_sets.size());
+  // The four thin regions of the issue (their active sets in this problem's row order).
+  for (const std::vector<int>& a : std::vector<std::vector<int>>{
+           {6, 8, 17, 25, 47}, {6, 8, 25, 33, 47}, {7, 9, 16, 24, 46}, {7, 9, 24, 32, 46}}) {
+    EXPECT_TRUE(law.count(a));
+  }
+}
+
+}  // namespace
+}  // namespace plcbc
