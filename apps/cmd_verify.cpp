@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "pwa/certify.h"
 #include "pwa/law_io.h"
 
@@ -33,7 +33,7 @@ void run_verify(const VerifyArgs& a) {
                               {"holes", c.holes},
                               {"overlaps", c.overlaps},
                               {"max_error", c.max_error},
-                              {"tolerance", plcbc::tol::kLawError},
+                              {"tolerance", c.error_tolerance},
                               {"infeasible", c.infeasible},
                               {"qp_failures", c.qp_failures},
                               {"hole_examples", states_json(c.hole_examples)},
@@ -46,7 +46,7 @@ void run_verify(const VerifyArgs& a) {
               << " samples (seed " << a.settings.seed << ")\n"
               << "  holes:       " << c.holes << "\n"
               << "  overlaps:    " << c.overlaps << "\n"
-              << "  max error:   " << c.max_error << " (tolerance " << plcbc::tol::kLawError
+              << "  max error:   " << c.max_error << " (tolerance " << c.error_tolerance
               << ")\n"
               << "  infeasible:  " << c.infeasible << "\n"
               << "  qp failures: " << c.qp_failures << "\n"

@@ -9,7 +9,7 @@
 
 #include "clone/verification_points.h"
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "pwa/locate.h"
 
 namespace plcbc {

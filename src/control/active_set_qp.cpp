@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 
 namespace plcbc {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 
 namespace plcbc {
 

@@ -1,11 +1,12 @@
 #include "control/mpc_problem.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 
 namespace plcbc {
 namespace {
@@ -117,6 +118,14 @@ void validate(const MpcProblem& p) {
       throw InputError(os.str());
     }
   }
+}
+
+double input_scale(const MpcProblem& p) {
+  double scale = 0.0;
+  for (const Eigen::VectorXd* v : {&p.u_min, &p.u_max})
+    for (Eigen::Index j = 0; j < v->size(); ++j)
+      if (std::isfinite((*v)[j])) scale = std::max(scale, std::abs((*v)[j]));
+  return scale;
 }
 
 }  // namespace plcbc

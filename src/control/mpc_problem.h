@@ -35,4 +35,8 @@ struct MpcProblem {
 /// Throws InputError naming the field on the first problem found.
 void validate(const MpcProblem& p);
 
+/// The problem's input scale: the largest finite |u_min_j|, |u_max_j| (0 if no input is bounded).
+/// Law errors are judged relative to it (tol::law_error_tolerance).
+double input_scale(const MpcProblem& p);
+
 }  // namespace plcbc

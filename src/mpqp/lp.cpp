@@ -8,11 +8,11 @@
 #include <mutex>
 #include <vector>
 
+#include "common/tolerances.h"
+
 namespace plcbc::lp {
 namespace {
 
-// CLP's stopping tolerances (defaults 1e-7) are tightened: region facets are decided at 1e-8.
-constexpr double kClpTolerance = 1e-10;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double to_clp(double v) {
@@ -37,15 +37,14 @@ void configure(ClpSimplex& model) {
   keep_freed_memory();
   model.setLogLevel(0);
   model.messageHandler()->setLogLevel(0);
-  model.setPrimalTolerance(kClpTolerance);
-  model.setDualTolerance(kClpTolerance);
+  model.setPrimalTolerance(tol::kLpTolerance);  // CLP's 1e-7 is too loose (see the header)
+  model.setDualTolerance(tol::kLpTolerance);
 }
 
-// Matrix entries below this fraction of their row's largest entry are round-off (1e-17 next to
-// 0.5 appears in condensed problems with symmetric dynamics) and are dropped: CLP's scaling
-// then produced a wrong "optimal" basis (Chebyshev radius 0 for a region with radius 0.49 on
-// configs/quadcopter_n3.yaml). Dropping them changes a row by at most 1e-13 of its norm.
-constexpr double kRoundOffEntry = 1e-13;
+// Matrix entries below tol::kRoundOffEntry of their row's largest entry are round-off (1e-17
+// next to 0.5 appears in condensed problems with symmetric dynamics) and are dropped: CLP's
+// scaling then produced a wrong "optimal" basis (Chebyshev radius 0 for a region with radius
+// 0.49 on configs/quadcopter_n3.yaml). Dropping them changes a row by at most 1e-13 of its norm.
 
 // Loads A (dense) column-wise, skipping zeros and round-off entries.
 void load(ClpSimplex& model, const Eigen::MatrixXd& A, const std::vector<double>& collb,
@@ -53,7 +52,7 @@ void load(ClpSimplex& model, const Eigen::MatrixXd& A, const std::vector<double>
           const std::vector<double>& rowub) {
   const int m = static_cast<int>(A.rows()), n = static_cast<int>(A.cols());
   const Eigen::VectorXd cutoff =
-      m > 0 && n > 0 ? Eigen::VectorXd(kRoundOffEntry * A.cwiseAbs().rowwise().maxCoeff())
+      m > 0 && n > 0 ? Eigen::VectorXd(tol::kRoundOffEntry * A.cwiseAbs().rowwise().maxCoeff())
                      : Eigen::VectorXd::Zero(m);
   std::vector<CoinBigIndex> start(static_cast<std::size_t>(n) + 1, 0);
   std::vector<int> index;

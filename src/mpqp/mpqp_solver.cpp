@@ -13,7 +13,7 @@
 #include <set>
 #include <utility>
 
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "mpqp/lp.h"
 #include "mpqp/neighbours.h"
 #include "mpqp/polytope.h"
@@ -294,13 +294,13 @@ class Explorer {
         if (link < 0 || crossed_[r][f]) continue;
         const ThetaRegion& reg = regions_[r];
         const Eigen::VectorXd& q = reg.facet_points[f];
-        if (holds(link, step_out_point(reg, static_cast<int>(f))) && holds(link, q)) {
+        if (holds(link, step_out_point(reg, static_cast<int>(f), sp_.tol)) && holds(link, q)) {
           crossed_[r][f] = 1;
           continue;
         }
         if (!settings_.search_thin_regions || probed_.count({r, f})) continue;
         probed_.insert({r, f});
-        const Eigen::VectorXd near = q + tol::kMinFacetStep * reg.A.row(f).transpose();
+        const Eigen::VectorXd near = q + sp_.tol.min_facet_step * reg.A.row(f).transpose();
         ActiveSet a;
         if (active_set_at(sp_, near, a) != QpAt::Optimal) continue;
         near_.push_back({r, static_cast<int>(f), intern(a, next)});
@@ -310,7 +310,7 @@ class Explorer {
       if (crossed_[n.region][n.facet]) continue;
       const ThetaRegion& reg = regions_[n.region];
       const Eigen::VectorXd near = reg.facet_points[static_cast<std::size_t>(n.facet)] +
-                                   tol::kMinFacetStep * reg.A.row(n.facet).transpose();
+                                   sp_.tol.min_facet_step * reg.A.row(n.facet).transpose();
       const bool built = outcomes_[static_cast<std::size_t>(n.id)].status != BuildStatus::Empty ||
                          std::find(next.begin(), next.end(), n.id) == next.end();
       if (built && holds(n.id, near)) crossed_[n.region][n.facet] = 1;
@@ -329,7 +329,7 @@ class Explorer {
       }
       if (o.status != BuildStatus::Ok) return false;
       const ThetaRegion& t = regions_[static_cast<std::size_t>(o.region)];
-      return (t.A * x - t.b).maxCoeff() <= tol::kContainment;
+      return (t.A * x - t.b).maxCoeff() <= sp_.tol.containment;
     }
     return false;
   }
@@ -364,7 +364,7 @@ class Explorer {
 
 MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
   const Clock::time_point t0 = Clock::now();
-  const ScaledMpqp sp = scale_mpqp(qp);
+  const ScaledMpqp sp = scale_mpqp(qp, settings.tolerances);
   const int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
   tbb::task_arena arena(threads);
 

@@ -4,6 +4,7 @@
 
 #include "control/condense.h"
 #include "mpqp/critical_region.h"
+#include "mpqp/solver_tolerances.h"
 
 namespace plcbc {
 
@@ -17,6 +18,7 @@ struct MpqpSettings {
   /// check finds uncrossed. Off is the first explorer, which lost such regions; kept to show
   /// that the facet check reports them (status Incomplete).
   bool search_thin_regions = true;
+  MpqpTolerances tolerances;  // the solver's numerical decisions (defaults: common/tolerances.h)
 };
 
 /// Solved: the exploration ended and every facet of every region is either on the border of the

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "control/active_set_qp.h"
-#include "control/tolerances.h"
 
 namespace plcbc {
 
@@ -17,14 +16,14 @@ QpAt active_set_at(const ScaledMpqp& sp, const Eigen::VectorXd& theta, std::vect
   return QpAt::Optimal;
 }
 
-Eigen::VectorXd step_out_point(const ThetaRegion& reg, int f) {
+Eigen::VectorXd step_out_point(const ThetaRegion& reg, int f, const MpqpTolerances& t) {
   const Eigen::VectorXd& q = reg.facet_points[static_cast<std::size_t>(f)];
   const Eigen::VectorXd slack = reg.b - reg.A * q;
-  double min_slack = tol::kFacetStep * 2.0;
+  double min_slack = t.facet_step * 2.0;  // no cap unless a slack is smaller
   for (Eigen::Index j = 0; j < reg.A.rows(); ++j) {
     if (j != f) min_slack = std::min(min_slack, slack[j]);
   }
-  const double eps = std::max(std::min(tol::kFacetStep, 0.5 * min_slack), tol::kMinFacetStep);
+  const double eps = std::max(std::min(t.facet_step, 0.5 * min_slack), t.min_facet_step);
   return q + eps * reg.A.row(f).transpose();
 }
 
@@ -35,7 +34,7 @@ std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion&
     FacetCrossing& c = out[static_cast<std::size_t>(f)];
     const RowTag tag = reg.tags[static_cast<std::size_t>(f)];
     if (tag.kind == RowKind::Box) continue;  // kind Box
-    const Eigen::VectorXd p = step_out_point(reg, static_cast<int>(f));
+    const Eigen::VectorXd p = step_out_point(reg, static_cast<int>(f), sp.tol);
     if (p.cwiseAbs().maxCoeff() > 1.0) {
       c.kind = CrossingKind::OutsideBox;
       continue;

@@ -25,9 +25,9 @@ struct FacetCrossing {
   bool has_thin_guess = false;
 };
 
-/// p = q + eps * a_f for facet f with its relative-interior point q: eps = tol::kFacetStep,
-/// capped at half of q's slack to the other facets, at least tol::kMinFacetStep.
-Eigen::VectorXd step_out_point(const ThetaRegion& region, int facet);
+/// p = q + eps * a_f for facet f with its relative-interior point q: eps = t.facet_step,
+/// capped at half of q's slack to the other facets, at least t.min_facet_step.
+Eigen::VectorXd step_out_point(const ThetaRegion& region, int facet, const MpqpTolerances& t);
 
 /// One crossing per row of region.A. For a non-box facet the neighbour is the optimal active
 /// set at p: the textbook guess if its KKT conditions hold there, otherwise the QP's (solve_qp)

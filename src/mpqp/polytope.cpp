@@ -4,21 +4,19 @@
 #include <cmath>
 #include <limits>
 
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "mpqp/lp.h"
 
 namespace plcbc::lp {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// A Chebyshev LP that ends infeasible or below this radius is re-solved with every CLP
-// algorithm (see chebyshev_ball).
-constexpr double kRecheckRadius = 1e-5;
 
 // Row j is hit first, alone, by the ray c + t d (t > 0): returns j, or -1 if the first hit is
 // shared by several rows (a lower-dimensional face) or no row is hit. `slack` = k - H c,
 // `rate` = H d.
-int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double& t_hit) {
+int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double redundancy,
+              double& t_hit) {
   double t1 = kInf, t2 = kInf;
   int j1 = -1;
   for (Eigen::Index j = 0; j < rate.size(); ++j) {
@@ -33,7 +31,7 @@ int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double&
     }
   }
   // Unique first hit with a margin, so that the hit point is strictly inside the other rows.
-  if (j1 < 0 || !(t2 > t1 * (1.0 + 1e-6) + tol::kRedundancy)) return -1;
+  if (j1 < 0 || !(t2 > t1 * (1.0 + tol::kUniqueHit) + redundancy)) return -1;
   t_hit = t1;
   return j1;
 }
@@ -73,7 +71,7 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   ++n_lps;
   LpResult r = solve_lp(c, A, b, lb, ub);
   if (r.status != LpStatus::Unbounded &&
-      !(r.status == LpStatus::Optimal && r.x[n] >= kRecheckRadius)) {
+      !(r.status == LpStatus::Optimal && r.x[n] >= tol::kRecheckRadius)) {
     // Empty or thin: CLP's algorithms disagree now and then on such LPs (a wrong "infeasible",
     // a wrong radius 0), so every algorithm is asked and the largest ball that is verified to
     // fit is taken. Rare (only rejected candidates and thin regions), so cheap.
@@ -99,7 +97,8 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   return ball;
 }
 
-bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevBall& ball) {
+bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevBall& ball,
+                  double radius_round_off) {
   if (!ball.feasible || !std::isfinite(ball.radius) || A.rows() == 0) return ball.feasible;
   const Eigen::VectorXd slack = b - A * ball.center;
   ball.radius = slack.minCoeff();
@@ -114,11 +113,11 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
       data = std::max(data, std::abs(b[i]) + A.row(i).lpNorm<1>() * c_norm);
     }
   }
-  return ball.radius > tol::kRadiusRoundOff * data;
+  return ball.radius > radius_round_off * data;
 }
 
 Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
-                   const Eigen::VectorXd& center, std::size_t& n_lps) {
+                   const Eigen::VectorXd& center, std::size_t& n_lps, double redundancy) {
   const Eigen::Index m = H.rows();
   const Eigen::VectorXd slack = k - H * center;
   const Eigen::MatrixXd rates = H * H.transpose();  // column i: H d for the ray d = H_i'
@@ -129,7 +128,7 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   // Free certificates: the ray along each row's outward normal.
   for (Eigen::Index i = 0; i < m; ++i) {
     double t = 0.0;
-    const int j = first_hit(slack, rates.col(i), t);
+    const int j = first_hit(slack, rates.col(i), redundancy, t);
     if (j >= 0 && state[static_cast<std::size_t>(j)] == kUnknown) {
       state[static_cast<std::size_t>(j)] = kFacet;
       point[static_cast<std::size_t>(j)] = center + t * H.row(i).transpose();
@@ -162,7 +161,7 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
         const double reach = (H.row(i).transpose().cwiseMax(0.0).cwiseProduct(hi) +
                               H.row(i).transpose().cwiseMin(0.0).cwiseProduct(lo))
                                  .sum();
-        if (reach < k[i] - tol::kRedundancy) state[static_cast<std::size_t>(i)] = kRedundant;
+        if (reach < k[i] - redundancy) state[static_cast<std::size_t>(i)] = kRedundant;
       }
     }
     for (Eigen::Index i = 0; i < m; ++i) {
@@ -171,7 +170,7 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
       lp.set_rhs(static_cast<int>(i), k[i] + 1.0);
       ++n_lps;
       const LpResult r = lp.maximise(H.row(i).transpose());
-      if (r.status == LpStatus::Optimal && r.objective <= k[i] + tol::kRedundancy) {
+      if (r.status == LpStatus::Optimal && r.objective <= k[i] + redundancy) {
         state[si] = kRedundant;
         lp.set_rhs(static_cast<int>(i), kInf);
         continue;
@@ -213,7 +212,7 @@ std::vector<int> nonredundant_rows(const Eigen::MatrixXd& H, const Eigen::Vector
     const double ki = k[i] / s;
     bool merged = false;
     for (std::size_t r = 0; r < rows.size(); ++r) {
-      if ((rows[r] - h).lpNorm<Eigen::Infinity>() < tol::kZero * 1e3) {
+      if ((rows[r] - h).lpNorm<Eigen::Infinity>() < tol::kSameDirection) {
         if (ki < rhs[r]) {
           rhs[r] = ki;
           origin[r] = static_cast<int>(i);

@@ -3,6 +3,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "common/tolerances.h"
+
 // Polytope helpers over the LP layer: Chebyshev ball and redundancy removal. Each counts the
 // LPs it solves into `n_lps` (MpqpInfo::n_lps).
 namespace plcbc::lp {
@@ -22,11 +24,12 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
 /// norm, given its Chebyshev ball from chebyshev_ball (lo/hi infinite): re-measures the radius
 /// at the ball's centre from the rows themselves (into ball.radius) and returns true if the
 /// set has an interior, i.e. that radius is above the round-off of A, b and the centre.
-bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevBall& ball);
+bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevBall& ball,
+                  double radius_round_off = tol::kRadiusRoundOff);
 
 /// The facets of P = {x : H x <= k}, for P bounded with a known interior point `center` whose
 /// ball of radius `radius` lies in P, and rows of H of unit norm with no duplicates. Row i is
-/// redundant iff max { H_i x : x in P without row i } <= k_i + tol::kRedundancy. Rows are
+/// redundant iff max { H_i x : x in P without row i } <= k_i + `redundancy`. Rows are
 /// first certified as facets for free by shooting rays from the centre (a row that a ray hits
 /// first, alone, is a facet); the rest take one warm-started LP each.
 struct Facets {
@@ -34,7 +37,8 @@ struct Facets {
   std::vector<Eigen::VectorXd> points;  // per row: a point in the relative interior of the facet
 };
 Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
-                   const Eigen::VectorXd& center, std::size_t& n_lps);
+                   const Eigen::VectorXd& center, std::size_t& n_lps,
+                   double redundancy = tol::kRedundancy);
 
 /// Indices of the rows of H that are not redundant in {x : H x <= k, lo <= x <= hi}; empty if
 /// the set has no interior. Rows may have any norm (zero rows are redundant or make P empty).

@@ -4,17 +4,13 @@
 #include <cmath>
 #include <limits>
 
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "mpqp/polytope.h"
 
 namespace plcbc {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Relative pivot threshold of the LICQ rank test on the active rows of Ghat.
-constexpr double kRankThreshold = 1e-9;
-// A region row with a smaller norm is constant in theta (0 <= k).
-constexpr double kZeroRow = 1e-10;
 
 // The affine KKT maps of an active set, as functions of [1; theta]:
 //   y(theta) = Y [1; theta]  (z = L^{-T} y),   lambda_A(theta) = Lam [1; theta].
@@ -43,7 +39,7 @@ ActiveMaps active_maps(const ScaledMpqp& sp, const std::vector<int>& active) {
     Bw.row(r).tail(n) = sp.S.row(i);
   }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> rank_qr(GAt);
-  rank_qr.setThreshold(kRankThreshold);
+  rank_qr.setThreshold(sp.tol.rank_relative);
   if (rank_qr.rank() < a) return m;
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(GAt);
   const auto R = qr.matrixQR().topLeftCorner(a, a).triangularView<Eigen::Upper>();
@@ -62,16 +58,16 @@ struct RawRows {
 };
 
 // Adds h theta <= k unless it is constant; returns false if it is a constant violated row.
-bool add_row(RawRows& rows, const Eigen::VectorXd& h, double k, RowTag tag) {
+bool add_row(RawRows& rows, const Eigen::VectorXd& h, double k, RowTag tag, double feas) {
   const double norm = h.norm();
-  if (norm < kZeroRow) return k >= -tol::kPrimalFeas;
+  if (norm < tol::kZeroRow) return k >= -feas;
   const Eigen::VectorXd u = h / norm;
   const double ku = k / norm;
   const double reach = u.lpNorm<1>();                        // max of u'theta over the box
   if (tag.kind != RowKind::Box && reach <= ku) return true;  // never binding inside the box
-  if (-reach > ku + tol::kPrimalFeas) return false;          // excludes the whole box
+  if (-reach > ku + feas) return false;          // excludes the whole box
   for (std::size_t r = 0; r < rows.h.size(); ++r) {          // merge duplicates: keep tightest
-    if ((rows.h[r] - u).cwiseAbs().maxCoeff() <= 1e-11) {
+    if ((rows.h[r] - u).cwiseAbs().maxCoeff() <= tol::kSameRow) {
       if (ku < rows.k[r]) {
         rows.k[r] = ku;
         rows.tags[r] = tag;
@@ -100,7 +96,7 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active) {
   const double dual_scale = std::max(1.0, sp.H.cwiseAbs().maxCoeff());
   std::vector<int> strong;
   for (std::size_t r = 0; r < active.size(); ++r) {
-    if (maps.Lam.row(static_cast<Eigen::Index>(r)).norm() > tol::kDual * dual_scale) {
+    if (maps.Lam.row(static_cast<Eigen::Index>(r)).norm() > sp.tol.dual * dual_scale) {
       strong.push_back(active[r]);
     }
   }
@@ -115,7 +111,7 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active) {
   for (std::size_t r = 0; r < active.size() && feasible; ++r) {
     const Eigen::Index ri = static_cast<Eigen::Index>(r);
     feasible = add_row(rows, -maps.Lam.row(ri).tail(n).transpose(), maps.Lam(ri, 0),
-                       {RowKind::Dual, active[r]});
+                       {RowKind::Dual, active[r]}, sp.tol.primal_feasibility);
   }
   const Eigen::MatrixXd GY = sp.Ghat * maps.Y;  // row j: G_j z(theta) as [1; theta] coefficients
   std::vector<char> is_active(static_cast<std::size_t>(nc), 0);
@@ -123,11 +119,13 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active) {
   for (Eigen::Index j = 0; j < nc && feasible; ++j) {
     if (is_active[static_cast<std::size_t>(j)]) continue;
     feasible = add_row(rows, (GY.row(j).tail(n) - sp.S.row(j)).transpose(), sp.w[j] - GY(j, 0),
-                       {RowKind::Primal, static_cast<int>(j)});
+                       {RowKind::Primal, static_cast<int>(j)}, sp.tol.primal_feasibility);
   }
   for (Eigen::Index j = 0; j < n && feasible; ++j) {
-    add_row(rows, Eigen::VectorXd::Unit(n, j), 1.0, {RowKind::Box, static_cast<int>(2 * j)});
-    add_row(rows, -Eigen::VectorXd::Unit(n, j), 1.0, {RowKind::Box, static_cast<int>(2 * j + 1)});
+    add_row(rows, Eigen::VectorXd::Unit(n, j), 1.0, {RowKind::Box, static_cast<int>(2 * j)},
+            sp.tol.primal_feasibility);
+    add_row(rows, -Eigen::VectorXd::Unit(n, j), 1.0, {RowKind::Box, static_cast<int>(2 * j + 1)},
+            sp.tol.primal_feasibility);
   }
   if (!feasible) {
     out.status = BuildStatus::Empty;
@@ -147,11 +145,11 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active) {
     out.status = BuildStatus::Empty;
     return out;
   }
-  if (!lp::has_interior(A, b, ball)) {
+  if (!lp::has_interior(A, b, ball, sp.tol.radius_round_off)) {
     out.status = BuildStatus::LowerDimensional;
     return out;
   }
-  const lp::Facets facets = lp::find_facets(A, b, ball.center, out.n_lps);
+  const lp::Facets facets = lp::find_facets(A, b, ball.center, out.n_lps, sp.tol.redundancy);
 
   ThetaRegion& reg = out.region;
   reg.active = active;
@@ -184,9 +182,9 @@ KktPoint kkt_at(const ScaledMpqp& sp, const std::vector<int>& active,
   out.z = sp.L_inv_t * (maps.Y * one_theta);
   out.lambda = maps.Lam * one_theta;
   const double dual_scale = std::max(1.0, sp.H.cwiseAbs().maxCoeff());
-  const bool dual_ok = out.lambda.size() == 0 || out.lambda.minCoeff() >= -tol::kDual * dual_scale;
+  const bool dual_ok = out.lambda.size() == 0 || out.lambda.minCoeff() >= -sp.tol.dual * dual_scale;
   const Eigen::VectorXd viol = sp.G * out.z - sp.w - sp.S * theta;
-  out.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= tol::kPrimalFeas);
+  out.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= sp.tol.primal_feasibility);
   return out;
 }
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 
 namespace plcbc {
 namespace {
@@ -39,17 +39,18 @@ void check_sizes(const MpQp& qp) {
 
 }  // namespace
 
-ScaledMpqp scale_mpqp(const MpQp& qp) {
+ScaledMpqp scale_mpqp(const MpQp& qp, const MpqpTolerances& tolerances) {
   check_sizes(qp);
   const Eigen::Index nv = qp.H.rows(), n = qp.F.rows(), nc = qp.G.rows();
   const Eigen::MatrixXd Hs = 0.5 * (qp.H + qp.H.transpose());
-  require((Hs - qp.H).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + qp.H.cwiseAbs().maxCoeff()),
+  require((Hs - qp.H).cwiseAbs().maxCoeff() <= tol::kSymmetry * (1.0 + qp.H.cwiseAbs().maxCoeff()),
           "H must be symmetric");
   const Eigen::LLT<Eigen::MatrixXd> llt(Hs);
   require(llt.info() == Eigen::Success, "H must be positive definite");
   const Eigen::VectorXd f = qp.f.size() == nv ? qp.f : Eigen::VectorXd::Zero(nv);
 
   ScaledMpqp s;
+  s.tol = tolerances;
   s.H = Hs;
   s.center = 0.5 * (qp.theta_max + qp.theta_min);
   s.scale = 0.5 * (qp.theta_max - qp.theta_min);
@@ -79,7 +80,7 @@ ScaledMpqp scale_mpqp(const MpQp& qp) {
       const double d =
           std::max({(G.row(i) - G.row(j)).cwiseAbs().maxCoeff(),
                     (S.row(i) - S.row(j)).cwiseAbs().maxCoeff(), std::abs(w[i] - w[j])});
-      if (d <= 1e-12 * (1.0 + std::abs(w[j]) + S.row(j).cwiseAbs().maxCoeff())) {
+      if (d <= tol::kDuplicateRow * (1.0 + std::abs(w[j]) + S.row(j).cwiseAbs().maxCoeff())) {
         s.original_rows[r].push_back(static_cast<int>(i));
         dup = true;
       }

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "control/condense.h"
+#include "mpqp/solver_tolerances.h"
 
 namespace plcbc {
 
@@ -23,6 +24,7 @@ struct ScaledMpqp {
   Eigen::VectorXd Hinv_f;
   /// Row r stands for these rows of the MpQp's G (ascending; the first is the representative).
   std::vector<std::vector<int>> original_rows;
+  MpqpTolerances tol;  // the solver's tolerances (MpqpSettings::tolerances)
 
   int n_params() const { return static_cast<int>(S.cols()); }
   int n_vars() const { return static_cast<int>(H.rows()); }
@@ -31,6 +33,6 @@ struct ScaledMpqp {
 
 /// Checks sizes, finiteness, H positive definite and a finite non-empty box (InputError naming
 /// the field otherwise) and builds the scaled problem.
-ScaledMpqp scale_mpqp(const MpQp& qp);
+ScaledMpqp scale_mpqp(const MpQp& qp, const MpqpTolerances& tolerances = {});
 
 }  // namespace plcbc

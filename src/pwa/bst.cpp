@@ -6,7 +6,7 @@
 #include <string>
 
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 
 namespace plcbc {
 

@@ -6,7 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "mpqp/lp.h"
 #include "pwa/bst.h"
 
@@ -179,7 +179,7 @@ class Builder {
     for (const auto& row : rows) {
       bool same = !unique.empty();
       for (std::size_t j = 0; same && j < row.first.size(); ++j)
-        same = std::abs(row.first[j] - unique.back()[j]) <= 1e-12;
+        same = std::abs(row.first[j] - unique.back()[j]) <= tol::kSamePlane;
       if (!same) unique.push_back(row.first);
       region_planes_[static_cast<std::size_t>(row.second.first)].push_back(
           static_cast<int>(unique.size()) - 1);

@@ -10,7 +10,7 @@
 
 #include "control/active_set_qp.h"
 #include "control/condense.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "pwa/locate.h"
 
 namespace plcbc {
@@ -70,7 +70,7 @@ SampleResult check(const PwaLaw& law, const MpQp& qp, const Eigen::VectorXd& x) 
 }  // namespace
 
 bool Certificate::passed() const {
-  return holes == 0 && overlaps == 0 && qp_failures == 0 && max_error <= tol::kLawError;
+  return holes == 0 && overlaps == 0 && qp_failures == 0 && max_error <= error_tolerance;
 }
 
 Certificate certify(const PwaLaw& law, const CertifySettings& settings) {
@@ -89,6 +89,7 @@ Certificate certify(const PwaLaw& law, const CertifySettings& settings) {
   // Reduce in sample order: the certificate does not depend on the thread count.
   Certificate c;
   c.samples = xs.size();
+  c.error_tolerance = tol::law_error_tolerance(input_scale(law.problem));
   for (std::size_t i = 0; i < xs.size(); ++i) {
     const SampleResult& r = results[i];
     if (r.overlap) {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/tolerances.h"
 #include "pwa/pwa_law.h"
 
 namespace plcbc {
@@ -31,8 +32,10 @@ struct Certificate {
   Eigen::VectorXd worst_state;  // where max_error occurs (empty if no covered state)
   std::vector<Eigen::VectorXd> hole_examples, overlap_examples;
   double seconds = 0.0;
+  /// Bound on max_error: tol::law_error_tolerance(input_scale(law.problem)).
+  double error_tolerance = tol::kLawError;
 
-  bool passed() const;  // holes == 0, overlaps == 0, qp_failures == 0, max_error <= kLawError
+  bool passed() const;  // holes == 0, overlaps == 0, qp_failures == 0, max_error <= error_tolerance
 };
 
 Certificate certify(const PwaLaw& law, const CertifySettings& settings = {});

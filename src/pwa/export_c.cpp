@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "pwa/templates/c_law_template.h"
 
 namespace plcbc {

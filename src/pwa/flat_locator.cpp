@@ -5,7 +5,7 @@
 #include <string>
 
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "pwa/locate.h"
 
 namespace plcbc {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 
 namespace plcbc {
 

@@ -5,7 +5,7 @@
 #include "clone/build_clone.h"
 #include "clone/verify_clone.h"
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "pwa/locate.h"
 #include "test_laws.h"
 #include "torch_eigen.h"

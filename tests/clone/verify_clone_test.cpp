@@ -6,7 +6,7 @@
 #include "clone/build_clone.h"
 #include "clone/verification_points.h"
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "pwa/locate.h"
 #include "test_laws.h"
 

@@ -105,6 +105,26 @@ TEST(MpqpCompleteness, FacetCheckReportsTheHolesOfTheFirstExplorer) {
   EXPECT_STREQ(to_string(sol.info.status), "incomplete");
 }
 
+TEST(MpqpCompleteness, SolverTolerancesAreSettings) {
+  // The sliver of SliverIsKeptWhateverTheBoxScale (L = 1) moved to x = 0.5 (u* = clip(0.5 -
+  // x)): its radius is 1e-6 of its rows' data (about 0.5), the saturated regions' about 0.3.
+  // A round-off factor of 1e-3 drops the sliver alone as lower-dimensional, and the facet
+  // check then reports the hole. The law does not depend on the facet step.
+  MpQp qp = sliver_problem(1e-6, 1.0);
+  qp.f = Eigen::VectorXd::Constant(1, -0.5);
+  MpqpSettings s;
+  s.tolerances.radius_round_off = 1e-3;
+  const MpqpSolution loose = solve_mpqp(qp, s);
+  EXPECT_LT(loose.regions.size(), 3u);
+  EXPECT_GE(loose.info.n_lower_dimensional, 1u);
+  EXPECT_EQ(loose.info.status, MpqpStatus::Incomplete);  // the facets around the lost sliver
+  s = MpqpSettings{};
+  s.tolerances.facet_step = 1e-8;
+  const MpqpSolution small_step = solve_mpqp(qp, s);
+  EXPECT_EQ(small_step.info.status, MpqpStatus::Solved);
+  EXPECT_EQ(small_step.regions.size(), 3u);
+}
+
 // Regions of the law as a set of active sets.
 std::set<std::vector<int>> law_sets(const MpqpSolution& sol) {
   std::set<std::vector<int>> s;

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "control/condense.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "mpqp/mpqp_solver.h"
 #include "pwa/synthetic_laws.h"
 

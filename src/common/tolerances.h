@@ -1,0 +1,78 @@
+#pragma once
+#include <algorithm>
+
+// Every numerical tolerance of the explicit-MPC side, named once. All in double precision.
+// The mpQP solver's own decisions (the block below "mpQP solver") are defaults of
+// MpqpTolerances (mpqp/mpqp_solver.h), which MpqpSettings exposes.
+namespace plcbc::tol {
+
+/// |v| below this counts as zero (pivots, normalised row norms).
+inline constexpr double kZero = 1e-12;
+/// Primal feasibility of a constraint row G_i U <= W_i + E_i x (absolute, after row scaling).
+inline constexpr double kPrimalFeas = 1e-9;
+/// A Lagrange multiplier below this (times max(1, max |H_ij|)) is zero (weakly active row).
+inline constexpr double kDual = 1e-9;
+/// Point-in-region test: H x <= k + kContainment (regions are closed; facets are shared).
+inline constexpr double kContainment = 1e-9;
+/// Largest |u_law - u_qp| accepted by certification, relative to the problem's input scale
+/// (law_error_tolerance).
+inline constexpr double kLawError = 1e-6;
+/// Symmetric-matrix eigenvalue tests (PSD / PD), relative to the largest |eigenvalue|.
+inline constexpr double kEigen = 1e-10;
+/// DARE fixed-point convergence (relative change of P).
+inline constexpr double kDare = 1e-12;
+/// Symmetry of the mpQP's H: |H - H'| <= kSymmetry * (1 + max |H_ij|).
+inline constexpr double kSymmetry = 1e-9;
+
+/// The law-error bound of certification for inputs of magnitude `input_scale` (the largest
+/// finite |u_min|, |u_max|; 0 if none): kLawError * max(1, input_scale). An absolute 1e-6 is
+/// round-off for inputs bounded by 1e4 and far too loose for inputs bounded by 1e-4.
+inline double law_error_tolerance(double input_scale) {
+  return kLawError * std::max(1.0, input_scale);
+}
+
+// ---- mpQP solver (defaults of MpqpTolerances) ----
+
+/// Lower-dimensional polytopes (scale-free rule, lp::has_interior): {x : A x <= b} with rows
+/// of unit norm has no interior when the radius of its Chebyshev ball, re-measured at the LP's
+/// centre c as r = min_i (b_i - A_i c), is at most kRadiusRoundOff * max(|b_i| + |A_i|_1 |c|)
+/// over the binding rows (slack <= 2 r): the round-off of the numbers that define the slacks.
+/// Neither the region's width nor the parameter box's enters, so slivers are kept.
+inline constexpr double kRadiusRoundOff = 1e-10;
+/// mpQP redundancy removal: row i of a region is redundant if max of its left-hand side over the
+/// other rows is <= k_i + kRedundancy (parameters normalised to [-1,1]^n, rows of unit norm).
+inline constexpr double kRedundancy = 1e-8;
+/// mpQP exploration: a neighbour across a facet is found at a point this far (normalised units)
+/// beyond a point of the facet's relative interior (capped at half that point's slack to the
+/// region's other rows): far above round-off, yet small; thinner regions are searched apart.
+inline constexpr double kFacetStep = 1e-6;
+/// Smallest such step, and the probe just across a facet's point (far above round-off).
+inline constexpr double kMinFacetStep = 1e-9;
+/// LICQ: the active rows of Ghat are independent if the pivoted QR's rank at this relative
+/// pivot threshold is their number.
+inline constexpr double kRankRelative = 1e-9;
+/// A region row with a smaller norm is constant in theta (kept out; 0 <= k checked instead).
+inline constexpr double kZeroRow = 1e-10;
+/// Two unit region rows closer than this (max norm) are one row (the tighter kept).
+inline constexpr double kSameRow = 1e-11;
+/// Two scaled constraint rows (G, S, w) closer than kDuplicateRow * (1 + |w| + |S|_max) are one.
+inline constexpr double kDuplicateRow = 1e-12;
+/// Two unit rows closer than this (max norm) are merged in lp::nonredundant_rows.
+inline constexpr double kSameDirection = 1e-9;
+/// Ray shooting certifies a facet only if the first hit t1 is unique with a margin:
+/// t2 > t1 (1 + kUniqueHit) + kRedundancy.
+inline constexpr double kUniqueHit = 1e-6;
+/// A Chebyshev LP that ends infeasible or below this radius is re-solved by every CLP algorithm.
+inline constexpr double kRecheckRadius = 1e-5;
+/// CLP's primal and dual stopping tolerances (CLP's defaults, 1e-7, are too loose for facets
+/// decided at kRedundancy).
+inline constexpr double kLpTolerance = 1e-10;
+/// LP matrix entries below this fraction of their row's largest are round-off and dropped.
+inline constexpr double kRoundOffEntry = 1e-13;
+
+// ---- pwa ----
+
+/// Two hyperplanes of the location tree closer than this (max norm, normalised) are one.
+inline constexpr double kSamePlane = 1e-12;
+
+}  // namespace plcbc::tol
