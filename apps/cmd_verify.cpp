@@ -46,8 +46,7 @@ void run_verify(const VerifyArgs& a) {
               << " samples (seed " << a.settings.seed << ")\n"
               << "  holes:       " << c.holes << "\n"
               << "  overlaps:    " << c.overlaps << "\n"
-              << "  max error:   " << c.max_error << " (tolerance " << c.error_tolerance
-              << ")\n"
+              << "  max error:   " << c.max_error << " (tolerance " << c.error_tolerance << ")\n"
               << "  infeasible:  " << c.infeasible << "\n"
               << "  qp failures: " << c.qp_failures << "\n"
               << "  seconds:     " << c.seconds << "\n"

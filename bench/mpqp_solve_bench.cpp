@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "case,nx,nu,horizon,n_vars,n_constraints,threads,status,regions,lps,explored,"
-      "best_time_s,best_cpu_s\n");
+      "dependent,lower_dimensional,facets,facets_uncovered,best_time_s,best_cpu_s\n");
   for (const std::string& path : configs) {
     try {
       const plcbc::MpQp qp = plcbc::condense(plcbc::load_problem(path));
@@ -55,10 +55,11 @@ int main(int argc, char** argv) {
         best = std::min(best, sol.info.solve_time_s);
         info = sol.info;
       }
-      std::printf("%s,%d,%d,%d,%d,%d,%d,%s,%zu,%zu,%zu,%.6f,%.6f\n",
+      std::printf("%s,%d,%d,%d,%d,%d,%d,%s,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.6f,%.6f\n",
                   std::filesystem::path(path).stem().c_str(), qp.nx, qp.nu, qp.horizon, qp.n_vars(),
                   qp.n_constraints(), info.threads, plcbc::to_string(info.status), info.n_regions,
-                  info.n_lps, info.n_explored, best, best_cpu);
+                  info.n_lps, info.n_explored, info.n_dependent, info.n_lower_dimensional,
+                  info.facets, info.facets_uncovered, best, best_cpu);
       std::fflush(stdout);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: %s\n", path.c_str(), e.what());

@@ -8,11 +8,11 @@ namespace plcbc {
 
 /// What lies across one facet of a region, seen from the step-out point p (step_out_point).
 enum class CrossingKind : char {
-  Box,          // a row of the parameter box: nothing to explore
-  OutsideBox,   // p is outside the parameter box (the facet ends at the box)
-  Infeasible,   // the QP is infeasible at p: the facet is on the border of the feasible set
-  QpFailure,    // the QP at p did not converge: the facet cannot be crossed (counted, incomplete)
-  Neighbour,    // `active` is optimal at p
+  Box,         // a row of the parameter box: nothing to explore
+  OutsideBox,  // p is outside the parameter box (the facet ends at the box)
+  Infeasible,  // the QP is infeasible at p: the facet is on the border of the feasible set
+  QpFailure,   // the QP at p did not converge: the facet cannot be crossed (counted, incomplete)
+  Neighbour,   // `active` is optimal at p
 };
 
 struct FacetCrossing {

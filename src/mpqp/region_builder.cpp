@@ -65,7 +65,7 @@ bool add_row(RawRows& rows, const Eigen::VectorXd& h, double k, RowTag tag, doub
   const double ku = k / norm;
   const double reach = u.lpNorm<1>();                        // max of u'theta over the box
   if (tag.kind != RowKind::Box && reach <= ku) return true;  // never binding inside the box
-  if (-reach > ku + feas) return false;          // excludes the whole box
+  if (-reach > ku + feas) return false;                      // excludes the whole box
   for (std::size_t r = 0; r < rows.h.size(); ++r) {          // merge duplicates: keep tightest
     if ((rows.h[r] - u).cwiseAbs().maxCoeff() <= tol::kSameRow) {
       if (ku < rows.k[r]) {

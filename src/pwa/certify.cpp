@@ -8,9 +8,9 @@
 #include <chrono>
 #include <random>
 
+#include "common/tolerances.h"
 #include "control/active_set_qp.h"
 #include "control/condense.h"
-#include "common/tolerances.h"
 #include "pwa/locate.h"
 
 namespace plcbc {

@@ -36,9 +36,9 @@ const char* status_name(MpqpStatus s) {
 }
 
 MpqpStatus status_from_name(const std::string& s, const std::string& origin) {
-  for (MpqpStatus v : {MpqpStatus::Solved, MpqpStatus::Incomplete, MpqpStatus::TimeLimit,
-                       MpqpStatus::RegionLimit, MpqpStatus::EmptyParameterSet,
-                       MpqpStatus::Infeasible})
+  for (MpqpStatus v :
+       {MpqpStatus::Solved, MpqpStatus::Incomplete, MpqpStatus::TimeLimit, MpqpStatus::RegionLimit,
+        MpqpStatus::EmptyParameterSet, MpqpStatus::Infeasible})
     if (s == status_name(v)) return v;
   throw InputError(origin + ": field 'solver.status': unknown status \"" + s + "\"");
 }

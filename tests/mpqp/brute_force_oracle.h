@@ -11,11 +11,11 @@
 // its Chebyshev ball (in x, unit rows) has a radius above `min_radius`. At that centre the
 // multipliers are strictly positive and the inactive rows strictly satisfied, which proves the
 // set optimal there (convex QP).
+#include <malloc.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <malloc.h>
-
 #include <coin/ClpSimplex.hpp>
 #include <limits>
 #include <map>
@@ -47,9 +47,7 @@ inline int clp_solve(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const E
                      const Eigen::VectorXd& hi, const Eigen::VectorXd& col_lo,
                      const Eigen::VectorXd& col_hi, Eigen::VectorXd& v) {
   const int m = static_cast<int>(A.rows()), n = static_cast<int>(A.cols());
-  auto clp = [](double d) {
-    return d == kInf ? COIN_DBL_MAX : d == -kInf ? -COIN_DBL_MAX : d;
-  };
+  auto clp = [](double d) { return d == kInf ? COIN_DBL_MAX : d == -kInf ? -COIN_DBL_MAX : d; };
   std::vector<CoinBigIndex> start(static_cast<std::size_t>(n) + 1, 0);
   std::vector<int> index;
   std::vector<double> value;
@@ -287,8 +285,9 @@ inline OracleResult brute_force_regions(const MpQp& qp, int max_active, double m
       active.pop_back();
     }
   }
-  std::sort(out.regions.begin(), out.regions.end(),
-            [](const OracleRegion& a, const OracleRegion& b) { return a.active_set < b.active_set; });
+  std::sort(
+      out.regions.begin(), out.regions.end(),
+      [](const OracleRegion& a, const OracleRegion& b) { return a.active_set < b.active_set; });
   return out;
 }
 

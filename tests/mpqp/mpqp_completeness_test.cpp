@@ -149,8 +149,8 @@ TEST(MpqpCompleteness, HeldOutMassSpringOneInputHasEveryOracleRegion) {
   for (const testing::OracleRegion& r : oracle.regions) {
     oracle_sets.insert(r.active_set);
     EXPECT_GT(r.min_lambda, 0.0);
-    EXPECT_TRUE(law.count(r.active_set)) << "oracle region of radius " << r.radius
-                                         << " missing from the law";
+    EXPECT_TRUE(law.count(r.active_set))
+        << "oracle region of radius " << r.radius << " missing from the law";
   }
   for (const auto& a : law) EXPECT_TRUE(oracle_sets.count(a)) << "law region not in the oracle";
   EXPECT_EQ(law.size(), oracle_sets.size());

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "control/condense.h"
 #include "common/tolerances.h"
+#include "control/condense.h"
 #include "mpqp/mpqp_solver.h"
 #include "pwa/synthetic_laws.h"
 
