@@ -5,7 +5,7 @@
 
 #include "common/errors.h"
 #include "control/active_set_qp.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 
 namespace plcbc {
 

@@ -10,7 +10,7 @@
 
 #include "control/active_set_qp.h"
 #include "control/condense.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "pwa/least_violation.h"
 #include "pwa/locate.h"
 

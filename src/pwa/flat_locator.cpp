@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <limits>
 
-#include "control/tolerances.h"
+#include "common/errors.h"
+#include "common/tolerances.h"
 #include "pwa/least_violation.h"
 #include "pwa/locate.h"
 

@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "control/condense.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "mpqp/lp.h"
 
 namespace plcbc {

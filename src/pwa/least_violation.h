@@ -1,7 +1,7 @@
 #pragma once
 #include <limits>
 
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 
 namespace plcbc {
 

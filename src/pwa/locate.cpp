@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 #include "pwa/active_set_locator.h"
 #include "pwa/bst.h"
 #include "pwa/flat_locator.h"

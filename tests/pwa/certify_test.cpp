@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/tolerances.h"
 #include "control/condense.h"
-#include "control/tolerances.h"
 #include "mpqp/mpqp_solver.h"
 #include "pwa/synthetic_laws.h"
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "control/problem_yaml.h"
-#include "control/tolerances.h"
+#include "common/tolerances.h"
 
 namespace plcbc {
 namespace {
