@@ -175,7 +175,8 @@ void check_loaded(const ReplayBuffer& buf, const std::string& key, const torch::
   // Each pool row in exactly one region's list, and its stored region columns consistent.
   std::vector<char> seen(static_cast<std::size_t>(used), 0);
   const auto* pp = pool.data_ptr<double>();
-  const int64_t w = buf.width(), c_region = w - 2;
+  // Row layout (see the header): [s | u | r | s' | not_done | region | next_region | x | x'].
+  const int64_t w = buf.width(), c_region = 2 * buf.n + buf.m + 2;
   for (int64_t r = 0, at = 0; r < n_regions; ++r) {
     for (int64_t k = 0; k < lp[r]; ++k, ++at) {
       const int64_t row = fp[at];

@@ -137,7 +137,7 @@ TEST(TrainHardeningCli, SigintStopsReproduceAndItsChildrenAndAStoppedRunResumes)
   }
   const fs::path runs = d.path / "runs";
   const auto t0 = std::chrono::steady_clock::now();
-  // --jobs 2: the first two runs (ddpg, mpc) start together; wait until both hold their locks.
+  // --jobs 2: the first two runs (ddpg, td3) start together; wait until both hold their locks.
   while (runs_locked(runs) < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(90))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_EQ(runs_locked(runs), 2) << "the train children did not start";
@@ -152,15 +152,15 @@ TEST(TrainHardeningCli, SigintStopsReproduceAndItsChildrenAndAStoppedRunResumes)
   EXPECT_NE(log.str().find("stopped by SIGINT"), std::string::npos) << log.str();
 
   // A stopped run resumes: its lock file recorded the train command reproduce gave it (with
-  // --resume); run again (the MPC run, the fastest), it completes from where it stopped.
+  // --resume); run again (one of the two stopped runs), it completes from where it stopped.
   std::string command;
   for (const auto& e : fs::directory_iterator(runs)) {
-    if (e.path().filename().string().find("__mpc__") == std::string::npos) continue;
     std::ifstream in(DirLock::lock_file(e.path().string()));
-    std::getline(in, command);
+    std::string line;
+    if (std::getline(in, line) && line.find(" train ") != std::string::npos) command = line;
   }
   const auto at = command.find(" train ");
-  ASSERT_NE(at, std::string::npos) << "no stopped mpc run: " << command;
+  ASSERT_NE(at, std::string::npos) << "no stopped run: " << command;
   const CliRun again = run_cli(command.substr(at + 1) + " --quiet");
   EXPECT_EQ(again.status, 0) << again.out;
 }
