@@ -29,7 +29,7 @@ with open(summary) as f:
                 s[1].append(float(row[key + "_mean"]))
                 s[2].append(float(row[key + "_ci95"]) if row[key + "_ci95"] else 0.0)
 
-labels = {"ddpg": "DDPG", "mpc": "MPC", "sp-ddpg": "SP+DDPG", "plcbc": "PLCBC", "dppo": "DPPO"}
+labels = {"ddpg": "DDPG", "td3": "TD3", "mpc": "MPC", "sp-ddpg": "SP+DDPG", "plcbc": "PLCBC", "dppo": "DPPO"}
 fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
 colors = {}
 for ax, store, heading in ((axes[0], train, "training episodes"),
