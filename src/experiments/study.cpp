@@ -87,7 +87,7 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
                          "td3", {"td3", "td3-filter"}},
                         {0.0}, seeds));
     out.back().figure = "ablation_pendulum.png";
-    out.back().title = "Pendulum: PLCBC's parts and the safety filter";
+    out.back().title = "Pendulum ablation: the parts of PLCBC and the safety filter";
   }
   if (out.empty()) {
     throw InputError("unknown experiment '" + name +
