@@ -19,6 +19,23 @@ torch::Tensor plus_residual(const std::optional<Residual>& r, const FlatMlp* whi
   return lin + residual_forward(r->net, which->flat, s, lin);
 }
 
+/// The critic's state for an observation and an MPC parameter (cfg.critic_input): one rule,
+/// used for its size at construction and for every step.
+Eigen::VectorXd critic_state(CriticInput which, const Eigen::VectorXd& obs,
+                             const Eigen::VectorXd& x) {
+  switch (which) {
+    case CriticInput::Observation:
+      return obs;
+    case CriticInput::MpcParameter:
+      return x;
+    case CriticInput::Both:
+      break;
+  }
+  Eigen::VectorXd both(obs.size() + x.size());
+  both << obs, x;
+  return both;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -40,10 +57,8 @@ PlcbcLearner make_plcbc_learner(const OffPolicyConfig& cfg, const Env& env, Plcb
       hi[j] = env.action_to_mpc(env.action_high())[j];
   }
   auto box = make_action_box(lo, hi, cfg.noise_std, "plcbc (the law's input bounds)");
-  const int64_t n_obs = env.observation_low().size();
-  const int64_t critic_in = cfg.critic_input == CriticInput::Observation  ? n_obs
-                            : cfg.critic_input == CriticInput::MpcParameter ? n
-                                                                            : n_obs + n;
+  const int64_t critic_in =
+      critic_state(cfg.critic_input, env.observation_low(), env.mpc_parameter()).size();
 
   torch::manual_seed(seed);
   PlcbcLearner l;
@@ -63,18 +78,7 @@ PlcbcLearner make_plcbc_learner(const OffPolicyConfig& cfg, const Env& env, Plcb
 Observation observe(PlcbcLearner& l, const Env& env, const Eigen::VectorXd& obs) {
   Observation o;
   o.x = env.mpc_parameter();
-  switch (l.core.cfg.critic_input) {
-    case CriticInput::Observation:
-      o.obs = obs;
-      break;
-    case CriticInput::MpcParameter:
-      o.obs = o.x;
-      break;
-    case CriticInput::Both:
-      o.obs.resize(obs.size() + o.x.size());
-      o.obs << obs, o.x;
-      break;
-  }
+  o.obs = critic_state(l.core.cfg.critic_input, obs, o.x);
   o.region = plcbc_region(l.actor, o.x);
   return o;
 }
