@@ -87,4 +87,12 @@ inline constexpr double kSamePlane = 1e-12;
 /// filter's QP (only to make it strictly convex; it does not change which u0 are feasible).
 inline constexpr double kFilterTailWeight = 1e-8;
 
+// ---- envs ----
+
+/// A state beyond its bound by more than this counts as a constraint violation (quadcopter
+/// attitude, pendulum speed). The safety filter's projection puts the next state on the bound,
+/// where round-off leaves it ~1e-16 on either side: counted strictly, a state at 30.0000000
+/// degrees was a violation. 1e-6 is 1000x the filter's feasibility tolerance (kPrimalFeas).
+inline constexpr double kViolation = 1e-6;
+
 }  // namespace plcbc::tol

@@ -1,3 +1,4 @@
+#include "common/tolerances.h"
 #include "envs/pendulum_env.h"
 
 #include <cmath>
@@ -66,7 +67,7 @@ StepResult PendulumEnv::step(const Eigen::VectorXd& action) {
   const double costs = an * an + 0.1 * (thdot * thdot) + 0.001 * (u * u);
   double newthdot = thdot + (3 * g / (2 * l) * std::sin(th) + 3.0 / (m * (l * l)) * u) * dt;
   // The MPC's |thetadot| <= max_speed holds by the clip; count when the clip had to act.
-  last_violations_ = std::fabs(newthdot) > params_.max_speed ? 1 : 0;
+  last_violations_ = std::fabs(newthdot) > params_.max_speed + tol::kViolation ? 1 : 0;
   newthdot = std::min(std::max(newthdot, -params_.max_speed), params_.max_speed);
   const double newth = th + newthdot * dt;
   theta_ = newth;

@@ -1,3 +1,4 @@
+#include "common/tolerances.h"
 #include "envs/quadcopter_env.h"
 
 #include <algorithm>
@@ -75,7 +76,7 @@ StepResult QuadcopterEnv::step(const Eigen::VectorXd& action) {
   ++steps_;
   last_violations_ = 0;
   for (int i : {quad::kTheta, quad::kPhi}) {
-    if (std::fabs(x_[i]) > params_.max_tilt) ++last_violations_;
+    if (std::fabs(x_[i]) > params_.max_tilt + tol::kViolation) ++last_violations_;
   }
   StepResult r;
   r.observation = mpc_parameter();

@@ -43,6 +43,9 @@ class Agent {
   /// Every action the agent applies (training and evaluation) goes through this filter; built
   /// from env.mpc_problem(). nullptr = none.
   void set_safety_filter(std::shared_ptr<const SafetyFilter> f) { filter_ = std::move(f); }
+  /// train.violation_cost: the price per constraint violation in the reward the agent learns
+  /// from (rl/learning_reward.h).
+  void set_violation_cost(double cost) { violation_cost_ = cost; }
   /// Gradient updates so far (actor and critic steps of one update count once).
   virtual int64_t updates() const = 0;
   virtual void save(torch::serialize::OutputArchive& ar) const = 0;
@@ -55,9 +58,11 @@ class Agent {
   /// interventions and fallbacks in `stats` (optional).
   Eigen::VectorXd guard(const Env& env, const Eigen::VectorXd& action, EpisodeStats* stats) const;
   const SafetyFilter* safety_filter() const { return filter_.get(); }
+  double violation_cost() const { return violation_cost_; }
 
  private:
   std::shared_ptr<const SafetyFilter> filter_;
+  double violation_cost_ = 0.0;
 };
 
 /// The agent of cfg.algo. `law` is needed by plcbc, sp-ddpg and mpc (InputError otherwise).

@@ -69,7 +69,7 @@ class OffPolicyAgent : public Agent {
       // Act with exploration (through the safety filter when set), store in the buffer of x_t's
       // region (Algorithm 1, lines 8-11), then learn (lines 12-13).
       FilterOutcome what = FilterOutcome::Accepted;
-      const StepResult res = explore_step(l_, *env, o, safety_filter(), &what);
+      const StepResult res = explore_step(l_, *env, o, safety_filter(), &what, violation_cost());
       count_filter(st, what);
       if (l_.core.buffer.size() >= l_.core.cfg.learning_starts)
         for (int k = 0; k < l_.core.cfg.updates_per_step; ++k) update(l_);
@@ -168,6 +168,7 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
   }
   if (!agent) throw InputError("unknown algorithm");
   if (cfg.safety_filter) agent->set_safety_filter(std::make_shared<const SafetyFilter>(env.mpc_problem()));
+  agent->set_violation_cost(cfg.violation_cost);
   return agent;
 }
 

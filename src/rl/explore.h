@@ -2,6 +2,7 @@
 #include "control/safety_filter.h"
 #include "envs/env.h"
 #include "envs/safe_action.h"
+#include "rl/learning_reward.h"
 #include "rl/off_policy_core.h"
 
 namespace plcbc::rl {
@@ -9,10 +10,11 @@ namespace plcbc::rl {
 /// One exploring environment step of either off-policy learner kind (Algorithm 1, lines 8-11):
 /// act on o with exploration, pass the env action through the safety filter when one is given,
 /// step the env, and store the transition with the action actually applied in the buffer of o's
-/// region. Advances o to the next state's observation and counts the step. No learning.
+/// region, its reward priced by `violation_cost` (rl/learning_reward.h). Advances o to the next
+/// state's observation and counts the step. No learning. Returns the env's own step result.
 template <class Learner>
 StepResult explore_step(Learner& l, Env& env, Observation& o, const SafetyFilter* filter = nullptr,
-                        FilterOutcome* outcome = nullptr) {
+                        FilterOutcome* outcome = nullptr, double violation_cost = 0.0) {
   Eigen::VectorXd u = explore(l.core, actor_action(l, o));
   Eigen::VectorXd a = to_env_action(l, env, u);
   if (filter) {
@@ -23,7 +25,8 @@ StepResult explore_step(Learner& l, Env& env, Observation& o, const SafetyFilter
   }
   StepResult res = env.step(a);
   Observation o2 = observe(l, env, res.observation);
-  add(l.core.buffer, {o.obs, u, res.reward, o2.obs, res.terminated, o.region, o2.region, o.x, o2.x});
+  const double r = learning_reward(res.reward, env.last_step_violations(), violation_cost);
+  add(l.core.buffer, {o.obs, u, r, o2.obs, res.terminated, o.region, o2.region, o.x, o2.x});
   ++l.core.env_steps;
   o = std::move(o2);
   return res;

@@ -35,6 +35,29 @@ torch::Tensor clip_box(const ActionBox& box, const torch::Tensor& u) {
   return torch::max(torch::min(u.to(torch::kDouble), box.high_t), box.low_t);
 }
 
+namespace {
+struct InwardClip : torch::autograd::Function<InwardClip> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& u,
+                               const torch::Tensor& low, const torch::Tensor& high) {
+    ctx->save_for_backward({u, low, high});
+    return torch::max(torch::min(u, high), low);
+  }
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grad_out) {
+    const auto saved = ctx->get_saved_variables();
+    const auto &u = saved[0], &low = saved[1], &high = saved[2];
+    const auto& g = grad_out[0];
+    // A descent step moves u by -g: inward from above the box when g > 0, from below when g < 0.
+    const auto pass = ((u >= low) & (u <= high)) | ((u > high) & (g > 0)) | ((u < low) & (g < 0));
+    return {g * pass.to(g.scalar_type()), torch::Tensor(), torch::Tensor()};
+  }
+};
+}  // namespace
+
+torch::Tensor clip_box_inward(const ActionBox& box, const torch::Tensor& u) {
+  return InwardClip::apply(u.to(torch::kDouble), box.low_t, box.high_t);
+}
+
 OffPolicyCore make_core(const OffPolicyConfig& cfg, ActionBox box, int64_t critic_in,
                         int64_t n_x, int64_t n_regions, std::uint64_t seed) {
   OffPolicyCore c;

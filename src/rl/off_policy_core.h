@@ -27,6 +27,10 @@ ActionBox make_action_box(const Eigen::VectorXd& low, const Eigen::VectorXd& hig
                           double noise_std, const std::string& who);
 /// The one clip rule of the learners: componentwise into [low, high].
 torch::Tensor clip_box(const ActionBox& box, const torch::Tensor& u);
+/// The same value as clip_box, with a gradient that also crosses a saturated component when a
+/// descent step would move it back into the box (the gradient pushes it inward); a saturated
+/// component pushed further out gets none, so it does not run away from the box.
+torch::Tensor clip_box_inward(const ActionBox& box, const torch::Tensor& u);
 
 /// What one step of a learner sees: the observation (the critic's input), the actor's own input
 /// x when it has one (PLCBC: the MPC parameter; empty otherwise) and x's region (0 without PLCBC).

@@ -120,7 +120,9 @@ UpdateInfo update(PlcbcLearner& l) {
   const RegionSubset sub = gather_regions(a, b.region);
   const FlatMlp* h = l.residual ? &l.residual->net : nullptr;
   const auto mu = plus_residual(l.residual, h, b.state, subset_action(sub, b.x));
-  auto loss = actor_q_loss(c, b, clip_box(c.box, mu));
+  const auto u = cfg.clip_gradient == ClipGradient::Inward ? clip_box_inward(c.box, mu)
+                                                            : clip_box(c.box, mu);
+  auto loss = actor_q_loss(c, b, u);
   if (cfg.kl_lambda > 0) {
     torch::Tensor mu_old;
     {

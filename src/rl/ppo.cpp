@@ -7,6 +7,7 @@
 #include <cmath>
 #include <thread>
 
+#include "rl/learning_reward.h"
 #include "rl/rl_random.h"
 #include "rl/tensor_net.h"
 
@@ -123,7 +124,7 @@ class PpoAgent : public Agent {
       r.value.push_back(forward_value(obs));
       // The env gets the filtered action; the likelihood ratio stays the policy's own sample's.
       const StepResult res = env->step(guard(*env, to_env(a), &r.stats));
-      r.reward.push_back(res.reward);
+      r.reward.push_back(learning_reward(res.reward, env->last_step_violations(), violation_cost()));
       r.stats.ret += res.reward;
       r.stats.violations += env->last_step_violations();
       ++r.stats.steps;

@@ -1,5 +1,6 @@
 #include "rl/rl_config.h"
 
+#include <cmath>
 #include <yaml-cpp/yaml.h>
 
 #include <sstream>
@@ -35,6 +36,10 @@ template <>
 struct EnumNames<CriticInput> {
   static constexpr const char* names[] = {"observation", "mpc_parameter", "both"};
 };
+template <>
+struct EnumNames<ClipGradient> {
+  static constexpr const char* names[] = {"zero", "inward"};
+};
 
 template <class E>
 const char* enum_name(E e) {
@@ -56,7 +61,8 @@ E parse_enum(const std::string& text, const std::string& where) {
 struct Field {
   const char* section;
   const char* key;
-  std::variant<int*, double*, std::uint64_t*, bool*, KlReference*, CriticInput*> target;
+  std::variant<int*, double*, std::uint64_t*, bool*, KlReference*, CriticInput*, ClipGradient*>
+      target;
 };
 
 std::vector<Field> fields(TrainConfig& c) {
@@ -69,6 +75,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"train", "eval_seed", &c.eval_seed},
       {"train", "checkpoint_every", &c.checkpoint_every},
       {"train", "safety_filter", &c.safety_filter},
+      {"train", "violation_cost", &c.violation_cost},
       {"off_policy", "hidden", &o.hidden},
       {"off_policy", "batch_size", &o.batch_size},
       {"off_policy", "buffer_size", &o.buffer_size},
@@ -88,6 +95,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"off_policy", "kl_sigma", &o.kl_sigma},
       {"off_policy", "kl_reference", &o.kl_reference},
       {"off_policy", "critic_input", &o.critic_input},
+      {"off_policy", "clip_gradient", &o.clip_gradient},
       {"off_policy", "region_lr_warmup", &o.region_lr_warmup},
       {"off_policy", "residual_hidden", &o.residual_hidden},
       {"off_policy", "residual_lr", &o.residual_lr},
@@ -137,6 +145,7 @@ void require(bool ok, const std::string& key, const std::string& why) {
 
 const char* to_string(KlReference r) { return enum_name(r); }
 const char* to_string(CriticInput c) { return enum_name(c); }
+const char* to_string(ClipGradient g) { return enum_name(g); }
 
 Algo parse_algo(const std::string& name) {
   for (const auto& a : kAlgoNames)
@@ -220,6 +229,8 @@ void validate(const TrainConfig& c) {
   require(c.eval_every >= 1, "train.eval_every", "must be >= 1");
   require(c.eval_episodes >= 1, "train.eval_episodes", "must be >= 1");
   require(c.checkpoint_every >= 1, "train.checkpoint_every", "must be >= 1");
+  require(std::isfinite(c.violation_cost) && c.violation_cost >= 0, "train.violation_cost",
+          "must be finite and >= 0");
   require(o.hidden >= 1, "off_policy.hidden", "must be >= 1");
   require(o.batch_size >= 1, "off_policy.batch_size", "must be >= 1");
   require(o.buffer_size >= 1, "off_policy.buffer_size", "must be >= 1");

@@ -22,6 +22,15 @@ enum class CriticInput {
   MpcParameter,  // the actor's input, the MPC parameter (e.g. the angle wrapped into [-pi, pi))
   Both,          // [observation | MPC parameter]
 };
+/// How PLCBC's actor loss differentiates through the clip of its action into the box.
+enum class ClipGradient {
+  Zero,    // the clip's own derivative: none where the action is saturated, so a region whose
+           // affine law saturates (most of the state space outside the MPC's domain) never
+           // learns there from the critic
+  Inward,  // where saturated, the gradient passes when its step would move the action back
+           // into the box (off_policy_core.h, clip_box_inward); the forward value is the clip
+};
+const char* to_string(ClipGradient g);
 const char* to_string(KlReference r);
 const char* to_string(CriticInput c);
 
@@ -50,6 +59,7 @@ struct OffPolicyConfig {
                             // fraction of the half action range (independent of noise_std)
   KlReference kl_reference = KlReference::Initial;  // pi_old of the KL term
   CriticInput critic_input = CriticInput::Observation;  // the critic's state
+  ClipGradient clip_gradient = ClipGradient::Zero;      // the actor loss through the clip
   int region_lr_warmup = 0;    // a region's k-th actor step has size actor_lr * min(1, k / this)
                                // (per-region Adam warm-up); 0 = off
   int residual_hidden = 0;     // width of the residual network h's two hidden layers; 0 = off
@@ -93,6 +103,8 @@ struct TrainConfig {
   std::uint64_t eval_seed = 1000000;  // evaluation episode i uses env seed eval_seed + i
   int checkpoint_every = 10;          // K: checkpoint after every K-th episode (and at the end)
   bool safety_filter = false;         // act through the MPC safety filter (control/safety_filter.h)
+  double violation_cost = 0.0;        // learners see r - this * (MPC constraint violations of the
+                                      // step): a fixed Lagrangian weight (rl/learning_reward.h)
   OffPolicyConfig off_policy;
   SupervisedConfig supervised;
   PpoConfig ppo;

@@ -3,7 +3,12 @@
 #include <cmath>
 
 #include "common/errors.h"
+#include "common/tolerances.h"
+#include "control/safety_filter.h"
 #include "envs/quadcopter_env.h"
+#include "envs/safe_action.h"
+
+#include <random>
 
 namespace plcbc {
 namespace {
@@ -206,4 +211,44 @@ TEST(Quadcopter, CrashTerminatesWithAPenaltyForTheStepsLeft) {
 }
 
 }  // namespace
+
+// The filter's promise on the nominal quadcopter, whose plant is the MPC's model: an action it
+// accepts or projects keeps the MPC's attitude bound |theta|, |phi| <= pi/6 at the next state
+// (the condensed constraints of step 1 hold). Random actions over the whole input box, from the
+// states they lead to.
+TEST(Quadcopter, FilteredActionsKeepTheAttitudeBound) {
+  QuadcopterParams no_crash;
+  no_crash.crash_tilt = 0.0;
+  no_crash.crash_error = 0.0;
+  QuadcopterEnv env(no_crash);
+  const SafetyFilter filter(env.mpc_problem());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Eigen::VectorXd lo = env.action_low(), hi = env.action_high();
+  int kept = 0, outside = 0;
+  for (int episode = 0; episode < 20; ++episode) {
+    env.reset(episode);
+    for (int t = 0; t < 100; ++t) {
+      Eigen::VectorXd a(4);
+      for (int j = 0; j < 4; ++j) a[j] = lo[j] + (hi[j] - lo[j]) * unit(rng);
+      FilterOutcome what = FilterOutcome::Accepted;
+      const Eigen::VectorXd applied = filtered_action(filter, env, a, &what);
+      env.step(applied);
+      if (what == FilterOutcome::Outside) {
+        ++outside;
+        continue;
+      }
+      ++kept;
+      // On the bound up to round-off, which the violation count forgives (tol::kViolation).
+      EXPECT_LE(std::fabs(env.state()[quad::kTheta]), no_crash.max_tilt + tol::kViolation)
+          << "episode " << episode << " step " << t;
+      EXPECT_LE(std::fabs(env.state()[quad::kPhi]), no_crash.max_tilt + tol::kViolation)
+          << "episode " << episode << " step " << t;
+      EXPECT_EQ(env.last_step_violations(), 0) << "episode " << episode << " step " << t;
+    }
+  }
+  EXPECT_GT(kept, 1000);
+  EXPECT_EQ(outside, 0) << "the filter keeps the state in the MPC's feasible set";
+}
+
 }  // namespace plcbc

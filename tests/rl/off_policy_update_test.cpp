@@ -141,5 +141,31 @@ TEST(OffPolicyUpdate, ResidualStartsAtZeroSoTheActorIsTheMpcAndThenLearns) {
   EXPECT_GT((with.residual->net.flat.detach() - h0).abs().max().item<double>(), 0.0);
 }
 
+
+// clip_box_inward: the clip's value; the gradient of an inside component as is; a saturated
+// component's gradient only when a descent step (-grad) moves it back into the box.
+TEST(OffPolicyUpdate, InwardClipPassesOnlyGradientsThatBringASaturatedActionBack) {
+  const ActionBox box = make_action_box(Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 1),
+                                        0.1, "test");
+  const auto u = torch::tensor({{-3.0, 0.5, 3.0}}, torch::kDouble).requires_grad_(true);
+  const auto clipped = clip_box_inward(box, u);
+  EXPECT_TRUE(torch::equal(clipped, clip_box(box, u.detach())));
+  // Loss +sum(u): descent lowers every component, i.e. brings the one above the box (3) back
+  // and pushes the one below (-3) further out.
+  auto g = torch::autograd::grad({clipped.sum()}, {u})[0];
+  EXPECT_EQ(g[0][0].item<double>(), 0.0);
+  EXPECT_EQ(g[0][1].item<double>(), 1.0);
+  EXPECT_EQ(g[0][2].item<double>(), 1.0);
+  // Loss -sum(u): the opposite.
+  g = torch::autograd::grad({(-clip_box_inward(box, u)).sum()}, {u})[0];
+  EXPECT_EQ(g[0][0].item<double>(), -1.0);
+  EXPECT_EQ(g[0][1].item<double>(), -1.0);
+  EXPECT_EQ(g[0][2].item<double>(), 0.0);
+  // The plain clip passes nothing where saturated.
+  g = torch::autograd::grad({clip_box(box, u).sum()}, {u})[0];
+  EXPECT_EQ(g[0][0].item<double>(), 0.0);
+  EXPECT_EQ(g[0][2].item<double>(), 0.0);
+}
+
 }  // namespace
 }  // namespace plcbc::rl

@@ -31,6 +31,8 @@ TEST(RlConfig, YamlOverridesKnownKeys) {
   EXPECT_EQ(c.off_policy.critic_input, CriticInput::MpcParameter);
   EXPECT_EQ(c.off_policy.residual_hidden, 32);
   EXPECT_TRUE(c.safety_filter);
+  apply_yaml(c, "off_policy: {clip_gradient: inward}\n", "t.yaml");
+  EXPECT_EQ(c.off_policy.clip_gradient, ClipGradient::Inward);
 }
 
 TEST(RlConfig, EnumKeysRejectUnknownNamesListingTheValidOnes) {
