@@ -9,9 +9,19 @@
 
 namespace plcbc {
 
-SafetyFilter::SafetyFilter(const MpcProblem& problem) {
+namespace {
+MpcProblem with_bounds(MpcProblem p, FilterBounds bounds) {
+  if (bounds == FilterBounds::AndBox) {
+    p.x_min = p.x_min.cwiseMax(p.theta_min);
+    p.x_max = p.x_max.cwiseMin(p.theta_max);
+  }
+  return p;
+}
+}  // namespace
+
+SafetyFilter::SafetyFilter(const MpcProblem& problem, FilterBounds bounds) {
   validate(problem);
-  qp_ = condense(problem);
+  qp_ = condense(with_bounds(problem, bounds));
   const int m = qp_.nu, nv = qp_.n_vars();
   u_min_ = problem.u_min;
   u_max_ = problem.u_max;
@@ -49,6 +59,15 @@ FilterResult SafetyFilter::filter(const Eigen::VectorXd& x, const Eigen::VectorX
   out.u0 = s.z.head(qp_.nu).cwiseMax(u_min_).cwiseMin(u_max_);
   out.outcome = FilterOutcome::Projected;
   return out;
+}
+
+bool SafetyFilter::in_feasible_set(const Eigen::VectorXd& x) const {
+  if (x.size() != qp_.nx || !x.allFinite())
+    throw InputError("safety filter: expected a finite state of size " + std::to_string(qp_.nx));
+  const int nv = qp_.n_vars();
+  return solve_qp(Eigen::MatrixXd::Identity(nv, nv), Eigen::VectorXd::Zero(nv), qp_.G,
+                  qp_.W + qp_.E * x)
+             .status == QpStatus::Optimal;
 }
 
 bool SafetyFilter::feasible_with_first_input(const Eigen::VectorXd& rhs,

@@ -13,6 +13,13 @@ enum class FilterOutcome {
   Outside,    // x is outside the MPC's feasible set (no U satisfies them): the fallback applies
 };
 
+/// Which bounds the filter keeps over the horizon.
+enum class FilterBounds {
+  Constraints,  // the MPC's own input and state bounds
+  AndBox,       // and the explicit law's parameter box on the predicted states x_1..x_N: the
+                // states stay where the law (and its clone) is defined and certified
+};
+
 struct FilterResult {
   Eigen::VectorXd u0;  // the input to apply, in the MPC's coordinates
   FilterOutcome outcome = FilterOutcome::Accepted;
@@ -32,11 +39,16 @@ struct FilterResult {
 /// QP strictly convex; it does not change which u0 are feasible.
 class SafetyFilter {
  public:
-  explicit SafetyFilter(const MpcProblem& problem);
+  explicit SafetyFilter(const MpcProblem& problem,
+                        FilterBounds bounds = FilterBounds::Constraints);
 
   /// x: the MPC parameter; u: the proposed first input (MPC coordinates, size nu).
   /// InputError for wrong sizes or non-finite values.
   FilterResult filter(const Eigen::VectorXd& x, const Eigen::VectorXd& u) const;
+
+  /// True if some input sequence keeps the bounds over the horizon from x (x is in the MPC's
+  /// feasible set). InputError as filter().
+  bool in_feasible_set(const Eigen::VectorXd& x) const;
 
   int n_inputs() const { return qp_.nu; }
   int n_states() const { return qp_.nx; }

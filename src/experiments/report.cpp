@@ -165,11 +165,17 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
                         "clearly below theirs)",
                         true, ends_ok, ev));
     bool safer = true;
-    std::string sv = "violations per run: PLCBC " + fmt_ci(p->violations);
+    // Where they happen: from outside the MPC's feasible set the MPC has no plan to keep.
+    auto where = [](const SeriesStats& s) {
+      return s.violations_infeasible.n == 0
+                 ? std::string()
+                 : " (" + fmt_ci(s.violations_infeasible) + " from outside the MPC's feasible set)";
+    };
+    std::string sv = "violations per run: PLCBC " + fmt_ci(p->violations) + where(*p);
     for (const auto* b : learners) {
       if (b->series == "dppo") continue;
       safer = safer && clearly_above(b->violations, p->violations);
-      sv += ", " + b->series + " " + fmt_ci(b->violations);
+      sv += ", " + b->series + " " + fmt_ci(b->violations) + where(*b);
     }
     out.push_back(claim("PLCBC is safer while learning: fewer constraint violations than DDPG, "
                         "TD3 and SP+DDPG (intervals separated)",
@@ -291,9 +297,9 @@ std::string study_section(const StudyResult& s, const std::string& command_line)
   }
   md << "Threshold: " << s.threshold_rule << " = " << fmt(s.threshold) << ".\n\n"
      << "| series | seeds | eval, first | eval after 10 / 20 | eval, last | return, episode 1 | "
-        "final return | episodes to threshold | violations during training | crashes | "
-        "filter interventions | wall time (s) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "final return | episodes to threshold | violations during training | of which outside "
+        "the MPC's feasible set | crashes | filter interventions | wall time (s) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto at = [](const SeriesStats& st, int e) {
     const auto it = st.eval_at.find(e);
     return it == st.eval_at.end() ? std::string("n/a") : fmt_ci(it->second);
@@ -303,7 +309,8 @@ std::string study_section(const StudyResult& s, const std::string& command_line)
        << at(st, 10) << " / " << at(st, 20) << " | " << fmt_ci(st.last_eval) << " | "
        << fmt_ci(st.first_return) << " | " << fmt_ci(st.final_return) << " | "
        << fmt_ci(st.episodes_to_threshold) << " (" << st.seeds_reaching << "/" << st.seeds
-       << ") | " << fmt_ci(st.violations) << " | " << fmt_ci(st.early_terminations) << " | "
+       << ") | " << fmt_ci(st.violations) << " | " << fmt_ci(st.violations_infeasible) << " | "
+       << fmt_ci(st.early_terminations) << " | "
        << fmt_ci(st.interventions) << " | " << fmt_ci(st.seconds) << " |\n";
   }
   md << "\n";

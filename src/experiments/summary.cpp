@@ -87,7 +87,7 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
   SeriesStats st;
   st.series = runs.series;
   st.seeds = static_cast<int>(runs.seeds.size());
-  std::vector<double> first, final_, reach, viol, secs, eval0, eval_last, early, interv;
+  std::vector<double> first, final_, reach, viol, secs, eval0, eval_last, early, interv, infeas;
   std::map<int, std::vector<double>> evals_at;
   for (const auto& t : runs.seeds) {
     const auto& ret = t.column("return");
@@ -108,6 +108,11 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
       double iv = 0;
       for (double x : t.column("interventions")) iv += std::isfinite(x) ? x : 0;
       interv.push_back(iv);
+    }
+    if (t.has("violations_infeasible")) {
+      double n = 0;
+      for (double x : t.column("violations_infeasible")) n += std::isfinite(x) ? x : 0;
+      infeas.push_back(n);
     }
     first.push_back(ret.front());
     const auto evals = finite_values(t.column("eval_return"));
@@ -145,6 +150,7 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
   st.seconds = mean_ci95(secs);
   st.early_terminations = mean_ci95(early);
   st.interventions = mean_ci95(interv);
+  st.violations_infeasible = mean_ci95(infeas);
   for (const auto& [e, v] : evals_at) st.eval_at[e] = mean_ci95(v);
   return st;
 }

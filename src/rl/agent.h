@@ -22,6 +22,9 @@ struct EpisodeStats {
   int64_t violations = 0;     // sum of env.last_step_violations() over the episode
   int64_t interventions = 0;  // steps whose action the safety filter replaced (Projected)
   int64_t outside = 0;        // steps from states outside the MPC's feasible set (fallback)
+  // Of the violations, those of steps that started outside the MPC's feasible set (no input
+  // sequence keeps the MPC's bounds over its horizon from there): where the MPC has no plan.
+  int64_t violations_infeasible = 0;
 };
 
 /// A learner behind `plcbc train`. The caller (train.cpp) owns the loop: it asks for training
@@ -46,6 +49,8 @@ class Agent {
   /// train.violation_cost: the price per constraint violation in the reward the agent learns
   /// from (rl/learning_reward.h).
   void set_violation_cost(double cost) { violation_cost_ = cost; }
+  /// The MPC's feasible set, to tell where violations happen (nullptr = not told).
+  void set_monitor(std::shared_ptr<const SafetyFilter> m) { monitor_ = std::move(m); }
   /// Gradient updates so far (actor and critic steps of one update count once).
   virtual int64_t updates() const = 0;
   virtual void save(torch::serialize::OutputArchive& ar) const = 0;
@@ -59,10 +64,13 @@ class Agent {
   Eigen::VectorXd guard(const Env& env, const Eigen::VectorXd& action, EpisodeStats* stats) const;
   const SafetyFilter* safety_filter() const { return filter_.get(); }
   double violation_cost() const { return violation_cost_; }
+  /// Adds the step's violations to `stats`; x_before is the MPC parameter before the step.
+  void count_violations(EpisodeStats& stats, const Env& env, const Eigen::VectorXd& x_before) const;
 
  private:
   std::shared_ptr<const SafetyFilter> filter_;
   double violation_cost_ = 0.0;
+  std::shared_ptr<const SafetyFilter> monitor_;  // the MPC's bounds, for violations_infeasible
 };
 
 /// The agent of cfg.algo. `law` is needed by plcbc, sp-ddpg and mpc (InputError otherwise).

@@ -35,6 +35,13 @@ Eigen::VectorXd Agent::guard(const Env& env, const Eigen::VectorXd& action,
   return a;
 }
 
+void Agent::count_violations(EpisodeStats& st, const Env& env,
+                             const Eigen::VectorXd& x_before) const {
+  const int v = env.last_step_violations();
+  st.violations += v;
+  if (v > 0 && monitor_ && !monitor_->in_feasible_set(x_before)) st.violations_infeasible += v;
+}
+
 void count_filter(EpisodeStats& st, FilterOutcome what) {
   st.interventions += what == FilterOutcome::Projected;
   st.outside += what == FilterOutcome::Outside;
@@ -69,12 +76,13 @@ class OffPolicyAgent : public Agent {
       // Act with exploration (through the safety filter when set), store in the buffer of x_t's
       // region (Algorithm 1, lines 8-11), then learn (lines 12-13).
       FilterOutcome what = FilterOutcome::Accepted;
+      const Eigen::VectorXd x_before = env->mpc_parameter();
       const StepResult res = explore_step(l_, *env, o, safety_filter(), &what, violation_cost());
       count_filter(st, what);
       if (l_.core.buffer.size() >= l_.core.cfg.learning_starts)
         for (int k = 0; k < l_.core.cfg.updates_per_step; ++k) update(l_);
       st.ret += res.reward;
-      st.violations += env->last_step_violations();
+      count_violations(st, *env, x_before);
       ++st.steps;
       if (res.terminated || res.truncated) break;
     }
@@ -106,9 +114,10 @@ class MpcAgent : public Agent {
     EpisodeStats st;
     Eigen::VectorXd obs = env->reset(episode_seed(seed_, episode));
     for (int t = 0; t < env->max_steps(); ++t) {
+      const Eigen::VectorXd x_before = env->mpc_parameter();
       const StepResult res = env->step(guard(*env, policy_action(*env, obs), &st));
       st.ret += res.reward;
-      st.violations += env->last_step_violations();
+      count_violations(st, *env, x_before);
       ++st.steps;
       obs = res.observation;
       if (res.terminated || res.truncated) break;
@@ -167,7 +176,10 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
       break;
   }
   if (!agent) throw InputError("unknown algorithm");
-  if (cfg.safety_filter) agent->set_safety_filter(std::make_shared<const SafetyFilter>(env.mpc_problem()));
+  const FilterBounds bounds = cfg.filter_box ? FilterBounds::AndBox : FilterBounds::Constraints;
+  if (cfg.safety_filter)
+    agent->set_safety_filter(std::make_shared<const SafetyFilter>(env.mpc_problem(), bounds));
+  agent->set_monitor(std::make_shared<const SafetyFilter>(env.mpc_problem()));
   agent->set_violation_cost(cfg.violation_cost);
   return agent;
 }

@@ -123,10 +123,11 @@ class PpoAgent : public Agent {
       r.logp.push_back(logp);
       r.value.push_back(forward_value(obs));
       // The env gets the filtered action; the likelihood ratio stays the policy's own sample's.
+      const Eigen::VectorXd x_before = env->mpc_parameter();
       const StepResult res = env->step(guard(*env, to_env(a), &r.stats));
       r.reward.push_back(learning_reward(res.reward, env->last_step_violations(), violation_cost()));
       r.stats.ret += res.reward;
-      r.stats.violations += env->last_step_violations();
+      count_violations(r.stats, *env, x_before);
       ++r.stats.steps;
       obs = res.observation;
       if (res.terminated) break;

@@ -11,7 +11,7 @@ namespace plcbc::rl {
 
 std::string progress_header() {
   return "episode,steps,return,eval_return,violations,seconds,eval_violations,updates,"
-         "interventions,outside";
+         "interventions,outside,violations_infeasible";
 }
 
 namespace {
@@ -31,7 +31,8 @@ std::string progress_csv(const std::vector<ProgressRow>& rows) {
     out += std::to_string(r.episode) + "," + std::to_string(r.steps) + "," + num(r.ret) + "," +
            opt(r.eval_return) + "," + std::to_string(r.violations) + "," + num(r.seconds) + "," +
            opt(r.eval_violations) + "," + std::to_string(r.updates) + "," +
-           std::to_string(r.interventions) + "," + std::to_string(r.outside) + "\n";
+           std::to_string(r.interventions) + "," + std::to_string(r.outside) + "," +
+           std::to_string(r.violations_infeasible) + "\n";
   return out;
 }
 
@@ -48,7 +49,7 @@ std::vector<ProgressRow> parse_progress_csv(const std::string& text) {
     std::istringstream ls(line);
     while (std::getline(ls, cell, ',')) f.push_back(cell);
     if (!line.empty() && line.back() == ',') f.emplace_back();
-    if (f.size() != 10) throw InputError("progress: bad row '" + line + "'");
+    if (f.size() != 11) throw InputError("progress: bad row '" + line + "'");
     try {
       ProgressRow r;
       r.episode = std::stoll(f[0]);
@@ -61,6 +62,7 @@ std::vector<ProgressRow> parse_progress_csv(const std::string& text) {
       r.updates = std::stoll(f[7]);
       r.interventions = std::stoll(f[8]);
       r.outside = std::stoll(f[9]);
+      r.violations_infeasible = std::stoll(f[10]);
       rows.push_back(r);
     } catch (const std::logic_error&) {
       throw InputError("progress: bad number in row '" + line + "'");

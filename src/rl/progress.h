@@ -17,6 +17,7 @@ struct ProgressRow {
   double seconds = 0.0;                   // wall-clock seconds of the run up to this row's end
   std::optional<double> eval_violations;  // mean violations per evaluation episode, if due
   int64_t updates = 0;                    // gradient updates so far
+  int64_t violations_infeasible = 0;      // of the violations: from outside the MPC's feasible set
   int64_t interventions = 0;              // safety filter: actions replaced in the episode
   int64_t outside = 0;                    // safety filter: steps outside the MPC's feasible set
 };

@@ -75,6 +75,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"train", "eval_seed", &c.eval_seed},
       {"train", "checkpoint_every", &c.checkpoint_every},
       {"train", "safety_filter", &c.safety_filter},
+      {"train", "filter_box", &c.filter_box},
       {"train", "violation_cost", &c.violation_cost},
       {"off_policy", "hidden", &o.hidden},
       {"off_policy", "batch_size", &o.batch_size},

@@ -103,6 +103,8 @@ struct TrainConfig {
   std::uint64_t eval_seed = 1000000;  // evaluation episode i uses env seed eval_seed + i
   int checkpoint_every = 10;          // K: checkpoint after every K-th episode (and at the end)
   bool safety_filter = false;         // act through the MPC safety filter (control/safety_filter.h)
+  bool filter_box = false;            // the filter also keeps the predicted states in the law's
+                                      // parameter box (FilterBounds::AndBox)
   double violation_cost = 0.0;        // learners see r - this * (MPC constraint violations of the
                                       // step): a fixed Lagrangian weight (rl/learning_reward.h)
   OffPolicyConfig off_policy;

@@ -214,6 +214,7 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
       r.violations = stats[i].violations;
       r.interventions = stats[i].interventions;
       r.outside = stats[i].outside;
+      r.violations_infeasible = stats[i].violations_infeasible;
       r.updates = agent->updates();
       r.seconds = elapsed();
       if (i == 0 && ev) {

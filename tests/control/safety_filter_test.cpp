@@ -53,6 +53,7 @@ TEST(SafetyFilter, AgreesWithTheLpIntervalOfAdmissibleFirstInputs) {
     const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, input(rng));
     const FilterResult r = filter.filter(x, u);
     const Interval I = admissible_first_inputs(qp, x);
+    EXPECT_EQ(filter.in_feasible_set(x), I.feasible) << "x = " << x.transpose();
     if (!I.feasible) {
       EXPECT_EQ(r.outcome, FilterOutcome::Outside) << "x = " << x.transpose();
       EXPECT_DOUBLE_EQ(r.u0[0], std::clamp(u[0], -1.0, 1.0));  // fallback: the clipped proposal
@@ -78,6 +79,39 @@ TEST(SafetyFilter, AgreesWithTheLpIntervalOfAdmissibleFirstInputs) {
   EXPECT_GT(accepted, 20);
   EXPECT_GT(projected, 20);
   EXPECT_GT(outside, 20);
+}
+
+// FilterBounds::AndBox: the same oracle on the problem whose state bounds are cut down to the
+// parameter box (here [-1, 1] x [-1, 1], inside the problem's own state bounds).
+TEST(SafetyFilter, AndBoxKeepsThePredictedStatesInTheParameterBox) {
+  MpcProblem p = load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/double_integrator_n5.yaml");
+  p.theta_min = Eigen::Vector2d(-1, -1);
+  p.theta_max = Eigen::Vector2d(1, 1);
+  const SafetyFilter filter(p, FilterBounds::AndBox);
+  MpcProblem boxed = p;
+  boxed.x_min = p.x_min.cwiseMax(p.theta_min);
+  boxed.x_max = p.x_max.cwiseMin(p.theta_max);
+  ASSERT_LT(boxed.x_max.maxCoeff(), p.x_max.maxCoeff()) << "the box must cut the bounds";
+  const MpQp qp = condense(boxed);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> state(-1.5, 1.5), input(-1.5, 1.5);
+  int feasible = 0, infeasible = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector2d x(state(rng), state(rng));
+    const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, input(rng));
+    const Interval I = admissible_first_inputs(qp, x);
+    EXPECT_EQ(filter.in_feasible_set(x), I.feasible) << "x = " << x.transpose();
+    const FilterResult r = filter.filter(x, u);
+    if (!I.feasible) {
+      EXPECT_EQ(r.outcome, FilterOutcome::Outside);
+      ++infeasible;
+      continue;
+    }
+    ++feasible;
+    EXPECT_NEAR(r.u0[0], std::clamp(u[0], I.lo, I.hi), 1e-6) << "x = " << x.transpose();
+  }
+  EXPECT_GT(feasible, 20);
+  EXPECT_GT(infeasible, 20);
 }
 
 TEST(SafetyFilter, RejectsWrongSizesAndNonFiniteValues) {
