@@ -83,14 +83,19 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
       const auto* base = find(st, v.series.substr(0, dash));
       if (!base) continue;
       const std::string what = v.series.substr(dash + 1);
-      if (what == "filter") {
+      if (what == "filter" || what == "no-filter") {
+        // The series with the filter against the one without, whichever is the base.
+        const SeriesStats& with = what == "filter" ? v : *base;
+        const SeriesStats& without = what == "filter" ? *base : v;
         out.push_back(claim("The MPC safety filter lowers " + base->series +
                                 "'s violations while learning (intervals separated)",
-                            true, clearly_above(base->violations, v.violations),
-                            "violations per run: " + base->series + " " +
-                                fmt_ci(base->violations) + ", " + v.series + " " +
-                                fmt_ci(v.violations)));
-      } else {
+                            true, clearly_above(without.violations, with.violations),
+                            "violations per run: with the filter (" + with.series + ") " +
+                                fmt_ci(with.violations) + ", without (" + without.series + ") " +
+                                fmt_ci(without.violations)));
+      }
+      // A variant of the recommended form (no-filter included): does the recommended end as well?
+      if (what != "filter") {
         out.push_back(claim(base->series + " as recommended ends at least as well as " +
                                 v.series + " (last evaluation not clearly below)",
                             true, !clearly_above(v.last_eval, base->last_eval),

@@ -22,7 +22,7 @@ void prepare_laws(std::vector<RunSpec>& runs, const std::string& out_dir, int th
     if (!run_needs_law(r)) continue;
     auto it = path_of.find(r.env);
     if (it == path_of.end()) {
-      const fs::path path = fs::path(out_dir) / "laws" / (r.env + ".json");
+      const fs::path path = fs::path(out_dir) / "laws" / (r.env + ".bin");  // binary: loads ~10x faster (pwa/law_binary.h)
       if (!fs::exists(path)) {
         fs::create_directories(path.parent_path());
         const auto env = make_env(r.env);
