@@ -80,7 +80,7 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<ReproduceArgs>();
   CLI::App* s = root.add_subcommand("reproduce", "Run the paper's experiments and report");
   s->add_option("experiment", args->experiment,
-                "pendulum | quadcopter | quadcopter-mass-error | traffic | all")
+                "pendulum | pendulum-ablation | quadcopter | quadcopter-ablation | quadcopter-mass-error | traffic | all")
       ->required();
   s->add_option("--seeds", args->seeds, "Seeds per learner (default 5)")
       ->check(CLI::Range(1, 1000));

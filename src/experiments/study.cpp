@@ -82,16 +82,28 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
     // What each part contributes: PLCBC as recommended against its variants (each differs from
     // configs/rl/pendulum/plcbc.yaml in one setting), and the baselines with the safety filter.
     out.push_back(study("pendulum-ablation", "pendulum", m(200),
-                        {"plcbc", {"plcbc", "plcbc-residual"}, {"plcbc", "plcbc-filter"},
+                        {"plcbc", {"plcbc", "plcbc-residual"}, {"plcbc", "plcbc-no-filter"},
                          {"plcbc", "plcbc-observation-critic"}, "ddpg", {"ddpg", "ddpg-filter"},
                          "td3", {"td3", "td3-filter"}},
                         {0.0}, seeds));
     out.back().figure = "ablation_pendulum.png";
     out.back().title = "Pendulum ablation: the parts of PLCBC and the safety filter";
   }
+  if (want("quadcopter-ablation")) {
+    // The safety filter on the quadcopter, whose MPC model is the plant: PLCBC as recommended
+    // (filter keeping the law's box) against the filter without the box and no filter, and the
+    // baselines with and without the filter.
+    out.push_back(study("quadcopter-ablation", "quadcopter", m(300),
+                        {"plcbc", {"plcbc", "plcbc-no-box"}, {"plcbc", "plcbc-no-filter"}, "ddpg",
+                         {"ddpg", "ddpg-filter"}, "td3", {"td3", "td3-filter"}},
+                        {0.0}, seeds));
+    out.back().figure = "ablation_quadcopter.png";
+    out.back().title = "Quadcopter ablation: the safety filter";
+  }
   if (out.empty()) {
     throw InputError("unknown experiment '" + name +
-                     "' (pendulum, pendulum-ablation, quadcopter, quadcopter-mass-error, traffic, "
+                     "' (pendulum, pendulum-ablation, quadcopter, quadcopter-ablation, "
+                     "quadcopter-mass-error, traffic, "
                      "all)");
   }
   return out;

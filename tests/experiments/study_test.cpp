@@ -18,7 +18,7 @@ namespace {
 
 TEST(Study, PaperSettings) {
   const auto s = make_studies("all", 2);
-  ASSERT_EQ(s.size(), 5u);
+  ASSERT_EQ(s.size(), 6u);
   EXPECT_EQ(s[0].runs.size(), 6u * 2);  // 6 learners x 2 seeds
   EXPECT_EQ(s[0].runs[0].episodes, 200);
   EXPECT_EQ(s[1].runs[0].episodes, 300);
@@ -28,6 +28,10 @@ TEST(Study, PaperSettings) {
   EXPECT_EQ(s[4].runs.size(), 8u * 2);
   EXPECT_EQ(s[4].runs[2].series(false), "plcbc-residual");
   EXPECT_EQ(s[4].runs[2].algo, "plcbc");
+  EXPECT_EQ(s[4].runs[4].series(false), "plcbc-no-filter");
+  // The quadcopter ablation: PLCBC and two filter variants, DDPG and TD3 with and without it.
+  EXPECT_EQ(s[5].runs.size(), 7u * 2);
+  EXPECT_EQ(s[5].runs[0].episodes, 300);
   // The eps = 0 quadcopter runs of Fig. 4 are those of Fig. 3b.
   std::set<std::string> fig3b;
   for (const auto& r : s[1].runs) fig3b.insert(r.dir_name());
@@ -137,7 +141,7 @@ TEST(StudyLaws, EachEnvSolvedOnceAndPassedToTheRunsThatNeedIt) {
                                {"pendulum", "mpc", 0, 1, 3, ""},
                                {"pendulum", "ddpg", 0, 0, 3, ""}};
   prepare_laws(runs, dir.string(), 1);
-  const fs::path law = dir / "laws" / "pendulum.json";
+  const fs::path law = dir / "laws" / "pendulum.bin";
   ASSERT_TRUE(fs::exists(law));
   EXPECT_EQ(runs[0].law_path, law.string());
   EXPECT_EQ(runs[1].law_path, law.string());

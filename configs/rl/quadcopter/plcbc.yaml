@@ -4,8 +4,25 @@
 # (measured on the explicit law: 0.01 / 0.02 keep every state of 2 episodes inside the domain,
 # return ~ -580 as without noise; 0.05 leaves it at 40 % of the steps).
 # kl_sigma 0.02 keeps the KL term's weight as tuned (it followed the exploration noise before).
+#
+# Session 4: the safety filter is on and keeps the predicted states in the law's box
+# (train.filter_box), and a region's first actor steps are warmed up (region_lr_warmup 100).
+# Measured, seed 1, 300 episodes (plcbc train --env quadcopter --algo plcbc --episodes 300
+# --seed 1 --law quad.bin --config X), last evaluations (MPC -542.0), crashes in training:
+#   filter:                        -533 .. -548 over the last 100 episodes, 5 crashes
+#   filter + warm-up 100:          -525 .. -535, 13 crashes
+#   filter + box + warm-up 100:    -541.6 .. -542.1, 0 crashes, 0 violations, mean training
+#                                  return -551.5 (chosen: the MPC's safety and level, kept)
+#   filter + box + lambda 1, previous:  diverges (-11,800 at 40, 16 crashes by 50)
+#   filter, exploration 0.05:      32 crashes in 45 episodes
+# The crashes are position losses (5 m off, ~20 steps after a waypoint switch): the MPC has no
+# position constraint, so the filter without the box cannot prevent them.
 off_policy:
   noise_std: 0.02
   kl_sigma: 0.02
   kl_lambda: 10.0
   kl_reference: initial
+  region_lr_warmup: 100
+train:
+  safety_filter: true
+  filter_box: true

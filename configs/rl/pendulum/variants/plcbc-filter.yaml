@@ -1,3 +1,0 @@
-# PLCBC with the MPC safety filter (control/safety_filter.h) on top of configs/rl/pendulum/plcbc.yaml.
-train:
-  safety_filter: true
