@@ -68,13 +68,15 @@ EnvPolicy implicit_mpc_policy(const Env& env) {
 
 EnvPolicy explicit_law_policy(const std::string& law_path) {
   auto law = std::make_shared<PwaLaw>(load_law(law_path));
-  return [law, law_path](const Env& e) {
+  // The locator that fits the law's size (pwa/locate.h), built once for the whole rollout.
+  auto locator = std::make_shared<const PointLocator>(*law);
+  return [law, locator, law_path](const Env& e) {
     const Eigen::VectorXd x = e.mpc_parameter();
     if (x.size() != law->nx()) {
       throw InputError(law_path + ": the law has " + std::to_string(law->nx()) +
                        " parameters, env '" + e.name() + "' has " + std::to_string(x.size()));
     }
-    const int r = locate_sequential(*law, x);
+    const int r = locator->locate(x);
     if (r == kOutside) {
       std::ostringstream msg;
       msg << law_path << ": state [" << x.transpose() << "] is in no region of the law";
