@@ -171,10 +171,15 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
                         true, ends_ok, ev));
     bool safer = true;
     // Where they happen: from outside the MPC's feasible set the MPC has no plan to keep.
+    // And whether the learnt policy itself still violates (noise-free, last evaluation).
     auto where = [](const SeriesStats& s) {
-      return s.violations_infeasible.n == 0
-                 ? std::string()
-                 : " (" + fmt_ci(s.violations_infeasible) + " from outside the MPC's feasible set)";
+      std::string w;
+      if (s.violations_infeasible.n > 0)
+        w += fmt_ci(s.violations_infeasible) + " from outside the MPC's feasible set";
+      if (s.last_eval_violations.n > 0)
+        w += std::string(w.empty() ? "" : "; ") + "its last policy, noise-free: " +
+             fmt_ci(s.last_eval_violations, 2) + " per episode";
+      return w.empty() ? w : " (" + w + ")";
     };
     std::string sv = "violations per run: PLCBC " + fmt_ci(p->violations) + where(*p);
     for (const auto* b : learners) {

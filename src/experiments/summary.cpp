@@ -87,7 +87,8 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
   SeriesStats st;
   st.series = runs.series;
   st.seeds = static_cast<int>(runs.seeds.size());
-  std::vector<double> first, final_, reach, viol, secs, eval0, eval_last, early, interv, infeas;
+  std::vector<double> first, final_, reach, viol, secs, eval0, eval_last, early, interv, infeas,
+      eval_viol_last;
   std::map<int, std::vector<double>> evals_at;
   for (const auto& t : runs.seeds) {
     const auto& ret = t.column("return");
@@ -113,6 +114,10 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
       double n = 0;
       for (double x : t.column("violations_infeasible")) n += std::isfinite(x) ? x : 0;
       infeas.push_back(n);
+    }
+    if (t.has("eval_violations")) {
+      const auto ev = finite_values(t.column("eval_violations"));
+      if (!ev.empty()) eval_viol_last.push_back(ev.back());
     }
     first.push_back(ret.front());
     const auto evals = finite_values(t.column("eval_return"));
@@ -151,6 +156,7 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
   st.early_terminations = mean_ci95(early);
   st.interventions = mean_ci95(interv);
   st.violations_infeasible = mean_ci95(infeas);
+  st.last_eval_violations = mean_ci95(eval_viol_last);
   for (const auto& [e, v] : evals_at) st.eval_at[e] = mean_ci95(v);
   return st;
 }

@@ -39,6 +39,7 @@ struct SeriesStats {
   MeanCi violations;  // total constraint violations during training, per run
   MeanCi seconds;     // wall time per run
   MeanCi early_terminations;  // training episodes that ended before the time limit (crashes)
+  MeanCi last_eval_violations;   // violations per episode of the last (noise-free) evaluation
   MeanCi violations_infeasible;  // of the violations: from outside the MPC's feasible set
   MeanCi interventions;       // safety filter: actions replaced during training, per run
   std::map<int, MeanCi> eval_at;  // deterministic evaluation before episode e, by e
