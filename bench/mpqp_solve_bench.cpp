@@ -1,8 +1,12 @@
 // Explicit mpQP solve time (best of N) and region count for the shipped configs/*.yaml.
-// Prints one CSV row per case. Usage: mpqp_solve_bench [threads=1] [repeats=3] [config...]
+// Prints one CSV row per case and algorithm.
+// Usage: mpqp_solve_bench [threads=1] [repeats=3] [--algorithm=combinatorial|reference] [config...]
+// Without --algorithm both run, combinatorial first. peak_rss_mb is the process's peak so far
+// (it never decreases): for one algorithm's own peak run it alone with --algorithm.
 // best_cpu_s is the process CPU time of the best run (all threads): on a shared machine it is
 // the figure to compare with the one-core target (mass_spring_2m_n4: ~2,300 regions
 // in under 7 s).
+#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -23,13 +27,32 @@ double cpu_seconds() {
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in kB on Linux
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 1;
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
   std::vector<std::string> configs;
-  for (int i = 3; i < argc; ++i) configs.emplace_back(argv[i]);
+  std::vector<plcbc::MpqpAlgorithm> algorithms = {plcbc::MpqpAlgorithm::Combinatorial,
+                                                  plcbc::MpqpAlgorithm::Reference};
+  for (int i = 3; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--algorithm=", 0) == 0) {
+      const auto a = plcbc::parse_mpqp_algorithm(arg.substr(12));
+      if (!a) {
+        std::fprintf(stderr, "unknown algorithm in %s (combinatorial, reference)\n", arg.c_str());
+        return 2;
+      }
+      algorithms = {*a};
+    } else {
+      configs.push_back(arg);
+    }
+  }
   if (configs.empty()) {
     // The default cases; the quadcopter (several thousand regions in 12-D) is opt-in by name.
     for (const char* name : {"double_integrator_n5", "double_integrator_n10",
@@ -39,13 +62,15 @@ int main(int argc, char** argv) {
     }
   }
   std::printf(
-      "case,nx,nu,horizon,n_vars,n_constraints,threads,status,regions,lps,explored,"
-      "dependent,lower_dimensional,facets,facets_uncovered,best_time_s,best_cpu_s\n");
+      "case,algorithm,nx,nu,horizon,n_vars,n_constraints,threads,status,regions,lps,ldps,"
+      "explored,dependent,lower_dimensional,facets,facets_uncovered,best_time_s,best_cpu_s,"
+      "peak_rss_mb\n");
   for (const std::string& path : configs) {
-    try {
+    for (const plcbc::MpqpAlgorithm algorithm : algorithms) try {
       const plcbc::MpQp qp = plcbc::condense(plcbc::load_problem(path));
       plcbc::MpqpSettings settings;
       settings.threads = threads;
+      settings.algorithm = algorithm;
       double best = 1e300, best_cpu = 1e300;
       plcbc::MpqpInfo info;
       for (int r = 0; r < repeats; ++r) {
@@ -55,11 +80,13 @@ int main(int argc, char** argv) {
         best = std::min(best, sol.info.solve_time_s);
         info = sol.info;
       }
-      std::printf("%s,%d,%d,%d,%d,%d,%d,%s,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.6f,%.6f\n",
-                  std::filesystem::path(path).stem().c_str(), qp.nx, qp.nu, qp.horizon, qp.n_vars(),
-                  qp.n_constraints(), info.threads, plcbc::to_string(info.status), info.n_regions,
-                  info.n_lps, info.n_explored, info.n_dependent, info.n_lower_dimensional,
-                  info.facets, info.facets_uncovered, best, best_cpu);
+      std::printf(
+          "%s,%s,%d,%d,%d,%d,%d,%d,%s,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.6f,%.6f,%.1f\n",
+          std::filesystem::path(path).stem().c_str(), plcbc::to_string(algorithm), qp.nx, qp.nu,
+          qp.horizon, qp.n_vars(), qp.n_constraints(), info.threads,
+          plcbc::to_string(info.status), info.n_regions, info.n_lps, info.n_ldps, info.n_explored,
+          info.n_dependent, info.n_lower_dimensional, info.facets, info.facets_uncovered, best,
+          best_cpu, peak_rss_mb());
       std::fflush(stdout);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: %s\n", path.c_str(), e.what());

@@ -70,6 +70,24 @@ inline constexpr double kLpTolerance = 1e-10;
 /// LP matrix entries below this fraction of their row's largest are round-off and dropped.
 inline constexpr double kRoundOffEntry = 1e-13;
 
+// ---- combinatorial mpQP explorer (mpqp/combinatorial_explorer.h, mpqp/ldp.h) ----
+
+/// A candidate active set has a full-dimensional region if its rows (unit norm, normalised
+/// parameters) tightened by this margin still have a common point: a ball of this radius fits.
+/// Far above the round-off of the slacks (about 1e-15 times their size), and 10 x the facet
+/// explorer's kRadiusRoundOff (its rule is relative to the data; this one is absolute).
+inline constexpr double kFullDimMargin = 1e-9;
+/// NNLS (the LDP's dual): a dual gradient entry below this (times the data's largest entry) is
+/// zero, so the row does not enter the working set.
+inline constexpr double kLdpGradient = 1e-12;
+/// NNLS: the LDP is infeasible when the last residual component is above -kLdpResidual; for a
+/// feasible LDP it is -1 / (1 + |u|^2) <= -1 / (1 + n) in the unit box, far below.
+inline constexpr double kLdpResidual = 1e-10;
+
+/// Facets by LDP (lp::RedundancyTest::Ldp): the LDP's point may violate a row by this much
+/// (far below kRedundancy, the margin by which it must lie beyond the tested row).
+inline constexpr double kLdpFacetFeasibility = 1e-11;
+
 // ---- pwa ----
 
 /// KKT certificate of a region (pwa/kkt_certificate.h): over the whole region every multiplier,

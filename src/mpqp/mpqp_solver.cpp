@@ -10,10 +10,12 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <utility>
 
 #include "common/tolerances.h"
+#include "mpqp/combinatorial_explorer.h"
 #include "mpqp/lp.h"
 #include "mpqp/neighbours.h"
 #include "mpqp/polytope.h"
@@ -38,6 +40,16 @@ const char* to_string(MpqpStatus s) {
       return "infeasible";
   }
   return "unknown";
+}
+
+const char* to_string(MpqpAlgorithm a) {
+  return a == MpqpAlgorithm::Combinatorial ? "combinatorial" : "reference";
+}
+
+std::optional<MpqpAlgorithm> parse_mpqp_algorithm(const std::string& name) {
+  if (name == "combinatorial") return MpqpAlgorithm::Combinatorial;
+  if (name == "reference") return MpqpAlgorithm::Reference;
+  return std::nullopt;
 }
 
 namespace {
@@ -360,6 +372,50 @@ class Explorer {
   std::size_t n_lps_ = 0, n_explored_ = 0;
 };
 
+// The combinatorial explorer from the seeds; its regions built (Chebyshev ball, facets) for
+// the output. Returns the status; fills the counts into info.
+MpqpStatus solve_combinatorial(const ScaledMpqp& sp, const MpqpSettings& settings,
+                               const lp::ChebyshevBall& ball, Clock::time_point t0,
+                               tbb::task_arena& arena, std::vector<ThetaRegion>& found,
+                               MpqpInfo& info, std::size_t& n_lps) {
+  const auto out_of_time = [&] { return seconds_since(t0) > settings.time_limit_s; };
+  CombinatorialResult res;
+  MpqpStatus status = MpqpStatus::Infeasible;  // until a full-dimensional region is found
+  for (int k = 0; k < kSeedTries && res.regions.empty(); ++k) {
+    ActiveSet start;
+    if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
+    res = explore_combinatorial(sp, start, settings, out_of_time, arena);
+    info.n_explored += res.n_explored;
+    info.n_ldps += res.n_ldps;
+    info.n_dependent += res.n_dependent;
+    info.n_empty += res.n_empty;
+    info.n_redirected += res.n_redirected;
+    status = res.status;
+    if (status != MpqpStatus::Solved) break;
+  }
+  if (res.regions.empty() && status == MpqpStatus::Solved) status = MpqpStatus::Infeasible;
+  std::vector<BuildResult> built(res.regions.size());
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, built.size(),
+                      [&](std::size_t i) {
+                      built[i] = build_region(sp, res.regions[i], lp::RedundancyTest::Ldp);
+                    });
+  });
+  for (BuildResult& b : built) {
+    n_lps += b.n_lps;
+    info.n_ldps += b.n_ldps;
+    // A set the LDP found full-dimensional that the LP rule does not (a sliver between the
+    // two tolerances): counted, left out.
+    if (b.status != BuildStatus::Ok) {
+      ++info.n_lower_dimensional;
+      continue;
+    }
+    info.facets += static_cast<std::size_t>(b.region.A.rows());
+    found.push_back(std::move(b.region));
+  }
+  return status;
+}
+
 }  // namespace
 
 MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
@@ -369,37 +425,47 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
   tbb::task_arena arena(threads);
 
   MpqpSolution sol;
+  sol.info.algorithm = settings.algorithm;
   std::size_t n_lps = 0;
   // The one place the info record is filled.
-  auto finish = [&](MpqpStatus status, std::size_t explored) {
+  auto finish = [&](MpqpStatus status) {
     sol.info.status = status;
     sol.info.n_regions = sol.regions.size();
     sol.info.n_lps = n_lps;
-    sol.info.n_explored = explored;
     sol.info.threads = threads;
     sol.info.solve_time_s = seconds_since(t0);
     return sol;
   };
 
   const lp::ChebyshevBall ball = feasible_parameter_ball(sp, n_lps);
-  if (!ball.feasible) return finish(MpqpStatus::EmptyParameterSet, 0);
+  if (!ball.feasible) return finish(MpqpStatus::EmptyParameterSet);
 
-  Explorer explorer(sp, settings, t0, arena);
+  std::vector<ThetaRegion> combinatorial_regions;
+  std::optional<Explorer> explorer;
   MpqpStatus status = MpqpStatus::Infeasible;  // until a full-dimensional region is found
-  for (int k = 0; k < kSeedTries && explorer.regions().empty(); ++k) {
-    ActiveSet start;
-    if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
-    status = explorer.run(start);
-    if (status != MpqpStatus::Solved) break;
-  }
-  if (explorer.regions().empty() && status == MpqpStatus::Solved) status = MpqpStatus::Infeasible;
-  n_lps += explorer.n_lps();
-  explorer.count_discards(sol.info);
-  if (status == MpqpStatus::Solved && explorer.check_facets(sol.info) > 0) {
-    status = MpqpStatus::Incomplete;
+  if (settings.algorithm == MpqpAlgorithm::Combinatorial) {
+    status = solve_combinatorial(sp, settings, ball, t0, arena, combinatorial_regions, sol.info,
+                                 n_lps);
+  } else {
+    explorer.emplace(sp, settings, t0, arena);
+    for (int k = 0; k < kSeedTries && explorer->regions().empty(); ++k) {
+      ActiveSet start;
+      if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
+      status = explorer->run(start);
+      if (status != MpqpStatus::Solved) break;
+    }
+    if (explorer->regions().empty() && status == MpqpStatus::Solved) {
+      status = MpqpStatus::Infeasible;
+    }
+    n_lps += explorer->n_lps();
+    sol.info.n_explored = explorer->n_explored();
+    explorer->count_discards(sol.info);
+    if (status == MpqpStatus::Solved && explorer->check_facets(sol.info) > 0) {
+      status = MpqpStatus::Incomplete;
+    }
   }
 
-  std::vector<ThetaRegion>& found = explorer.regions();
+  std::vector<ThetaRegion>& found = explorer ? explorer->regions() : combinatorial_regions;
   sol.regions.resize(found.size());
   std::vector<std::size_t> lps(found.size(), 0);
   arena.execute([&] {
@@ -410,7 +476,7 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
   std::sort(
       sol.regions.begin(), sol.regions.end(),
       [](const CriticalRegion& a, const CriticalRegion& b) { return a.active_set < b.active_set; });
-  return finish(status, explorer.n_explored());
+  return finish(status);
 }
 
 }  // namespace plcbc

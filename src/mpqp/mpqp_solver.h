@@ -1,5 +1,7 @@
 #pragma once
 #include <cstddef>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "control/condense.h"
@@ -8,8 +10,19 @@
 
 namespace plcbc {
 
+/// The explorer behind solve_mpqp (docs/mpqp.md).
+///  Combinatorial: active sets that differ by one row, each tested by one least-distance
+///    problem in the parameter space (ParametricDAQP-style); facets only for the output.
+///  Reference: the facet-crossing explorer (Chebyshev LP, facets by LP, a step across each
+///    facet), kept to cross-check the other.
+enum class MpqpAlgorithm { Combinatorial, Reference };
+const char* to_string(MpqpAlgorithm a);
+/// "combinatorial" or "reference"; nullopt for anything else.
+std::optional<MpqpAlgorithm> parse_mpqp_algorithm(const std::string& name);
+
 /// Every knob of the explicit solver, with its default.
 struct MpqpSettings {
+  MpqpAlgorithm algorithm = MpqpAlgorithm::Reference;
   int threads = 0;                       // worker threads; 0 = all cores (result is the same)
   double time_limit_s = 600;             // exceeded -> MpqpStatus::TimeLimit
   std::size_t region_limit = 1'000'000;  // exceeded -> MpqpStatus::RegionLimit
@@ -33,6 +46,8 @@ struct MpqpInfo {
   double solve_time_s = 0.0;
   std::size_t n_regions = 0;
   std::size_t n_lps = 0;       // LPs solved (Chebyshev, redundancy, feasibility)
+  std::size_t n_ldps = 0;      // least-distance problems (combinatorial explorer)
+  MpqpAlgorithm algorithm = MpqpAlgorithm::Reference;
   std::size_t n_explored = 0;  // candidate active sets examined
   int threads = 1;
   // Every examined candidate that gave no region, by reason (n_explored = n_regions + these).
@@ -40,7 +55,8 @@ struct MpqpInfo {
   std::size_t n_lower_dimensional = 0;  // region without interior (lp::has_interior)
   std::size_t n_empty = 0;              // region empty
   std::size_t n_redirected = 0;         // weakly active rows: the same region has a smaller name
-  // The facet-completeness check, one entry per facet of every region.
+  // The facet-completeness check, one entry per facet of every region (reference explorer;
+  // the combinatorial one fills `facets` only: its completeness is the exhausted graph).
   std::size_t facets = 0;
   std::size_t facets_box = 0;         // a row of the parameter box, or ending at the box
   std::size_t facets_infeasible = 0;  // border of the feasible set: the QP is infeasible across

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/tolerances.h"
+#include "mpqp/ldp.h"
 #include "mpqp/lp.h"
 
 namespace plcbc::lp {
@@ -116,9 +117,46 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
   return ball.radius > radius_round_off * data;
 }
 
-Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
-                   const Eigen::VectorXd& center, std::size_t& n_lps, double redundancy) {
+// The rows left unknown by ray shooting, each decided by one LDP over the rows not yet found
+// redundant: a point beyond row i (by `redundancy`) and inside the others proves a facet, and
+// the segment from the centre to it crosses row i in its facet's relative interior.
+static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                   const Eigen::VectorXd& center, double redundancy, std::vector<char>& state,
+                   std::vector<Eigen::VectorXd>& point, std::size_t& n_ldps, char unknown,
+                   char facet, char redundant) {
   const Eigen::Index m = H.rows();
+  const Eigen::VectorXd slack = k - H * center;
+  Eigen::MatrixXd M(m, H.cols());
+  Eigen::VectorXd d(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    if (state[si] != unknown) continue;
+    Eigen::Index rows = 0;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (j == i || state[static_cast<std::size_t>(j)] == redundant) continue;
+      M.row(rows) = H.row(j);
+      d[rows++] = k[j];
+    }
+    M.row(rows) = -H.row(i);
+    d[rows++] = -(k[i] + redundancy);
+    ++n_ldps;
+    const ldp::LdpResult r =
+        ldp::solve_ldp(M.topRows(rows), d.head(rows), tol::kLdpFacetFeasibility);
+    if (r.status != ldp::LdpStatus::Optimal) {
+      state[si] = redundant;
+      continue;
+    }
+    state[si] = facet;
+    const double alpha = slack[i] / (H.row(i).dot(r.u) - H.row(i).dot(center));
+    point[si] = center + alpha * (r.u - center);
+  }
+}
+
+Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                   const Eigen::VectorXd& center, std::size_t& n_lps, double redundancy,
+                   RedundancyTest test) {
+  const Eigen::Index m = H.rows();
+  Facets out;
   const Eigen::VectorXd slack = k - H * center;
   const Eigen::MatrixXd rates = H * H.transpose();  // column i: H d for the ray d = H_i'
   enum : char { kUnknown, kFacet, kRedundant };
@@ -139,7 +177,10 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   // from the centre to x* crosses row i in the relative interior of its facet.
   int n_unknown = 0;
   for (char s : state) n_unknown += (s == kUnknown);
-  if (n_unknown > 0) {
+  if (n_unknown > 0 && test == RedundancyTest::Ldp) {
+    facets_by_ldp(H, k, center, redundancy, state, point, out.n_ldps, kUnknown, kFacet,
+                  kRedundant);
+  } else if (n_unknown > 0) {
     PolytopeLp lp(H, k);
     const Eigen::Index n = H.cols();
     if (n_unknown > 2 * n) {
@@ -185,7 +226,6 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
       }
     }
   }
-  Facets out;
   for (Eigen::Index i = 0; i < m; ++i) {
     if (state[static_cast<std::size_t>(i)] != kFacet) continue;
     out.rows.push_back(static_cast<int>(i));

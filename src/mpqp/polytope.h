@@ -32,13 +32,18 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
 /// redundant iff max { H_i x : x in P without row i } <= k_i + `redundancy`. Rows are
 /// first certified as facets for free by shooting rays from the centre (a row that a ray hits
 /// first, alone, is a facet); the rest take one warm-started LP each.
+/// The rest are decided by LP (maximise H_i x with row i relaxed, CLP) or by a least-distance
+/// problem (is {H_j x <= k_j (j != i), H_i x >= k_i + redundancy} non-empty? mpqp/ldp.h; the
+/// same rule, counted in n_ldps; the combinatorial explorer's choice).
+enum class RedundancyTest { Lp, Ldp };
 struct Facets {
   std::vector<int> rows;                // indices of the non-redundant rows, ascending
   std::vector<Eigen::VectorXd> points;  // per row: a point in the relative interior of the facet
+  std::size_t n_ldps = 0;               // RedundancyTest::Ldp: the LDPs solved
 };
 Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
                    const Eigen::VectorXd& center, std::size_t& n_lps,
-                   double redundancy = tol::kRedundancy);
+                   double redundancy = tol::kRedundancy, RedundancyTest test = RedundancyTest::Lp);
 
 /// Indices of the rows of H that are not redundant in {x : H x <= k, lo <= x <= hi}; empty if
 /// the set has no interior. Rows may have any norm (zero rows are redundant or make P empty).

@@ -12,45 +12,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The affine KKT maps of an active set, as functions of [1; theta]:
-//   y(theta) = Y [1; theta]  (z = L^{-T} y),   lambda_A(theta) = Lam [1; theta].
-// With Ghat_A' = Q1 R: lambda = -(R'R)^{-1} b_A(theta) and y = Q1 R^{-T} b_A(theta).
-struct ActiveMaps {
-  bool independent = false;
-  Eigen::MatrixXd Y, Lam;
-};
-
-ActiveMaps active_maps(const ScaledMpqp& sp, const std::vector<int>& active) {
-  const Eigen::Index nv = sp.n_vars(), n = sp.n_params(),
-                     a = static_cast<Eigen::Index>(active.size());
-  ActiveMaps m;
-  if (a == 0) {
-    m.independent = true;
-    m.Y = Eigen::MatrixXd::Zero(nv, 1 + n);
-    m.Lam.resize(0, 1 + n);
-    return m;
-  }
-  if (a > nv) return m;
-  Eigen::MatrixXd GAt(nv, a), Bw(a, 1 + n);
-  for (Eigen::Index r = 0; r < a; ++r) {
-    const int i = active[static_cast<std::size_t>(r)];
-    GAt.col(r) = sp.Ghat.row(i).transpose();
-    Bw(r, 0) = sp.w[i];
-    Bw.row(r).tail(n) = sp.S.row(i);
-  }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> rank_qr(GAt);
-  rank_qr.setThreshold(sp.tol.rank_relative);
-  if (rank_qr.rank() < a) return m;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(GAt);
-  const auto R = qr.matrixQR().topLeftCorner(a, a).triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd X = R.transpose().solve(Bw);
-  m.Y = qr.householderQ() *
-        (Eigen::MatrixXd(nv, 1 + n) << X, Eigen::MatrixXd::Zero(nv - a, 1 + n)).finished();
-  m.Lam = -R.solve(X);
-  m.independent = true;
-  return m;
-}
-
 struct RawRows {
   std::vector<Eigen::VectorXd> h;
   std::vector<double> k;
@@ -83,7 +44,41 @@ bool add_row(RawRows& rows, const Eigen::VectorXd& h, double k, RowTag tag, doub
 
 }  // namespace
 
-BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active) {
+ActiveMaps active_maps(const ScaledMpqp& sp, const std::vector<int>& active) {
+  const Eigen::Index nv = sp.n_vars(), n = sp.n_params(),
+                     a = static_cast<Eigen::Index>(active.size());
+  ActiveMaps m;
+  if (a == 0) {
+    m.independent = true;
+    m.Y = Eigen::MatrixXd::Zero(nv, 1 + n);
+    m.Lam.resize(0, 1 + n);
+    return m;
+  }
+  if (a > nv) return m;
+  Eigen::MatrixXd GAt(nv, a), Bw(a, 1 + n);
+  for (Eigen::Index r = 0; r < a; ++r) {
+    const int i = active[static_cast<std::size_t>(r)];
+    GAt.col(r) = sp.Ghat.row(i).transpose();
+    Bw(r, 0) = sp.w[i];
+    Bw.row(r).tail(n) = sp.S.row(i);
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> rank_qr(GAt);
+  rank_qr.setThreshold(sp.tol.rank_relative);
+  if (rank_qr.rank() < a) return m;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(GAt);
+  const auto R = qr.matrixQR().topLeftCorner(a, a).triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd X = R.transpose().solve(Bw);
+  m.Y = qr.householderQ() *
+        (Eigen::MatrixXd(nv, 1 + n) << X, Eigen::MatrixXd::Zero(nv - a, 1 + n)).finished();
+  m.Lam = -R.solve(X);
+  m.independent = true;
+  return m;
+}
+
+double dual_zero_scale(const ScaledMpqp& sp) { return std::max(1.0, sp.H.cwiseAbs().maxCoeff()); }
+
+BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active,
+                         lp::RedundancyTest test) {
   BuildResult out;
   const ActiveMaps maps = active_maps(sp, active);
   if (!maps.independent) {
@@ -93,7 +88,7 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active) {
   const Eigen::Index n = sp.n_params(), nc = sp.n_rows();
   // Weakly active rows: a multiplier that is identically zero means the same region (and law)
   // belongs to the active set without that row; redirect there so each region has one name.
-  const double dual_scale = std::max(1.0, sp.H.cwiseAbs().maxCoeff());
+  const double dual_scale = dual_zero_scale(sp);
   std::vector<int> strong;
   for (std::size_t r = 0; r < active.size(); ++r) {
     if (maps.Lam.row(static_cast<Eigen::Index>(r)).norm() > sp.tol.dual * dual_scale) {
@@ -149,7 +144,9 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active) {
     out.status = BuildStatus::LowerDimensional;
     return out;
   }
-  const lp::Facets facets = lp::find_facets(A, b, ball.center, out.n_lps, sp.tol.redundancy);
+  const lp::Facets facets =
+      lp::find_facets(A, b, ball.center, out.n_lps, sp.tol.redundancy, test);
+  out.n_ldps = facets.n_ldps;
 
   ThetaRegion& reg = out.region;
   reg.active = active;
@@ -181,7 +178,7 @@ KktPoint kkt_at(const ScaledMpqp& sp, const std::vector<int>& active,
   one_theta << 1.0, theta;
   out.z = sp.L_inv_t * (maps.Y * one_theta);
   out.lambda = maps.Lam * one_theta;
-  const double dual_scale = std::max(1.0, sp.H.cwiseAbs().maxCoeff());
+  const double dual_scale = dual_zero_scale(sp);
   const bool dual_ok = out.lambda.size() == 0 || out.lambda.minCoeff() >= -sp.tol.dual * dual_scale;
   const Eigen::VectorXd viol = sp.G * out.z - sp.w - sp.S * theta;
   out.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= sp.tol.primal_feasibility);

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "mpqp/polytope.h"
 #include "mpqp/scaled_mpqp.h"
 
 namespace plcbc {
@@ -30,6 +31,19 @@ struct ThetaRegion {
   double radius = 0.0;
 };
 
+/// The affine KKT maps of an active set, as functions of [1; theta]:
+///   y(theta) = Y [1; theta]  (z = L^{-T} y),   lambda_A(theta) = Lam [1; theta].
+/// With Ghat_A' = Q1 R: lambda = -(R'R)^{-1} b_A(theta) and y = Q1 R^{-T} b_A(theta).
+/// independent is false if the rows are more than nv or dependent (tolerances.rank_relative).
+struct ActiveMaps {
+  bool independent = false;
+  Eigen::MatrixXd Y, Lam;
+};
+ActiveMaps active_maps(const ScaledMpqp& sp, const std::vector<int>& active);
+
+/// A multiplier row whose norm is at most tolerances.dual times this is zero (weakly active).
+double dual_zero_scale(const ScaledMpqp& sp);
+
 /// Dependent: the active rows are linearly dependent (LICQ fails) or more than nv.
 /// Empty / LowerDimensional: no region (lp::has_interior, the scale-free tol::kRadiusRoundOff).
 /// Redirect: some active row has a multiplier that is zero on the whole region (weakly active);
@@ -41,9 +55,12 @@ struct BuildResult {
   ThetaRegion region;         // Ok only
   std::vector<int> redirect;  // Redirect only
   std::size_t n_lps = 0;
+  std::size_t n_ldps = 0;
 };
 
-BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active);
+/// `test`: how the facets are told from the redundant rows (lp::find_facets).
+BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active,
+                         lp::RedundancyTest test = lp::RedundancyTest::Lp);
 
 /// The KKT solution of active set `active` at the point theta: z, the multipliers, and whether
 /// it is optimal there (independent rows, lambda >= -kDual, every row primal feasible).

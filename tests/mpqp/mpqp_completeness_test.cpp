@@ -9,6 +9,7 @@
 #include "brute_force_oracle.h"
 #include "control/condense.h"
 #include "control/problem_yaml.h"
+#include "cross_check.h"
 #include "mpqp/mpqp_solver.h"
 #include "mpqp/polytope.h"
 #include "sampling_check.h"
@@ -35,7 +36,7 @@ TEST(MpqpCompleteness, SliverIsKeptWhateverTheBoxScale) {
   // w = 1e-6: in the solver's normalised box the sliver's radius is w / (2L) = 5e-7, 5e-8 and
   // 5e-10; the former absolute rule (1e-7) dropped the last two and left a hole at x = 0.
   for (double L : {1.0, 10.0, 1000.0}) {
-    const MpqpSolution sol = solve_mpqp(sliver_problem(1e-6, L));
+    const MpqpSolution sol = testing::solve_cross_checked(sliver_problem(1e-6, L));
     ASSERT_EQ(sol.info.status, MpqpStatus::Solved) << "L = " << L;
     ASSERT_EQ(sol.regions.size(), 3u) << "L = " << L;
     const CriticalRegion& mid = sol.regions[0];  // active set {} sorts first
@@ -78,7 +79,7 @@ TEST(MpqpCompleteness, DiscardedCandidatesAreCounted) {
   qp.E << 1, 0, 0, 1, 0, 0;
   qp.theta_min = -Eigen::Vector2d::Ones();
   qp.theta_max = Eigen::Vector2d::Ones();
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   const MpqpInfo& i = sol.info;
   EXPECT_GE(i.n_dependent, 1u);  // {0, 1}
@@ -97,7 +98,7 @@ TEST(MpqpCompleteness, FacetCheckReportsTheHolesOfTheFirstExplorer) {
   MpqpSettings s;
   s.threads = 1;
   s.search_thin_regions = false;
-  const MpqpSolution sol = solve_mpqp(qp, s);
+  const MpqpSolution sol = testing::solve_cross_checked(qp, s);
   EXPECT_EQ(sol.info.status, MpqpStatus::Incomplete);
   EXPECT_GT(sol.info.facets_uncovered, 0u);
   EXPECT_EQ(sol.info.facets, sol.info.facets_box + sol.info.facets_infeasible +
@@ -114,13 +115,13 @@ TEST(MpqpCompleteness, SolverTolerancesAreSettings) {
   qp.f = Eigen::VectorXd::Constant(1, -0.5);
   MpqpSettings s;
   s.tolerances.radius_round_off = 1e-3;
-  const MpqpSolution loose = solve_mpqp(qp, s);
+  const MpqpSolution loose = testing::solve_cross_checked(qp, s);
   EXPECT_LT(loose.regions.size(), 3u);
   EXPECT_GE(loose.info.n_lower_dimensional, 1u);
   EXPECT_EQ(loose.info.status, MpqpStatus::Incomplete);  // the facets around the lost sliver
   s = MpqpSettings{};
   s.tolerances.facet_step = 1e-8;
-  const MpqpSolution small_step = solve_mpqp(qp, s);
+  const MpqpSolution small_step = testing::solve_cross_checked(qp, s);
   EXPECT_EQ(small_step.info.status, MpqpStatus::Solved);
   EXPECT_EQ(small_step.regions.size(), 3u);
 }
@@ -140,7 +141,7 @@ TEST(MpqpCompleteness, HeldOutMassSpringOneInputHasEveryOracleRegion) {
                                         "/tests/mpqp/fixtures/mass_spring_2m1u_n5.yaml"));
   MpqpSettings s;
   s.threads = 1;
-  const MpqpSolution sol = solve_mpqp(qp, s);
+  const MpqpSolution sol = testing::solve_cross_checked(qp, s);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   EXPECT_EQ(sol.info.facets_uncovered, 0u);
   const testing::OracleResult oracle = testing::brute_force_regions(qp, qp.n_vars(), 1e-12);

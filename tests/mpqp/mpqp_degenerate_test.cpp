@@ -1,6 +1,7 @@
 // Degenerate mpQPs: LICQ failures, weakly active constraints, lower-dimensional regions.
 #include <gtest/gtest.h>
 
+#include "cross_check.h"
 #include "mpqp/mpqp_solver.h"
 #include "mpqp/region_builder.h"
 #include "mpqp/scaled_mpqp.h"
@@ -30,7 +31,7 @@ TEST(MpqpDegenerate, DuplicateRowsAreOneConstraint) {
   qp.E = Eigen::MatrixXd::Zero(4, 1);
   qp.theta_min = Eigen::VectorXd::Constant(1, -2.0);
   qp.theta_max = Eigen::VectorXd::Constant(1, 2.0);
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   ASSERT_EQ(sol.regions.size(), 3u);
   EXPECT_EQ(sol.regions[0].active_set, std::vector<int>{});
@@ -56,7 +57,7 @@ TEST(MpqpDegenerate, MoreActiveRowsThanVariablesOnASharedFacet) {
   qp.theta_max = Eigen::Vector2d::Ones();
   const ScaledMpqp sp = scale_mpqp(qp);
   EXPECT_EQ(build_region(sp, {0, 1}).status, BuildStatus::Dependent);
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   ASSERT_EQ(sol.regions.size(), 2u);
   EXPECT_EQ(sol.regions[0].active_set, std::vector<int>{0});
@@ -83,7 +84,7 @@ TEST(MpqpDegenerate, WeaklyActiveConstraintIsNotPartOfAnyActiveSet) {
   EXPECT_TRUE(weak.redirect.empty());
   EXPECT_EQ(build_region(sp, {0, 2}).redirect, std::vector<int>{0});
 
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   ASSERT_EQ(sol.regions.size(), 3u);
   for (const CriticalRegion& r : sol.regions) {
@@ -105,7 +106,7 @@ TEST(MpqpDegenerate, LowerDimensionalRegionsAreDropped) {
   qp.theta_max = Eigen::VectorXd::Constant(1, 1.0);
   const ScaledMpqp sp = scale_mpqp(qp);
   EXPECT_EQ(build_region(sp, {0}).status, BuildStatus::LowerDimensional);
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.regions.size(), 1u);
   EXPECT_TRUE(sol.regions[0].active_set.empty());
   EXPECT_EQ(sol.regions[0].n_constraints(), 2);  // both rows are box facets
@@ -126,7 +127,7 @@ TEST(MpqpDegenerate, PrimalDegenerateVertexInTwoParameters) {
   qp.E << 1, 0, 0, 1, -0.5, -0.5;  // u <= 1 + x1, u <= 1 + x2, u <= 1 - (x1 + x2) / 2
   qp.theta_min = -Eigen::Vector2d::Ones() * 0.9;
   qp.theta_max = Eigen::Vector2d::Ones() * 0.9;
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   EXPECT_EQ(sol.regions.size(), 3u);
   expect_exact_cover(qp, sol, 15);

@@ -3,6 +3,7 @@
 
 #include "control/condense.h"
 #include "control/mpc_problem.h"
+#include "cross_check.h"
 #include "mpqp/mpqp_solver.h"
 #include "sampling_check.h"
 
@@ -35,7 +36,7 @@ TEST(MpqpDoubleIntegrator, HorizonFiveMatchesTheOnlineQp) {
   const MpQp qp = condense(double_integrator(5));
   MpqpSettings s;
   s.threads = 1;
-  const MpqpSolution sol = solve_mpqp(qp, s);
+  const MpqpSolution sol = testing::solve_cross_checked(qp, s);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   const testing::SampleReport rep = testing::sample_check(qp, sol, 40000, 5);
   EXPECT_EQ(rep.holes, 0);

@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "cross_check.h"
 #include "mpqp/mpqp_solver.h"
 #include "sampling_check.h"
 
@@ -36,7 +37,7 @@ class RandomMpqp : public ::testing::TestWithParam<unsigned> {};
 TEST_P(RandomMpqp, NoHolesNoOverlapsExactLaw) {
   const unsigned seed = GetParam();
   const MpQp qp = random_mpqp(seed, 3 + static_cast<int>(seed % 2), 2, 10);
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   ASSERT_GT(sol.regions.size(), 1u);
   const testing::SampleReport rep = testing::sample_check(qp, sol, 3000, 1000 + seed);
@@ -59,7 +60,7 @@ INSTANTIATE_TEST_SUITE_P(Seeds, RandomMpqp, ::testing::Range(1u, 9u));
 
 TEST(RandomMpqp, ThreeParameters) {
   const MpQp qp = random_mpqp(42, 4, 3, 12);
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   const testing::SampleReport rep = testing::sample_check(qp, sol, 3000, 7);
   EXPECT_EQ(rep.holes, 0);
@@ -72,7 +73,7 @@ TEST(RandomMpqp, SameRegionsForAnyThreadCount) {
   MpqpSettings one, two;
   one.threads = 1;
   two.threads = 2;
-  const MpqpSolution a = solve_mpqp(qp, one), b = solve_mpqp(qp, two), c = solve_mpqp(qp, two);
+  const MpqpSolution a = testing::solve_cross_checked(qp, one), b = testing::solve_cross_checked(qp, two), c = testing::solve_cross_checked(qp, two);
   EXPECT_EQ(a.info.threads, 1);
   EXPECT_EQ(b.info.threads, 2);
   ASSERT_EQ(a.regions.size(), b.regions.size());

@@ -8,6 +8,7 @@
 
 #include "control/condense.h"
 #include "control/problem_yaml.h"
+#include "cross_check.h"
 #include "mpqp/mpqp_solver.h"
 #include "mpqp/region_builder.h"
 #include "mpqp/scaled_mpqp.h"
@@ -22,7 +23,7 @@ TEST(MpqpRoundOff, QuadcopterHorizonOneIsSolvedCompletely) {
   const MpQp qp = condense(p);
   MpqpSettings s;
   s.threads = 1;
-  const MpqpSolution sol = solve_mpqp(qp, s);
+  const MpqpSolution sol = testing::solve_cross_checked(qp, s);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   ASSERT_GT(sol.regions.size(), 1u);
   const testing::SampleReport rep = testing::sample_check(qp, sol, 3000, 11);

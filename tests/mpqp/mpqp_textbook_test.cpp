@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "common/errors.h"
+#include "cross_check.h"
 #include "mpqp/mpqp_solver.h"
 #include "sampling_check.h"
 
@@ -34,7 +35,7 @@ void interval(const CriticalRegion& r, double& lo, double& hi) {
 }
 
 TEST(MpqpTextbook, OneDimensionalClipHasThreeKnownRegions) {
-  const MpqpSolution sol = solve_mpqp(clip_problem());
+  const MpqpSolution sol = testing::solve_cross_checked(clip_problem());
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   ASSERT_EQ(sol.regions.size(), 3u);
   EXPECT_EQ(sol.info.n_regions, 3u);
@@ -61,7 +62,7 @@ TEST(MpqpTextbook, OneDimensionalClipHasThreeKnownRegions) {
 TEST(MpqpTextbook, RegionsTouchingTheBoxKeepBoxFacetsOnly) {
   // The outer regions end at the box (x = +-2): that box row is a facet and is kept; the
   // middle region never reaches the box, so no box row is kept there.
-  const MpqpSolution sol = solve_mpqp(clip_problem());
+  const MpqpSolution sol = testing::solve_cross_checked(clip_problem());
   ASSERT_EQ(sol.regions.size(), 3u);
   const CriticalRegion& left = sol.regions[1];
   bool has_box_row = false;
@@ -82,7 +83,7 @@ TEST(MpqpTextbook, ParameterDependentBoundAndDrift) {
   qp.E = Eigen::MatrixXd::Constant(1, 1, 0.25);
   qp.theta_min = Eigen::VectorXd::Constant(1, -3.0);
   qp.theta_max = Eigen::VectorXd::Constant(1, 3.0);
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.regions.size(), 2u);
   // Unconstrained u = -x - 0.5 is feasible iff -x - 0.5 <= 0.5 + 0.25 x iff x >= -0.8.
   double lo, hi;
@@ -102,7 +103,7 @@ TEST(MpqpTextbook, EmptyParameterSetIsAStatus) {
   qp.G << 1, -1;
   qp.W = Eigen::Vector2d(-10, 1);
   qp.E = Eigen::Vector2d(1, 0);
-  const MpqpSolution sol = solve_mpqp(qp);
+  const MpqpSolution sol = testing::solve_cross_checked(qp);
   EXPECT_EQ(sol.info.status, MpqpStatus::EmptyParameterSet);
   EXPECT_TRUE(sol.regions.empty());
   EXPECT_EQ(sol.info.n_regions, 0u);
@@ -112,24 +113,24 @@ TEST(MpqpTextbook, EmptyParameterSetIsAStatus) {
 TEST(MpqpTextbook, BadInputIsAnInputError) {
   MpQp qp = clip_problem();
   qp.H(0, 0) = -1.0;
-  EXPECT_THROW(solve_mpqp(qp), InputError);
+  EXPECT_THROW(testing::solve_cross_checked(qp), InputError);
   qp = clip_problem();
   qp.theta_max[0] = -3.0;
-  EXPECT_THROW(solve_mpqp(qp), InputError);
+  EXPECT_THROW(testing::solve_cross_checked(qp), InputError);
   qp = clip_problem();
   qp.W.resize(3);
-  EXPECT_THROW(solve_mpqp(qp), InputError);
+  EXPECT_THROW(testing::solve_cross_checked(qp), InputError);
 }
 
 TEST(MpqpTextbook, LimitsAreStatuses) {
   MpqpSettings s;
   s.region_limit = 1;
-  MpqpSolution sol = solve_mpqp(clip_problem(), s);
+  MpqpSolution sol = testing::solve_cross_checked(clip_problem(), s);
   EXPECT_EQ(sol.info.status, MpqpStatus::RegionLimit);
   EXPECT_EQ(sol.regions.size(), 1u);
   s = MpqpSettings{};
   s.time_limit_s = 0.0;
-  sol = solve_mpqp(clip_problem(), s);
+  sol = testing::solve_cross_checked(clip_problem(), s);
   EXPECT_EQ(sol.info.status, MpqpStatus::TimeLimit);
 }
 

@@ -1,0 +1,55 @@
+#pragma once
+#include <cstddef>
+#include <tbb/task_arena.h>
+
+#include <functional>
+#include <vector>
+
+#include "mpqp/mpqp_solver.h"
+#include "mpqp/scaled_mpqp.h"
+
+
+namespace plcbc {
+
+/// What one candidate active set is (the combinatorial explorer's test of a node).
+enum class CandidateKind {
+  Dependent,  // more rows than nv, or linearly dependent (LICQ fails): not a region
+  Empty,      // its region holds no ball of radius tolerances.full_dim_margin
+  Region,     // a full-dimensional critical region, every active row strongly active
+  Redirect,   // full-dimensional, but some multiplier is zero on it: the region of `strong`
+};
+
+struct Candidate {
+  CandidateKind kind = CandidateKind::Empty;
+  std::vector<int> strong;  // Redirect: the set without the weakly active rows
+  /// Dependent: the rows whose removal can make the set independent - those of its one linear
+  /// dependency (a circuit), or every row if the set has more than one dependency.
+  std::vector<int> circuit;
+  std::size_t n_ldps = 0;
+};
+
+/// Classifies active set `active` (ascending rows of sp) with the affine KKT maps and one
+/// least-distance problem in the parameter space: lambda_A(theta) >= 0, the inactive rows
+/// feasible and the box, each tightened by the margin (no facets, no redundancy removal).
+Candidate classify_candidate(const ScaledMpqp& sp, const std::vector<int>& active);
+
+struct CombinatorialResult {
+  MpqpStatus status = MpqpStatus::Solved;  // Solved (graph exhausted), TimeLimit, RegionLimit
+  std::vector<std::vector<int>> regions;   // active sets of the regions, in discovery order
+  std::size_t n_explored = 0, n_ldps = 0, n_dependent = 0, n_empty = 0, n_redirected = 0;
+};
+
+/// Explores the graph whose nodes are active sets and whose edges join sets that differ in
+/// one row (ParametricDAQP, Arnstrom & Axehill, CDC 2024), from `start`: a region or a
+/// weakly active set leads to all its subsets by one row and all its supersets by one row
+/// (except adding a row whose opposite row - G_j = -G_i - is in the set, or a row with G_i = 0,
+/// which are dependent); a dependent set leads to the subsets that drop a row of its
+/// dependency (the others stay dependent); an empty set leads nowhere.
+/// Breadth-first by levels; a level is classified in parallel in `arena` and merged in order,
+/// and the next level is sorted, so the result is the same for any thread count.
+CombinatorialResult explore_combinatorial(const ScaledMpqp& sp, const std::vector<int>& start,
+                                          const MpqpSettings& settings,
+                                          const std::function<bool()>& out_of_time,
+                                          tbb::task_arena& arena);
+
+}  // namespace plcbc
