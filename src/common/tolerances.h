@@ -72,11 +72,9 @@ inline constexpr double kRoundOffEntry = 1e-13;
 
 // ---- combinatorial mpQP explorer (mpqp/combinatorial_explorer.h, mpqp/ldp.h) ----
 
-/// A candidate active set has a full-dimensional region if its rows (unit norm, normalised
-/// parameters) tightened by this margin still have a common point: a ball of this radius fits.
-/// Far above the round-off of the slacks (about 1e-15 times their size), and 10 x the facet
-/// explorer's kRadiusRoundOff (its rule is relative to the data; this one is absolute).
-inline constexpr double kFullDimMargin = 1e-9;
+/// (The combinatorial explorer's full-dimensional test reuses kRadiusRoundOff: a candidate's
+/// region is full-dimensional if its rows, each tightened by kRadiusRoundOff * (|d_i| +
+/// |M_i|_1) - the bound of the reference's rule with |centre| <= 1 in the box -, still meet.)
 /// NNLS (the LDP's dual): a dual gradient entry below this (times the data's largest entry) is
 /// zero, so the row does not enter the working set.
 inline constexpr double kLdpGradient = 1e-12;

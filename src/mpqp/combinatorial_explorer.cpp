@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 #include <utility>
 
 #include "common/tolerances.h"
@@ -100,10 +99,17 @@ Candidate classify_candidate(const ScaledMpqp& sp, const std::vector<int>& activ
     M(m, j) = -1.0;
     d[m++] = 1.0;
   }
-  const double margin = sp.tol.full_dim_margin;
-  const Eigen::VectorXd tight = d.head(m).array() - margin;
+  // Full-dimensional: a point with slack above the round-off of each row's numbers (the
+  // reference's lp::has_interior rule, bounded with |theta| <= 1).
+  Eigen::VectorXd tight(m);
+  double smallest = 1.0;
+  for (Eigen::Index r = 0; r < m; ++r) {
+    const double margin = sp.tol.radius_round_off * (std::abs(d[r]) + M.row(r).lpNorm<1>());
+    tight[r] = d[r] - margin;
+    smallest = std::min(smallest, margin);
+  }
   ++out.n_ldps;
-  const ldp::LdpResult r = ldp::solve_ldp(M.topRows(m), tight, 0.5 * margin);
+  const ldp::LdpResult r = ldp::solve_ldp(M.topRows(m), tight, 0.5 * smallest);
   if (r.status != ldp::LdpStatus::Optimal) {
     out.kind = CandidateKind::Empty;
     return out;
@@ -112,117 +118,93 @@ Candidate classify_candidate(const ScaledMpqp& sp, const std::vector<int>& activ
   return out;
 }
 
-namespace {
-
-class Explorer {
- public:
-  Explorer(const ScaledMpqp& sp, const MpqpSettings& settings) : sp_(sp), settings_(settings) {
-    const Eigen::Index nc = sp.n_rows();
-    opposite_.resize(static_cast<std::size_t>(nc));
-    movable_.assign(static_cast<std::size_t>(nc), 0);
-    for (Eigen::Index i = 0; i < nc; ++i) {
-      movable_[static_cast<std::size_t>(i)] = sp.G.row(i).norm() > tol::kZeroRow;
-      for (Eigen::Index j = 0; j < nc; ++j) {
-        if (j != i && movable_[static_cast<std::size_t>(i)] &&
-            (sp.G.row(i) + sp.G.row(j)).cwiseAbs().maxCoeff() <= tol::kSameRow) {
-          opposite_[static_cast<std::size_t>(i)].push_back(static_cast<int>(j));
-        }
+CombinatorialExplorer::CombinatorialExplorer(const ScaledMpqp& sp, const MpqpSettings& settings,
+                                             std::function<bool()> out_of_time,
+                                             tbb::task_arena& arena)
+    : sp_(sp), settings_(settings), out_of_time_(std::move(out_of_time)), arena_(arena) {
+  const Eigen::Index nc = sp.n_rows();
+  opposite_.resize(static_cast<std::size_t>(nc));
+  movable_.assign(static_cast<std::size_t>(nc), 0);
+  for (Eigen::Index i = 0; i < nc; ++i) {
+    movable_[static_cast<std::size_t>(i)] = sp.G.row(i).norm() > tol::kZeroRow;
+    for (Eigen::Index j = 0; j < nc; ++j) {
+      if (j != i && movable_[static_cast<std::size_t>(i)] &&
+          (sp.G.row(i) + sp.G.row(j)).cwiseAbs().maxCoeff() <= tol::kSameRow) {
+        opposite_[static_cast<std::size_t>(i)].push_back(static_cast<int>(j));
       }
     }
   }
+}
 
-  CombinatorialResult run(const std::vector<int>& start, const std::function<bool()>& out_of_time,
-                          tbb::task_arena& arena) {
-    CombinatorialResult res;
-    std::vector<ActiveSetBits> level;
-    visit(ActiveSetBits(sp_.n_rows(), start), level);
-    while (!level.empty()) {
-      if (out_of_time()) {
-        res.status = MpqpStatus::TimeLimit;
-        break;
-      }
-      res.n_explored += level.size();
-      std::vector<std::vector<int>> rows(level.size());
-      std::vector<Candidate> verdicts(level.size());
-      arena.execute([&] {
-        tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
-          rows[i] = level[i].rows();
-          verdicts[i] = classify_candidate(sp_, rows[i]);
-        });
+MpqpStatus CombinatorialExplorer::run(const std::vector<std::vector<int>>& starts) {
+  std::vector<ActiveSetBits> level;
+  for (const std::vector<int>& s : starts) visit(ActiveSetBits(sp_.n_rows(), s), level);
+  std::sort(level.begin(), level.end());
+  while (!level.empty()) {
+    if (out_of_time_()) return MpqpStatus::TimeLimit;
+    n_explored += level.size();
+    std::vector<std::vector<int>> rows(level.size());
+    std::vector<Candidate> verdicts(level.size());
+    arena_.execute([&] {
+      tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
+        rows[i] = level[i].rows();
+        verdicts[i] = classify_candidate(sp_, rows[i]);
       });
-      std::vector<ActiveSetBits> next;
-      for (std::size_t i = 0; i < level.size(); ++i) {  // merge in level order: deterministic
-        const Candidate& c = verdicts[i];
-        res.n_ldps += c.n_ldps;
-        switch (c.kind) {
-          case CandidateKind::Dependent:
-            ++res.n_dependent;
-            subsets(level[i], c.circuit, next);
-            break;
-          case CandidateKind::Empty:
-            ++res.n_empty;
-            break;
-          case CandidateKind::Region:
-            res.regions.push_back(std::move(rows[i]));
-            subsets(level[i], res.regions.back(), next);
-            supersets(level[i], res.regions.back(), next);
-            break;
-          case CandidateKind::Redirect:
-            ++res.n_redirected;
-            visit(ActiveSetBits(sp_.n_rows(), c.strong), next);
-            subsets(level[i], rows[i], next);
-            supersets(level[i], rows[i], next);
-            break;
-        }
+    });
+    std::vector<ActiveSetBits> next;
+    for (std::size_t i = 0; i < level.size(); ++i) {  // merge in level order: deterministic
+      const Candidate& c = verdicts[i];
+      n_ldps += c.n_ldps;
+      switch (c.kind) {
+        case CandidateKind::Dependent:
+          ++n_dependent;
+          subsets(level[i], c.circuit, next);
+          break;
+        case CandidateKind::Empty:
+          ++n_empty;
+          break;
+        case CandidateKind::Region:
+          regions_.push_back(rows[i]);
+          subsets(level[i], rows[i], next);
+          supersets(level[i], rows[i], next);
+          break;
+        case CandidateKind::Redirect:
+          ++n_redirected;
+          visit(ActiveSetBits(sp_.n_rows(), c.strong), next);
+          subsets(level[i], rows[i], next);
+          supersets(level[i], rows[i], next);
+          break;
       }
-      if (res.regions.size() > settings_.region_limit) {
-        res.regions.resize(settings_.region_limit);
-        res.status = MpqpStatus::RegionLimit;
-        break;
-      }
-      std::sort(next.begin(), next.end());
-      level = std::move(next);
     }
-    return res;
-  }
-
- private:
-  void visit(const ActiveSetBits& b, std::vector<ActiveSetBits>& queue) {
-    if (explored_.insert(b).second) queue.push_back(b);
-  }
-
-  void subsets(const ActiveSetBits& b, const std::vector<int>& rows,
-               std::vector<ActiveSetBits>& queue) {
-    for (int i : rows) visit(b.without(i), queue);
-  }
-
-  void supersets(const ActiveSetBits& b, const std::vector<int>& rows,
-                 std::vector<ActiveSetBits>& queue) {
-    if (static_cast<int>(rows.size()) > sp_.n_vars()) return;
-    for (int i = 0; i < sp_.n_rows(); ++i) {
-      const std::size_t iu = static_cast<std::size_t>(i);
-      if (!movable_[iu] || b.test(i)) continue;
-      bool parallel = false;
-      for (int j : opposite_[iu]) parallel = parallel || b.test(j);
-      if (!parallel) visit(b.with(i), queue);
+    if (regions_.size() > settings_.region_limit) {
+      regions_.resize(settings_.region_limit);
+      return MpqpStatus::RegionLimit;
     }
+    std::sort(next.begin(), next.end());
+    level = std::move(next);
   }
+  return MpqpStatus::Solved;
+}
 
-  const ScaledMpqp& sp_;
-  const MpqpSettings& settings_;
-  std::vector<std::vector<int>> opposite_;  // per row: rows with the opposite G (dependent pair)
-  std::vector<char> movable_;               // G_i != 0 (a pure parameter row is never active)
-  std::unordered_set<ActiveSetBits, ActiveSetBitsHash> explored_;
-};
+void CombinatorialExplorer::visit(const ActiveSetBits& b, std::vector<ActiveSetBits>& queue) {
+  if (explored_.insert(b).second) queue.push_back(b);
+}
 
-}  // namespace
+void CombinatorialExplorer::subsets(const ActiveSetBits& b, const std::vector<int>& rows,
+                                    std::vector<ActiveSetBits>& queue) {
+  for (int i : rows) visit(b.without(i), queue);
+}
 
-CombinatorialResult explore_combinatorial(const ScaledMpqp& sp, const std::vector<int>& start,
-                                          const MpqpSettings& settings,
-                                          const std::function<bool()>& out_of_time,
-                                          tbb::task_arena& arena) {
-  Explorer explorer(sp, settings);
-  return explorer.run(start, out_of_time, arena);
+void CombinatorialExplorer::supersets(const ActiveSetBits& b, const std::vector<int>& rows,
+                                      std::vector<ActiveSetBits>& queue) {
+  if (static_cast<int>(rows.size()) > sp_.n_vars()) return;
+  for (int i = 0; i < sp_.n_rows(); ++i) {
+    const std::size_t iu = static_cast<std::size_t>(i);
+    if (!movable_[iu] || b.test(i)) continue;
+    bool parallel = false;
+    for (int j : opposite_[iu]) parallel = parallel || b.test(j);
+    if (!parallel) visit(b.with(i), queue);
+  }
 }
 
 }  // namespace plcbc

@@ -3,8 +3,10 @@
 #include <tbb/task_arena.h>
 
 #include <functional>
+#include <unordered_set>
 #include <vector>
 
+#include "mpqp/active_set_bits.h"
 #include "mpqp/mpqp_solver.h"
 #include "mpqp/scaled_mpqp.h"
 
@@ -14,7 +16,7 @@ namespace plcbc {
 /// What one candidate active set is (the combinatorial explorer's test of a node).
 enum class CandidateKind {
   Dependent,  // more rows than nv, or linearly dependent (LICQ fails): not a region
-  Empty,      // its region holds no ball of radius tolerances.full_dim_margin
+  Empty,      // its region has no interior (rows tightened by their round-off do not meet)
   Region,     // a full-dimensional critical region, every active row strongly active
   Redirect,   // full-dimensional, but some multiplier is zero on it: the region of `strong`
 };
@@ -33,23 +35,43 @@ struct Candidate {
 /// feasible and the box, each tightened by the margin (no facets, no redundancy removal).
 Candidate classify_candidate(const ScaledMpqp& sp, const std::vector<int>& active);
 
-struct CombinatorialResult {
-  MpqpStatus status = MpqpStatus::Solved;  // Solved (graph exhausted), TimeLimit, RegionLimit
-  std::vector<std::vector<int>> regions;   // active sets of the regions, in discovery order
-  std::size_t n_explored = 0, n_ldps = 0, n_dependent = 0, n_empty = 0, n_redirected = 0;
-};
-
 /// Explores the graph whose nodes are active sets and whose edges join sets that differ in
-/// one row (ParametricDAQP, Arnstrom & Axehill, CDC 2024), from `start`: a region or a
-/// weakly active set leads to all its subsets by one row and all its supersets by one row
-/// (except adding a row whose opposite row - G_j = -G_i - is in the set, or a row with G_i = 0,
-/// which are dependent); a dependent set leads to the subsets that drop a row of its
-/// dependency (the others stay dependent); an empty set leads nowhere.
-/// Breadth-first by levels; a level is classified in parallel in `arena` and merged in order,
-/// and the next level is sorted, so the result is the same for any thread count.
-CombinatorialResult explore_combinatorial(const ScaledMpqp& sp, const std::vector<int>& start,
-                                          const MpqpSettings& settings,
-                                          const std::function<bool()>& out_of_time,
-                                          tbb::task_arena& arena);
+/// one row (ParametricDAQP, Arnstrom & Axehill, CDC 2024): a region or a weakly active set
+/// leads to all its subsets by one row and all its supersets by one row (except adding a row
+/// whose opposite row - G_j = -G_i - is in the set, or a row with G_i = 0: both dependent); a
+/// dependent set leads to the subsets that drop a row of its dependency (the others stay
+/// dependent); an empty set leads nowhere. Breadth-first by levels; a level is classified in
+/// parallel in `arena` and merged in order, and the next level is sorted, so the result is the
+/// same for any thread count. run() may be called again with more starting sets: the sets
+/// explored before are remembered.
+class CombinatorialExplorer {
+ public:
+  CombinatorialExplorer(const ScaledMpqp& sp, const MpqpSettings& settings,
+                        std::function<bool()> out_of_time, tbb::task_arena& arena);
+
+  /// Explores from those of `starts` not explored yet; Solved (nothing left), TimeLimit or
+  /// RegionLimit.
+  MpqpStatus run(const std::vector<std::vector<int>>& starts);
+
+  /// Active sets of the regions found (ascending rows), in discovery order.
+  const std::vector<std::vector<int>>& regions() const { return regions_; }
+  std::size_t n_explored = 0, n_ldps = 0, n_dependent = 0, n_empty = 0, n_redirected = 0;
+
+ private:
+  void visit(const ActiveSetBits& b, std::vector<ActiveSetBits>& queue);
+  void subsets(const ActiveSetBits& b, const std::vector<int>& rows,
+               std::vector<ActiveSetBits>& queue);
+  void supersets(const ActiveSetBits& b, const std::vector<int>& rows,
+                 std::vector<ActiveSetBits>& queue);
+
+  const ScaledMpqp& sp_;
+  const MpqpSettings& settings_;
+  std::function<bool()> out_of_time_;
+  tbb::task_arena& arena_;
+  std::vector<std::vector<int>> opposite_;  // per row: rows with the opposite G (dependent pair)
+  std::vector<char> movable_;               // G_i != 0 (a pure parameter row is never active)
+  std::unordered_set<ActiveSetBits, ActiveSetBitsHash> explored_;
+  std::vector<std::vector<int>> regions_;
+};
 
 }  // namespace plcbc

@@ -1,5 +1,6 @@
 #include "mpqp/ldp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -23,6 +24,9 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
   e[n] = 1.0;
   Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
   std::vector<char> in_set(static_cast<std::size_t>(m), 0);
+  // A row whose weight comes out <= 0 right after it enters (round-off: its gradient entry was
+  // barely positive) is blocked until the working set changes, else it would re-enter forever.
+  std::vector<char> blocked(static_cast<std::size_t>(m), 0);
   std::vector<Eigen::Index> working;
   working.reserve(static_cast<std::size_t>(n + 1));
   const double scale = std::max(1.0, E.cwiseAbs().maxCoeff());
@@ -37,7 +41,8 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
     Eigen::Index t = -1;
     double best = gradient_tol;
     for (Eigen::Index j = 0; j < m; ++j) {
-      if (!in_set[static_cast<std::size_t>(j)] && w[j] > best) {
+      if (!in_set[static_cast<std::size_t>(j)] && !blocked[static_cast<std::size_t>(j)] &&
+          w[j] > best) {
         best = w[j];
         t = j;
       }
@@ -45,11 +50,20 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
     if (t < 0 || static_cast<Eigen::Index>(working.size()) > n) break;
     working.push_back(t);
     in_set[static_cast<std::size_t>(t)] = 1;
+    bool first = true;
     for (;;) {  // least squares on the working set; step back while a weight would go negative
       const Eigen::Index p = static_cast<Eigen::Index>(working.size());
       EP.resize(n + 1, p);
       for (Eigen::Index k = 0; k < p; ++k) EP.col(k) = E.col(working[static_cast<std::size_t>(k)]);
       s = EP.colPivHouseholderQr().solve(e);
+      if (first && !(s[p - 1] > 0.0)) {  // the entering row cannot take a positive weight
+        working.pop_back();
+        in_set[static_cast<std::size_t>(t)] = 0;
+        blocked[static_cast<std::size_t>(t)] = 1;
+        break;
+      }
+      if (first) std::fill(blocked.begin(), blocked.end(), 0);
+      first = false;
       double alpha = 1.0;
       Eigen::Index drop = -1;
       for (Eigen::Index k = 0; k < p; ++k) {
@@ -91,6 +105,22 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
   const Eigen::VectorXd r = -residual;
   if (!(r[n] < -tol::kLdpResidual)) return out;
   out.u = -r.head(n) / r[n];
+  // That formula loses digits to cancellation (seen: 6e-10 on a region 5e-8 thin). The rows of
+  // the final working set hold with equality at the solution: its least-norm point
+  // u = M_P' (M_P M_P')^{-1} d_P, computed directly, is kept when it is more feasible.
+  if (!working.empty()) {
+    const Eigen::Index p = static_cast<Eigen::Index>(working.size());
+    Eigen::MatrixXd MP(p, n);
+    Eigen::VectorXd dP(p);
+    for (Eigen::Index k = 0; k < p; ++k) {
+      MP.row(k) = M.row(working[static_cast<std::size_t>(k)]);
+      dP[k] = d[working[static_cast<std::size_t>(k)]];
+    }
+    const Eigen::VectorXd polished = MP.completeOrthogonalDecomposition().solve(dP);
+    if (polished.allFinite() && (M * polished - d).maxCoeff() < (M * out.u - d).maxCoeff()) {
+      out.u = polished;
+    }
+  }
   if (!out.u.allFinite() || (M * out.u - d).maxCoeff() > feasibility) return out;
   out.status = LdpStatus::Optimal;
   return out;

@@ -16,6 +16,7 @@
 
 #include "common/tolerances.h"
 #include "mpqp/combinatorial_explorer.h"
+#include "mpqp/cover_check.h"
 #include "mpqp/lp.h"
 #include "mpqp/neighbours.h"
 #include "mpqp/polytope.h"
@@ -43,11 +44,20 @@ const char* to_string(MpqpStatus s) {
 }
 
 const char* to_string(MpqpAlgorithm a) {
-  return a == MpqpAlgorithm::Combinatorial ? "combinatorial" : "reference";
+  switch (a) {
+    case MpqpAlgorithm::Combinatorial:
+      return "combinatorial";
+    case MpqpAlgorithm::FacetLdp:
+      return "facet_ldp";
+    case MpqpAlgorithm::Reference:
+      return "reference";
+  }
+  return "unknown";
 }
 
 std::optional<MpqpAlgorithm> parse_mpqp_algorithm(const std::string& name) {
   if (name == "combinatorial") return MpqpAlgorithm::Combinatorial;
+  if (name == "facet_ldp") return MpqpAlgorithm::FacetLdp;
   if (name == "reference") return MpqpAlgorithm::Reference;
   return std::nullopt;
 }
@@ -167,7 +177,12 @@ class Explorer {
  public:
   Explorer(const ScaledMpqp& sp, const MpqpSettings& settings, Clock::time_point t0,
            tbb::task_arena& arena)
-      : sp_(sp), settings_(settings), t0_(t0), arena_(arena) {}
+      : sp_(sp),
+        settings_(settings),
+        t0_(t0),
+        arena_(arena),
+        facet_test_(settings.algorithm == MpqpAlgorithm::FacetLdp ? lp::RedundancyTest::Ldp
+                                                                  : lp::RedundancyTest::Lp) {}
 
   // Explores from `start` until every facet is crossed or no new set appears; returns the
   // status (Solved, TimeLimit or RegionLimit).
@@ -219,6 +234,7 @@ class Explorer {
 
   std::vector<ThetaRegion>& regions() { return regions_; }
   std::size_t n_lps() const { return n_lps_; }
+  std::size_t n_ldps() const { return n_ldps_; }
   std::size_t n_explored() const { return n_explored_; }
 
  private:
@@ -232,7 +248,7 @@ class Explorer {
       std::vector<BuildResult> built(level.size());
       arena_.execute([&] {
         tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
-          if (!out_of_time()) built[i] = build_region(sp_, sets_[level[i]]);
+          if (!out_of_time()) built[i] = build_region(sp_, sets_[level[i]], facet_test_);
         });
       });
       std::vector<int> next;
@@ -242,6 +258,7 @@ class Explorer {
         const std::size_t id = static_cast<std::size_t>(level[i]);
         outcomes_[id].status = b.status;
         n_lps_ += b.n_lps;
+        n_ldps_ += b.n_ldps;
         if (b.status == BuildStatus::Ok) {
           outcomes_[id].region = static_cast<int>(regions_.size());
           regions_.push_back(std::move(b.region));
@@ -369,50 +386,84 @@ class Explorer {
   std::vector<std::vector<char>> crossed_;  // per region, per facet: known to be crossed
   std::set<std::pair<std::size_t, std::size_t>> probed_;  // facets probed just across q
   std::vector<NearLink> near_;
-  std::size_t n_lps_ = 0, n_explored_ = 0;
+  std::size_t n_lps_ = 0, n_ldps_ = 0, n_explored_ = 0;
+  lp::RedundancyTest facet_test_;
 };
 
-// The combinatorial explorer from the seeds; its regions built (Chebyshev ball, facets) for
-// the output. Returns the status; fills the counts into info.
+// The combinatorial explorer from the seeds; its regions built (facets by LDP) and their facets
+// checked by the facet rule (cover_check.h); the optimal sets found across uncovered facets
+// are explored in turn until no new region appears. Returns the status; fills info.
 MpqpStatus solve_combinatorial(const ScaledMpqp& sp, const MpqpSettings& settings,
                                const lp::ChebyshevBall& ball, Clock::time_point t0,
                                tbb::task_arena& arena, std::vector<ThetaRegion>& found,
                                MpqpInfo& info, std::size_t& n_lps) {
-  const auto out_of_time = [&] { return seconds_since(t0) > settings.time_limit_s; };
-  CombinatorialResult res;
+  CombinatorialExplorer explorer(
+      sp, settings, [&] { return seconds_since(t0) > settings.time_limit_s; }, arena);
   MpqpStatus status = MpqpStatus::Infeasible;  // until a full-dimensional region is found
-  for (int k = 0; k < kSeedTries && res.regions.empty(); ++k) {
+  for (int k = 0; k < kSeedTries && explorer.regions().empty(); ++k) {
     ActiveSet start;
     if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
-    res = explore_combinatorial(sp, start, settings, out_of_time, arena);
-    info.n_explored += res.n_explored;
-    info.n_ldps += res.n_ldps;
-    info.n_dependent += res.n_dependent;
-    info.n_empty += res.n_empty;
-    info.n_redirected += res.n_redirected;
-    status = res.status;
+    status = explorer.run({start});
     if (status != MpqpStatus::Solved) break;
   }
-  if (res.regions.empty() && status == MpqpStatus::Solved) status = MpqpStatus::Infeasible;
-  std::vector<BuildResult> built(res.regions.size());
-  arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, built.size(),
-                      [&](std::size_t i) {
-                      built[i] = build_region(sp, res.regions[i], lp::RedundancyTest::Ldp);
-                    });
-  });
-  for (BuildResult& b : built) {
-    n_lps += b.n_lps;
-    info.n_ldps += b.n_ldps;
-    // A set the LDP found full-dimensional that the LP rule does not (a sliver between the
-    // two tolerances): counted, left out.
-    if (b.status != BuildStatus::Ok) {
-      ++info.n_lower_dimensional;
-      continue;
-    }
-    info.facets += static_cast<std::size_t>(b.region.A.rows());
-    found.push_back(std::move(b.region));
+  if (explorer.regions().empty() && status == MpqpStatus::Solved) {
+    status = MpqpStatus::Infeasible;
   }
+  RegionIndex index;
+  std::vector<std::vector<FacetReport>> reports;
+  std::size_t built_upto = 0;
+  while (!explorer.regions().empty()) {
+    const std::vector<std::vector<int>>& sets = explorer.regions();
+    std::vector<BuildResult> built(sets.size() - built_upto);
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, built.size(), [&](std::size_t i) {
+        built[i] = build_region(sp, sets[built_upto + i], lp::RedundancyTest::Ldp);
+      });
+    });
+    built_upto = sets.size();
+    for (BuildResult& b : built) {  // in discovery order: deterministic
+      n_lps += b.n_lps;
+      info.n_ldps += b.n_ldps;
+      // A set the LDP found full-dimensional that the LP rule does not (a sliver between the
+      // two forms of the rule): counted, left out (the facet check sees any hole it leaves).
+      if (b.status != BuildStatus::Ok) {
+        ++info.n_lower_dimensional;
+        continue;
+      }
+      index.emplace(b.region.active, found.size());
+      found.push_back(std::move(b.region));
+    }
+    if (status != MpqpStatus::Solved) break;
+    reports.assign(found.size(), {});
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, found.size(), [&](std::size_t r) {
+        reports[r] = check_facets(sp, found, index, r);
+      });
+    });
+    std::vector<std::vector<int>> across;
+    for (const auto& list : reports) {
+      for (const FacetReport& rep : list) across.insert(across.end(), rep.across.begin(), rep.across.end());
+    }
+    const std::size_t before = explorer.regions().size();
+    if (!across.empty()) status = explorer.run(across);
+    if (explorer.regions().size() == before) break;  // nothing new: the check stands
+  }
+  info.n_explored = explorer.n_explored;
+  info.n_ldps += explorer.n_ldps;
+  info.n_dependent = explorer.n_dependent;
+  info.n_empty = explorer.n_empty;
+  info.n_redirected = explorer.n_redirected;
+  for (const auto& list : reports) {
+    for (const FacetReport& rep : list) {
+      ++info.facets;
+      info.facets_box += rep.kind == FacetCover::Box;
+      info.facets_infeasible += rep.kind == FacetCover::Infeasible;
+      info.facets_crossed += rep.kind == FacetCover::Crossed;
+      info.facets_uncovered += rep.kind == FacetCover::Uncovered || rep.kind == FacetCover::QpFailed;
+      info.facets_qp_failed += rep.kind == FacetCover::QpFailed;
+    }
+  }
+  if (status == MpqpStatus::Solved && info.facets_uncovered > 0) status = MpqpStatus::Incomplete;
   return status;
 }
 
@@ -458,6 +509,7 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
       status = MpqpStatus::Infeasible;
     }
     n_lps += explorer->n_lps();
+    sol.info.n_ldps = explorer->n_ldps();
     sol.info.n_explored = explorer->n_explored();
     explorer->count_discards(sol.info);
     if (status == MpqpStatus::Solved && explorer->check_facets(sol.info) > 0) {

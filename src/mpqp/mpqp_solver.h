@@ -13,9 +13,11 @@ namespace plcbc {
 /// The explorer behind solve_mpqp (docs/mpqp.md).
 ///  Combinatorial: active sets that differ by one row, each tested by one least-distance
 ///    problem in the parameter space (ParametricDAQP-style); facets only for the output.
+///  FacetLdp: the reference's facet-crossing explorer with the facets found by LDP instead of
+///    LP (lp::RedundancyTest::Ldp): same exploration and completeness rule, fewer LPs.
 ///  Reference: the facet-crossing explorer (Chebyshev LP, facets by LP, a step across each
-///    facet), kept to cross-check the other.
-enum class MpqpAlgorithm { Combinatorial, Reference };
+///    facet), kept to cross-check the others.
+enum class MpqpAlgorithm { Combinatorial, FacetLdp, Reference };
 const char* to_string(MpqpAlgorithm a);
 /// "combinatorial" or "reference"; nullopt for anything else.
 std::optional<MpqpAlgorithm> parse_mpqp_algorithm(const std::string& name);

@@ -14,7 +14,6 @@ struct MpqpTolerances {
   double facet_step = tol::kFacetStep;             // step across a facet to find its neighbour
   double min_facet_step = tol::kMinFacetStep;      // smallest step; probe across a facet point
   double containment = tol::kContainment;          // point-in-region test of the facet check
-  double full_dim_margin = tol::kFullDimMargin;    // combinatorial explorer: full-dimensional
 };
 
 }  // namespace plcbc

@@ -1,0 +1,40 @@
+#pragma once
+#include <cstddef>
+#include <map>
+#include <vector>
+
+#include "mpqp/region_builder.h"
+#include "mpqp/scaled_mpqp.h"
+
+namespace plcbc {
+
+/// The facet rule of the reference explorer, applied after the combinatorial exploration, so
+/// that "Solved" means the same for both: every facet of every region lies on the box, on the
+/// border of the feasible set, or is crossed into a region of the law.
+enum class FacetCover : char {
+  Box,         // a box row, or the step-out point lies outside the box
+  Infeasible,  // the QP is infeasible just across: border of the feasible set
+  Crossed,     // a region of the law holds the step-out point p and the facet point q (or the
+               // probe just across q)
+  Uncovered,   // none of these: `across` lists the optimal sets found across, to explore
+  QpFailed,    // the QP across did not converge (uncovered)
+};
+
+struct FacetReport {
+  FacetCover kind = FacetCover::Box;
+  std::vector<std::vector<int>> across;
+};
+
+/// The regions of a law by active set.
+using RegionIndex = std::map<std::vector<int>, std::size_t>;
+
+/// One report per facet of regions[r]. A facet is checked at its step-out point p
+/// (step_out_point) and its point q: first with the textbook neighbour (the set with the
+/// facet's row dropped or added), then with the QP's optimal set at p, then at the probe
+/// q + min_facet_step a_f. A set that is not in `index` is looked up without its weakly
+/// active rows (classify_candidate).
+std::vector<FacetReport> check_facets(const ScaledMpqp& sp,
+                                      const std::vector<ThetaRegion>& regions,
+                                      const RegionIndex& index, std::size_t r);
+
+}  // namespace plcbc
