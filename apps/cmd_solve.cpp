@@ -1,8 +1,9 @@
-// plcbc solve PROBLEM.yaml -o LAW.json [--threads T] [--time-limit S] [--region-limit R] [--json] [--allow-incomplete]
+// plcbc solve PROBLEM.yaml -o LAW.json [--algorithm A] [--threads T] [--time-limit S] [--region-limit R] [--json] [--allow-incomplete]
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -67,7 +68,9 @@ nlohmann::json summary(const std::string& name, const plcbc::MpqpInfo& info,
           {"regions", info.n_regions},
           {"seconds", info.solve_time_s},
           {"status", plcbc::to_string(info.status)},
+          {"algorithm", plcbc::to_string(info.algorithm)},
           {"lps", info.n_lps},
+          {"ldps", info.n_ldps},
           {"explored", info.n_explored},
           {"threads", info.threads},
           {"discarded",
@@ -138,7 +141,8 @@ void run_solve(const SolveArgs& a) {
     std::cout << summary(problem.name, info, a.out).dump() << "\n";
   } else {
     std::cout << problem.name << ": " << info.n_regions << " regions in " << info.solve_time_s
-              << " s (" << info.n_explored << " active sets explored, " << info.n_lps << " LPs, "
+              << " s (" << plcbc::to_string(info.algorithm) << ", " << info.n_explored
+              << " active sets explored, " << info.n_lps << " LPs, " << info.n_ldps << " LDPs, "
               << info.threads << " threads; " << info.facets_crossed << " facets crossed, "
               << info.facets_infeasible + info.facets_box << " on the border, "
               << info.facets_uncovered << " uncovered) -> " << a.out << "\n";
@@ -152,6 +156,14 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   s->add_option("-o,--output", args->out,
                  "Law file to write (atomic; binary if it ends in .bin, else JSON)")
       ->required();
+  const std::map<std::string, plcbc::MpqpAlgorithm> algorithms = {
+      {"combinatorial", plcbc::MpqpAlgorithm::Combinatorial},
+      {"facet_ldp", plcbc::MpqpAlgorithm::FacetLdp},
+      {"reference", plcbc::MpqpAlgorithm::Reference}};
+  s->add_option("--algorithm", args->settings.algorithm,
+                "Explorer: facet_ldp, combinatorial or reference (docs/mpqp.md; default " +
+                    std::string(plcbc::to_string(plcbc::MpqpSettings{}.algorithm)) + ")")
+      ->transform(CLI::CheckedTransformer(algorithms));
   s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024));
   s->add_option("--time-limit", args->settings.time_limit_s,

@@ -55,7 +55,7 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
       const Eigen::Index p = static_cast<Eigen::Index>(working.size());
       EP.resize(n + 1, p);
       for (Eigen::Index k = 0; k < p; ++k) EP.col(k) = E.col(working[static_cast<std::size_t>(k)]);
-      s = EP.colPivHouseholderQr().solve(e);
+      s = EP.householderQr().solve(e);  // independent columns (NNLS keeps them so)
       if (first && !(s[p - 1] > 0.0)) {  // the entering row cannot take a positive weight
         working.pop_back();
         in_set[static_cast<std::size_t>(t)] = 0;
@@ -108,7 +108,7 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
   // That formula loses digits to cancellation (seen: 6e-10 on a region 5e-8 thin). The rows of
   // the final working set hold with equality at the solution: its least-norm point
   // u = M_P' (M_P M_P')^{-1} d_P, computed directly, is kept when it is more feasible.
-  if (!working.empty()) {
+  if (!working.empty() && (M * out.u - d).maxCoeff() > feasibility) {
     const Eigen::Index p = static_cast<Eigen::Index>(working.size());
     Eigen::MatrixXd MP(p, n);
     Eigen::VectorXd dP(p);

@@ -117,38 +117,61 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
   return ball.radius > radius_round_off * data;
 }
 
-// The rows left unknown by ray shooting, each decided by one LDP over the rows not yet found
-// redundant: a point beyond row i (by `redundancy`) and inside the others proves a facet, and
-// the segment from the centre to it crosses row i in its facet's relative interior.
+// The rows left unknown by ray shooting, each decided by LDPs. Row i is a facet iff some x lies
+// beyond it (by `redundancy`) and inside the other rows. The LDP is first posed over the rows
+// known to be facets only (P lies inside them, so "empty" proves row i redundant), and a row
+// that its point violates is added until the point satisfies every row (row i a facet: the
+// segment from the centre to that point crosses it in its facet's relative interior).
 static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
-                   const Eigen::VectorXd& center, double redundancy, std::vector<char>& state,
-                   std::vector<Eigen::VectorXd>& point, std::size_t& n_ldps, char unknown,
-                   char facet, char redundant) {
+                          const Eigen::VectorXd& center, double redundancy,
+                          std::vector<char>& state, std::vector<Eigen::VectorXd>& point,
+                          std::size_t& n_ldps, char unknown, char facet, char redundant) {
   const Eigen::Index m = H.rows();
   const Eigen::VectorXd slack = k - H * center;
   Eigen::MatrixXd M(m, H.cols());
   Eigen::VectorXd d(m);
+  std::vector<char> posed(static_cast<std::size_t>(m));
   for (Eigen::Index i = 0; i < m; ++i) {
     const std::size_t si = static_cast<std::size_t>(i);
     if (state[si] != unknown) continue;
     Eigen::Index rows = 0;
+    M.row(rows) = -H.row(i);
+    d[rows++] = -(k[i] + redundancy);
     for (Eigen::Index j = 0; j < m; ++j) {
-      if (j == i || state[static_cast<std::size_t>(j)] == redundant) continue;
+      posed[static_cast<std::size_t>(j)] = state[static_cast<std::size_t>(j)] == facet;
+      if (!posed[static_cast<std::size_t>(j)]) continue;
       M.row(rows) = H.row(j);
       d[rows++] = k[j];
     }
-    M.row(rows) = -H.row(i);
-    d[rows++] = -(k[i] + redundancy);
-    ++n_ldps;
-    const ldp::LdpResult r =
-        ldp::solve_ldp(M.topRows(rows), d.head(rows), tol::kLdpFacetFeasibility);
-    if (r.status != ldp::LdpStatus::Optimal) {
-      state[si] = redundant;
-      continue;
+    for (;;) {
+      ++n_ldps;
+      const ldp::LdpResult r =
+          ldp::solve_ldp(M.topRows(rows), d.head(rows), tol::kLdpFacetFeasibility);
+      if (r.status != ldp::LdpStatus::Optimal) {
+        state[si] = redundant;
+        break;
+      }
+      Eigen::Index worst = -1;
+      double worst_violation = tol::kLdpFacetFeasibility;
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const std::size_t sj = static_cast<std::size_t>(j);
+        if (j == i || posed[sj] || state[sj] == redundant) continue;
+        const double v = H.row(j).dot(r.u) - k[j];
+        if (v > worst_violation) {
+          worst_violation = v;
+          worst = j;
+        }
+      }
+      if (worst < 0) {
+        state[si] = facet;
+        const double alpha = slack[i] / (H.row(i).dot(r.u) - H.row(i).dot(center));
+        point[si] = center + alpha * (r.u - center);
+        break;
+      }
+      posed[static_cast<std::size_t>(worst)] = 1;
+      M.row(rows) = H.row(worst);
+      d[rows++] = k[worst];
     }
-    state[si] = facet;
-    const double alpha = slack[i] / (H.row(i).dot(r.u) - H.row(i).dot(center));
-    point[si] = center + alpha * (r.u - center);
   }
 }
 

@@ -65,6 +65,8 @@ TEST_F(HardeningCli, EveryParseErrorExitsTwo) {
                  "--no-such-flag");
   expect_failure(run_cli("solve " + kProblem + " -o " + path("x.json") + " --threads two"), 2,
                  "--threads");
+  expect_failure(run_cli("solve " + kProblem + " -o " + path("x.json") + " --algorithm daqp"), 2,
+                 "--algorithm");
   expect_failure(run_cli("verify " + law_ + " --samples 0"), 2, "--samples");
   expect_failure(run_cli("verify " + law_ + " --samples -1"), 2, "--samples");
   expect_failure(run_cli("verify " + law_ + " --samples 1e20"), 2, "--samples");

@@ -55,6 +55,24 @@ TEST_F(PwaCli, UnknownLocatorIsAUsageError) {
   EXPECT_NE(r.out.find("kd-tree"), std::string::npos) << r.out;
 }
 
+// Every explorer through the CLI: the same region count as the reference (the sets themselves
+// are compared in tests/mpqp), named in the JSON summary.
+TEST_F(PwaCli, SolveAlgorithmOption) {
+  std::size_t reference_regions = 0;
+  for (const std::string a : {"reference", "facet_ldp", "combinatorial"}) {
+    const CliRun r = run_cli("solve " + std::string(PLCBC_SOURCE_DIR) +
+                             "/configs/double_integrator_n10.yaml -o " +
+                             (dir_ / (a + ".json")).string() + " --json --algorithm " + a);
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("algorithm").get<std::string>(), a);
+    EXPECT_EQ(j.at("status").get<std::string>(), "solved");
+    if (a == "reference") reference_regions = j.at("regions").get<std::size_t>();
+    EXPECT_EQ(j.at("regions").get<std::size_t>(), reference_regions) << a;
+  }
+  EXPECT_EQ(reference_regions, 33u);  // docs/mpqp.md, and tests/mpqp cross-checks the sets
+}
+
 // solve -> .bin -> eval / verify --certify read it; a corrupted copy is rejected naming it.
 TEST_F(PwaCli, BinaryLawEndToEnd) {
   const std::string bin = (dir_ / "di.bin").string();
