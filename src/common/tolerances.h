@@ -85,6 +85,9 @@ inline constexpr double kLdpResidual = 1e-10;
 /// Facets by LDP (lp::RedundancyTest::Ldp): the LDP's point may violate a row by this much
 /// (far below kRedundancy, the margin by which it must lie beyond the tested row).
 inline constexpr double kLdpFacetFeasibility = 1e-11;
+/// Facets by LDP: the facet point is sought this far inside the other rows (capped at half their
+/// slack at the centre), 2 x kFacetStep, so the step out of the facet stays off its ridges.
+inline constexpr double kLdpFacetPointMargin = 2e-6;
 
 // ---- pwa ----
 

@@ -522,7 +522,10 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
   std::vector<std::size_t> lps(found.size(), 0);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, found.size(),
-                      [&](std::size_t i) { sol.regions[i] = to_user(sp, qp, found[i], lps[i]); });
+                      [&](std::size_t i) {
+                        sol.regions[i] = to_user(sp, qp, found[i], lps[i]);
+                        found[i] = ThetaRegion{};  // released as it goes: lower peak memory
+                      });
   });
   for (std::size_t c : lps) n_lps += c;
   std::sort(

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "common/tolerances.h"
 #include "mpqp/ldp.h"
@@ -117,61 +118,92 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
   return ball.radius > radius_round_off * data;
 }
 
-// The rows left unknown by ray shooting, each decided by LDPs. Row i is a facet iff some x lies
-// beyond it (by `redundancy`) and inside the other rows. The LDP is first posed over the rows
-// known to be facets only (P lies inside them, so "empty" proves row i redundant), and a row
-// that its point violates is added until the point satisfies every row (row i a facet: the
-// segment from the centre to that point crosses it in its facet's relative interior).
+// A point x with H_i x >= k_i + redundancy and H_j x <= k_j - margin_j for every other row j
+// not known to be redundant (margin_j = min(margin, slack_j / 2) at the centre), nearest to the
+// centre, or nothing if there is none. The LDP is first posed over the rows known to be facets
+// only (P lies inside them, so "empty" is final), and a row its point violates is added until
+// the point satisfies every row.
+static std::optional<Eigen::VectorXd> point_beyond(const Eigen::MatrixXd& H,
+                                                   const Eigen::VectorXd& k,
+                                                   const Eigen::VectorXd& center, Eigen::Index i,
+                                                   double redundancy, double margin,
+                                                   const std::vector<char>& state, char facet,
+                                                   char redundant, std::size_t& n_ldps) {
+  const Eigen::Index m = H.rows();
+  // In y = x - centre: H y <= k - H centre = slack.
+  const Eigen::VectorXd slack = k - H * center;
+  Eigen::MatrixXd M(m, H.cols());
+  Eigen::VectorXd d(m);
+  std::vector<char> posed(static_cast<std::size_t>(m));
+  Eigen::Index rows = 0;
+  M.row(rows) = -H.row(i);
+  d[rows++] = -(slack[i] + redundancy);
+  auto rhs = [&](Eigen::Index j) { return slack[j] - std::min(margin, 0.5 * slack[j]); };
+  for (Eigen::Index j = 0; j < m; ++j) {
+    posed[static_cast<std::size_t>(j)] = j != i && state[static_cast<std::size_t>(j)] == facet;
+    if (!posed[static_cast<std::size_t>(j)]) continue;
+    M.row(rows) = H.row(j);
+    d[rows++] = rhs(j);
+  }
+  for (;;) {
+    ++n_ldps;
+    const ldp::LdpResult r =
+        ldp::solve_ldp(M.topRows(rows), d.head(rows), tol::kLdpFacetFeasibility);
+    if (r.status != ldp::LdpStatus::Optimal) return std::nullopt;
+    Eigen::Index worst = -1;
+    double worst_violation = tol::kLdpFacetFeasibility;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const std::size_t sj = static_cast<std::size_t>(j);
+      if (j == i || posed[sj] || state[sj] == redundant) continue;
+      const double v = H.row(j).dot(r.u) - rhs(j);
+      if (v > worst_violation) {
+        worst_violation = v;
+        worst = j;
+      }
+    }
+    if (worst < 0) return Eigen::VectorXd(center + r.u);
+    posed[static_cast<std::size_t>(worst)] = 1;
+    M.row(rows) = H.row(worst);
+    d[rows++] = rhs(worst);
+  }
+}
+
+// The rows left unknown by ray shooting, each decided by LDPs: row i is a facet iff some x lies
+// beyond it (by `redundancy`) and inside the other rows. For a facet, the segment from the centre
+// to such a point crosses row i in the facet's relative interior; the point is sought again with
+// the other rows tightened by tol::kLdpFacetPointMargin (or 1/100 of it), so that the facet point is not on a
+// ridge (the least-distance point sits on one, and a step out of the facet there would land in
+// the neighbour across the ridge).
 static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
                           const Eigen::VectorXd& center, double redundancy,
                           std::vector<char>& state, std::vector<Eigen::VectorXd>& point,
                           std::size_t& n_ldps, char unknown, char facet, char redundant) {
   const Eigen::Index m = H.rows();
   const Eigen::VectorXd slack = k - H * center;
-  Eigen::MatrixXd M(m, H.cols());
-  Eigen::VectorXd d(m);
-  std::vector<char> posed(static_cast<std::size_t>(m));
   for (Eigen::Index i = 0; i < m; ++i) {
     const std::size_t si = static_cast<std::size_t>(i);
     if (state[si] != unknown) continue;
-    Eigen::Index rows = 0;
-    M.row(rows) = -H.row(i);
-    d[rows++] = -(k[i] + redundancy);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      posed[static_cast<std::size_t>(j)] = state[static_cast<std::size_t>(j)] == facet;
-      if (!posed[static_cast<std::size_t>(j)]) continue;
-      M.row(rows) = H.row(j);
-      d[rows++] = k[j];
+    std::optional<Eigen::VectorXd> x =
+        point_beyond(H, k, center, i, redundancy, 0.0, state, facet, redundant, n_ldps);
+    if (!x) {
+      state[si] = redundant;
+      continue;
     }
-    for (;;) {
-      ++n_ldps;
-      const ldp::LdpResult r =
-          ldp::solve_ldp(M.topRows(rows), d.head(rows), tol::kLdpFacetFeasibility);
-      if (r.status != ldp::LdpStatus::Optimal) {
-        state[si] = redundant;
+    state[si] = facet;
+    // Deep inside first (half the centre's ball radius: a point at kLdpFacetPointMargin from a
+    // box facet was seen to leave 362 quadcopter facets unchecked), then the fixed margin, then
+    // a 100 x smaller one for a facet narrower than that (the step out of its point is capped
+    // at half the margin, still above tol::kMinFacetStep).
+    const double deep = std::max(tol::kLdpFacetPointMargin, 0.5 * slack.minCoeff());
+    for (double margin : {deep, tol::kLdpFacetPointMargin, 1e-2 * tol::kLdpFacetPointMargin}) {
+      if (auto inner = point_beyond(H, k, center, i, redundancy, margin, state, facet, redundant,
+                                    n_ldps)) {
+        x = inner;
         break;
       }
-      Eigen::Index worst = -1;
-      double worst_violation = tol::kLdpFacetFeasibility;
-      for (Eigen::Index j = 0; j < m; ++j) {
-        const std::size_t sj = static_cast<std::size_t>(j);
-        if (j == i || posed[sj] || state[sj] == redundant) continue;
-        const double v = H.row(j).dot(r.u) - k[j];
-        if (v > worst_violation) {
-          worst_violation = v;
-          worst = j;
-        }
-      }
-      if (worst < 0) {
-        state[si] = facet;
-        const double alpha = slack[i] / (H.row(i).dot(r.u) - H.row(i).dot(center));
-        point[si] = center + alpha * (r.u - center);
-        break;
-      }
-      posed[static_cast<std::size_t>(worst)] = 1;
-      M.row(rows) = H.row(worst);
-      d[rows++] = k[worst];
     }
+    const double alpha = slack[i] / (H.row(i).dot(*x) - H.row(i).dot(center));
+    point[si] = center + alpha * (*x - center);
   }
 }
 
