@@ -171,6 +171,7 @@ struct Outcome {
 struct NearLink {
   std::size_t region;
   int facet, id;
+  double step;  // the probe is q + step a_f
 };
 
 class Explorer {
@@ -182,7 +183,16 @@ class Explorer {
         t0_(t0),
         arena_(arena),
         facet_test_(settings.algorithm == MpqpAlgorithm::FacetLdp ? lp::RedundancyTest::Ldp
-                                                                  : lp::RedundancyTest::Lp) {}
+                                                                  : lp::RedundancyTest::Lp) {
+    // facet_ldp probes also 10 and 100 x farther: 1e-9 across a facet the QP (tolerance about
+    // 1e-9) can still return the region's own set, which left 185 quadcopter facets unchecked
+    // whose region across (in the law) starts exactly at the facet.
+    probe_steps_ = {sp.tol.min_facet_step};
+    if (facet_test_ == lp::RedundancyTest::Ldp) {
+      probe_steps_.push_back(10 * sp.tol.min_facet_step);
+      probe_steps_.push_back(100 * sp.tol.min_facet_step);
+    }
+  }
 
   // Explores from `start` until every facet is crossed or no new set appears; returns the
   // status (Solved, TimeLimit or RegionLimit).
@@ -329,20 +339,25 @@ class Explorer {
         }
         if (!settings_.search_thin_regions || probed_.count({r, f})) continue;
         probed_.insert({r, f});
-        const Eigen::VectorXd near = q + sp_.tol.min_facet_step * reg.A.row(f).transpose();
-        ActiveSet a;
-        if (active_set_at(sp_, near, a) != QpAt::Optimal) continue;
-        near_.push_back({r, static_cast<int>(f), intern(a, next)});
+        for (double step : probe_steps_) {
+          const Eigen::VectorXd near = q + step * reg.A.row(f).transpose();
+          ActiveSet a;
+          if (active_set_at(sp_, near, a) != QpAt::Optimal) continue;
+          near_.push_back({r, static_cast<int>(f), intern(a, next), step});
+        }
       }
     }
     for (const NearLink& n : near_) {
       if (crossed_[n.region][n.facet]) continue;
       const ThetaRegion& reg = regions_[n.region];
-      const Eigen::VectorXd near = reg.facet_points[static_cast<std::size_t>(n.facet)] +
-                                   sp_.tol.min_facet_step * reg.A.row(n.facet).transpose();
+      const Eigen::VectorXd& q = reg.facet_points[static_cast<std::size_t>(n.facet)];
+      const Eigen::VectorXd near = q + n.step * reg.A.row(n.facet).transpose();
       const bool built = outcomes_[static_cast<std::size_t>(n.id)].status != BuildStatus::Empty ||
                          std::find(next.begin(), next.end(), n.id) == next.end();
-      if (built && holds(n.id, near)) crossed_[n.region][n.facet] = 1;
+      // A farther probe counts only if its region also holds q (no gap between).
+      if (built && holds(n.id, near) && (n.step == sp_.tol.min_facet_step || holds(n.id, q))) {
+        crossed_[n.region][n.facet] = 1;
+      }
     }
     std::sort(next.begin(), next.end(), [&](int a, int b) { return sets_[a] < sets_[b]; });
     return next;
@@ -388,6 +403,7 @@ class Explorer {
   std::vector<NearLink> near_;
   std::size_t n_lps_ = 0, n_ldps_ = 0, n_explored_ = 0;
   lp::RedundancyTest facet_test_;
+  std::vector<double> probe_steps_;  // repair(): probes q + step a_f
 };
 
 // The combinatorial explorer from the seeds; its regions built (facets by LDP) and their facets
