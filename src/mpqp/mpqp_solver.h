@@ -24,7 +24,9 @@ std::optional<MpqpAlgorithm> parse_mpqp_algorithm(const std::string& name);
 
 /// Every knob of the explicit solver, with its default.
 struct MpqpSettings {
-  MpqpAlgorithm algorithm = MpqpAlgorithm::Reference;
+  /// FacetLdp: same region set, facets and status as Reference on every shipped config and
+  /// test problem, about 2x faster (docs/mpqp.md).
+  MpqpAlgorithm algorithm = MpqpAlgorithm::FacetLdp;
   int threads = 0;                       // worker threads; 0 = all cores (result is the same)
   double time_limit_s = 600;             // exceeded -> MpqpStatus::TimeLimit
   std::size_t region_limit = 1'000'000;  // exceeded -> MpqpStatus::RegionLimit
@@ -49,7 +51,7 @@ struct MpqpInfo {
   std::size_t n_regions = 0;
   std::size_t n_lps = 0;       // LPs solved (Chebyshev, redundancy, feasibility)
   std::size_t n_ldps = 0;      // least-distance problems (combinatorial explorer)
-  MpqpAlgorithm algorithm = MpqpAlgorithm::Reference;
+  MpqpAlgorithm algorithm = MpqpAlgorithm::FacetLdp;
   std::size_t n_explored = 0;  // candidate active sets examined
   int threads = 1;
   // Every examined candidate that gave no region, by reason (n_explored = n_regions + these).
