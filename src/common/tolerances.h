@@ -70,6 +70,25 @@ inline constexpr double kLpTolerance = 1e-10;
 /// LP matrix entries below this fraction of their row's largest are round-off and dropped.
 inline constexpr double kRoundOffEntry = 1e-13;
 
+// ---- combinatorial mpQP explorer (mpqp/combinatorial_explorer.h, mpqp/ldp.h) ----
+
+/// (The combinatorial explorer's full-dimensional test reuses kRadiusRoundOff: a candidate's
+/// region is full-dimensional if its rows, each tightened by kRadiusRoundOff * (|d_i| +
+/// |M_i|_1) - the bound of the reference's rule with |centre| <= 1 in the box -, still meet.)
+/// NNLS (the LDP's dual): a dual gradient entry below this (times the data's largest entry) is
+/// zero, so the row does not enter the working set.
+inline constexpr double kLdpGradient = 1e-12;
+/// NNLS: the LDP is infeasible when the last residual component is above -kLdpResidual; for a
+/// feasible LDP it is -1 / (1 + |u|^2) <= -1 / (1 + n) in the unit box, far below.
+inline constexpr double kLdpResidual = 1e-10;
+
+/// Facets by LDP (lp::RedundancyTest::Ldp): the LDP's point may violate a row by this much
+/// (far below kRedundancy, the margin by which it must lie beyond the tested row).
+inline constexpr double kLdpFacetFeasibility = 1e-11;
+/// Facets by LDP: the facet point is sought this far inside the other rows (capped at half their
+/// slack at the centre), 2 x kFacetStep, so the step out of the facet stays off its ridges.
+inline constexpr double kLdpFacetPointMargin = 2e-6;
+
 // ---- pwa ----
 
 /// KKT certificate of a region (pwa/kkt_certificate.h): over the whole region every multiplier,

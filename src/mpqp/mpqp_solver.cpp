@@ -10,10 +10,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <utility>
 
 #include "common/tolerances.h"
+#include "mpqp/combinatorial_explorer.h"
+#include "mpqp/cover_check.h"
 #include "mpqp/lp.h"
 #include "mpqp/neighbours.h"
 #include "mpqp/polytope.h"
@@ -38,6 +41,25 @@ const char* to_string(MpqpStatus s) {
       return "infeasible";
   }
   return "unknown";
+}
+
+const char* to_string(MpqpAlgorithm a) {
+  switch (a) {
+    case MpqpAlgorithm::Combinatorial:
+      return "combinatorial";
+    case MpqpAlgorithm::FacetLdp:
+      return "facet_ldp";
+    case MpqpAlgorithm::Reference:
+      return "reference";
+  }
+  return "unknown";
+}
+
+std::optional<MpqpAlgorithm> parse_mpqp_algorithm(const std::string& name) {
+  if (name == "combinatorial") return MpqpAlgorithm::Combinatorial;
+  if (name == "facet_ldp") return MpqpAlgorithm::FacetLdp;
+  if (name == "reference") return MpqpAlgorithm::Reference;
+  return std::nullopt;
 }
 
 namespace {
@@ -149,13 +171,28 @@ struct Outcome {
 struct NearLink {
   std::size_t region;
   int facet, id;
+  double step;  // the probe is q + step a_f
 };
 
 class Explorer {
  public:
   Explorer(const ScaledMpqp& sp, const MpqpSettings& settings, Clock::time_point t0,
            tbb::task_arena& arena)
-      : sp_(sp), settings_(settings), t0_(t0), arena_(arena) {}
+      : sp_(sp),
+        settings_(settings),
+        t0_(t0),
+        arena_(arena),
+        facet_test_(settings.algorithm == MpqpAlgorithm::FacetLdp ? lp::RedundancyTest::Ldp
+                                                                  : lp::RedundancyTest::Lp) {
+    // facet_ldp probes also 10 and 100 x farther: 1e-9 across a facet the QP (tolerance about
+    // 1e-9) can still return the region's own set, which left 185 quadcopter facets unchecked
+    // whose region across (in the law) starts exactly at the facet.
+    probe_steps_ = {sp.tol.min_facet_step};
+    if (facet_test_ == lp::RedundancyTest::Ldp) {
+      probe_steps_.push_back(10 * sp.tol.min_facet_step);
+      probe_steps_.push_back(100 * sp.tol.min_facet_step);
+    }
+  }
 
   // Explores from `start` until every facet is crossed or no new set appears; returns the
   // status (Solved, TimeLimit or RegionLimit).
@@ -207,6 +244,7 @@ class Explorer {
 
   std::vector<ThetaRegion>& regions() { return regions_; }
   std::size_t n_lps() const { return n_lps_; }
+  std::size_t n_ldps() const { return n_ldps_; }
   std::size_t n_explored() const { return n_explored_; }
 
  private:
@@ -220,7 +258,7 @@ class Explorer {
       std::vector<BuildResult> built(level.size());
       arena_.execute([&] {
         tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t i) {
-          if (!out_of_time()) built[i] = build_region(sp_, sets_[level[i]]);
+          if (!out_of_time()) built[i] = build_region(sp_, sets_[level[i]], facet_test_);
         });
       });
       std::vector<int> next;
@@ -230,6 +268,7 @@ class Explorer {
         const std::size_t id = static_cast<std::size_t>(level[i]);
         outcomes_[id].status = b.status;
         n_lps_ += b.n_lps;
+        n_ldps_ += b.n_ldps;
         if (b.status == BuildStatus::Ok) {
           outcomes_[id].region = static_cast<int>(regions_.size());
           regions_.push_back(std::move(b.region));
@@ -300,20 +339,25 @@ class Explorer {
         }
         if (!settings_.search_thin_regions || probed_.count({r, f})) continue;
         probed_.insert({r, f});
-        const Eigen::VectorXd near = q + sp_.tol.min_facet_step * reg.A.row(f).transpose();
-        ActiveSet a;
-        if (active_set_at(sp_, near, a) != QpAt::Optimal) continue;
-        near_.push_back({r, static_cast<int>(f), intern(a, next)});
+        for (double step : probe_steps_) {
+          const Eigen::VectorXd near = q + step * reg.A.row(f).transpose();
+          ActiveSet a;
+          if (active_set_at(sp_, near, a) != QpAt::Optimal) continue;
+          near_.push_back({r, static_cast<int>(f), intern(a, next), step});
+        }
       }
     }
     for (const NearLink& n : near_) {
       if (crossed_[n.region][n.facet]) continue;
       const ThetaRegion& reg = regions_[n.region];
-      const Eigen::VectorXd near = reg.facet_points[static_cast<std::size_t>(n.facet)] +
-                                   sp_.tol.min_facet_step * reg.A.row(n.facet).transpose();
+      const Eigen::VectorXd& q = reg.facet_points[static_cast<std::size_t>(n.facet)];
+      const Eigen::VectorXd near = q + n.step * reg.A.row(n.facet).transpose();
       const bool built = outcomes_[static_cast<std::size_t>(n.id)].status != BuildStatus::Empty ||
                          std::find(next.begin(), next.end(), n.id) == next.end();
-      if (built && holds(n.id, near)) crossed_[n.region][n.facet] = 1;
+      // A farther probe counts only if its region also holds q (no gap between).
+      if (built && holds(n.id, near) && (n.step == sp_.tol.min_facet_step || holds(n.id, q))) {
+        crossed_[n.region][n.facet] = 1;
+      }
     }
     std::sort(next.begin(), next.end(), [&](int a, int b) { return sets_[a] < sets_[b]; });
     return next;
@@ -357,8 +401,87 @@ class Explorer {
   std::vector<std::vector<char>> crossed_;  // per region, per facet: known to be crossed
   std::set<std::pair<std::size_t, std::size_t>> probed_;  // facets probed just across q
   std::vector<NearLink> near_;
-  std::size_t n_lps_ = 0, n_explored_ = 0;
+  std::size_t n_lps_ = 0, n_ldps_ = 0, n_explored_ = 0;
+  lp::RedundancyTest facet_test_;
+  std::vector<double> probe_steps_;  // repair(): probes q + step a_f
 };
+
+// The combinatorial explorer from the seeds; its regions built (facets by LDP) and their facets
+// checked by the facet rule (cover_check.h); the optimal sets found across uncovered facets
+// are explored in turn until no new region appears. Returns the status; fills info.
+MpqpStatus solve_combinatorial(const ScaledMpqp& sp, const MpqpSettings& settings,
+                               const lp::ChebyshevBall& ball, Clock::time_point t0,
+                               tbb::task_arena& arena, std::vector<ThetaRegion>& found,
+                               MpqpInfo& info, std::size_t& n_lps) {
+  CombinatorialExplorer explorer(
+      sp, settings, [&] { return seconds_since(t0) > settings.time_limit_s; }, arena);
+  MpqpStatus status = MpqpStatus::Infeasible;  // until a full-dimensional region is found
+  for (int k = 0; k < kSeedTries && explorer.regions().empty(); ++k) {
+    ActiveSet start;
+    if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
+    status = explorer.run({start});
+    if (status != MpqpStatus::Solved) break;
+  }
+  if (explorer.regions().empty() && status == MpqpStatus::Solved) {
+    status = MpqpStatus::Infeasible;
+  }
+  RegionIndex index;
+  std::vector<std::vector<FacetReport>> reports;
+  std::size_t built_upto = 0;
+  while (!explorer.regions().empty()) {
+    const std::vector<std::vector<int>>& sets = explorer.regions();
+    std::vector<BuildResult> built(sets.size() - built_upto);
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, built.size(), [&](std::size_t i) {
+        built[i] = build_region(sp, sets[built_upto + i], lp::RedundancyTest::Ldp);
+      });
+    });
+    built_upto = sets.size();
+    for (BuildResult& b : built) {  // in discovery order: deterministic
+      n_lps += b.n_lps;
+      info.n_ldps += b.n_ldps;
+      // A set the LDP found full-dimensional that the LP rule does not (a sliver between the
+      // two forms of the rule): counted, left out (the facet check sees any hole it leaves).
+      if (b.status != BuildStatus::Ok) {
+        ++info.n_lower_dimensional;
+        continue;
+      }
+      index.emplace(b.region.active, found.size());
+      found.push_back(std::move(b.region));
+    }
+    if (status != MpqpStatus::Solved) break;
+    reports.assign(found.size(), {});
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, found.size(), [&](std::size_t r) {
+        reports[r] = check_facets(sp, found, index, r);
+      });
+    });
+    std::vector<std::vector<int>> across;
+    for (const auto& list : reports) {
+      for (const FacetReport& rep : list) across.insert(across.end(), rep.across.begin(), rep.across.end());
+    }
+    const std::size_t before = explorer.regions().size();
+    if (!across.empty()) status = explorer.run(across);
+    if (explorer.regions().size() == before) break;  // nothing new: the check stands
+  }
+  info.n_explored = explorer.n_explored;
+  info.n_ldps += explorer.n_ldps;
+  info.n_dependent = explorer.n_dependent;
+  info.n_empty = explorer.n_empty;
+  info.n_redirected = explorer.n_redirected;
+  for (const auto& list : reports) {
+    for (const FacetReport& rep : list) {
+      ++info.facets;
+      info.facets_box += rep.kind == FacetCover::Box;
+      info.facets_infeasible += rep.kind == FacetCover::Infeasible;
+      info.facets_crossed += rep.kind == FacetCover::Crossed;
+      info.facets_uncovered += rep.kind == FacetCover::Uncovered || rep.kind == FacetCover::QpFailed;
+      info.facets_qp_failed += rep.kind == FacetCover::QpFailed;
+    }
+  }
+  if (status == MpqpStatus::Solved && info.facets_uncovered > 0) status = MpqpStatus::Incomplete;
+  return status;
+}
 
 }  // namespace
 
@@ -369,48 +492,62 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
   tbb::task_arena arena(threads);
 
   MpqpSolution sol;
+  sol.info.algorithm = settings.algorithm;
   std::size_t n_lps = 0;
   // The one place the info record is filled.
-  auto finish = [&](MpqpStatus status, std::size_t explored) {
+  auto finish = [&](MpqpStatus status) {
     sol.info.status = status;
     sol.info.n_regions = sol.regions.size();
     sol.info.n_lps = n_lps;
-    sol.info.n_explored = explored;
     sol.info.threads = threads;
     sol.info.solve_time_s = seconds_since(t0);
     return sol;
   };
 
   const lp::ChebyshevBall ball = feasible_parameter_ball(sp, n_lps);
-  if (!ball.feasible) return finish(MpqpStatus::EmptyParameterSet, 0);
+  if (!ball.feasible) return finish(MpqpStatus::EmptyParameterSet);
 
-  Explorer explorer(sp, settings, t0, arena);
+  std::vector<ThetaRegion> combinatorial_regions;
+  std::optional<Explorer> explorer;
   MpqpStatus status = MpqpStatus::Infeasible;  // until a full-dimensional region is found
-  for (int k = 0; k < kSeedTries && explorer.regions().empty(); ++k) {
-    ActiveSet start;
-    if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
-    status = explorer.run(start);
-    if (status != MpqpStatus::Solved) break;
-  }
-  if (explorer.regions().empty() && status == MpqpStatus::Solved) status = MpqpStatus::Infeasible;
-  n_lps += explorer.n_lps();
-  explorer.count_discards(sol.info);
-  if (status == MpqpStatus::Solved && explorer.check_facets(sol.info) > 0) {
-    status = MpqpStatus::Incomplete;
+  if (settings.algorithm == MpqpAlgorithm::Combinatorial) {
+    status = solve_combinatorial(sp, settings, ball, t0, arena, combinatorial_regions, sol.info,
+                                 n_lps);
+  } else {
+    explorer.emplace(sp, settings, t0, arena);
+    for (int k = 0; k < kSeedTries && explorer->regions().empty(); ++k) {
+      ActiveSet start;
+      if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
+      status = explorer->run(start);
+      if (status != MpqpStatus::Solved) break;
+    }
+    if (explorer->regions().empty() && status == MpqpStatus::Solved) {
+      status = MpqpStatus::Infeasible;
+    }
+    n_lps += explorer->n_lps();
+    sol.info.n_ldps = explorer->n_ldps();
+    sol.info.n_explored = explorer->n_explored();
+    explorer->count_discards(sol.info);
+    if (status == MpqpStatus::Solved && explorer->check_facets(sol.info) > 0) {
+      status = MpqpStatus::Incomplete;
+    }
   }
 
-  std::vector<ThetaRegion>& found = explorer.regions();
+  std::vector<ThetaRegion>& found = explorer ? explorer->regions() : combinatorial_regions;
   sol.regions.resize(found.size());
   std::vector<std::size_t> lps(found.size(), 0);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, found.size(),
-                      [&](std::size_t i) { sol.regions[i] = to_user(sp, qp, found[i], lps[i]); });
+                      [&](std::size_t i) {
+                        sol.regions[i] = to_user(sp, qp, found[i], lps[i]);
+                        found[i] = ThetaRegion{};  // released as it goes: lower peak memory
+                      });
   });
   for (std::size_t c : lps) n_lps += c;
   std::sort(
       sol.regions.begin(), sol.regions.end(),
       [](const CriticalRegion& a, const CriticalRegion& b) { return a.active_set < b.active_set; });
-  return finish(status, explorer.n_explored());
+  return finish(status);
 }
 
 }  // namespace plcbc

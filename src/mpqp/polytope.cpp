@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "common/tolerances.h"
+#include "mpqp/ldp.h"
 #include "mpqp/lp.h"
 
 namespace plcbc::lp {
@@ -116,9 +118,100 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
   return ball.radius > radius_round_off * data;
 }
 
-Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
-                   const Eigen::VectorXd& center, std::size_t& n_lps, double redundancy) {
+// A point x with H_i x >= k_i + redundancy and H_j x <= k_j - margin_j for every other row j
+// not known to be redundant (margin_j = min(margin, slack_j / 2) at the centre), nearest to the
+// centre, or nothing if there is none. The LDP is first posed over the rows known to be facets
+// only (P lies inside them, so "empty" is final), and a row its point violates is added until
+// the point satisfies every row.
+static std::optional<Eigen::VectorXd> point_beyond(const Eigen::MatrixXd& H,
+                                                   const Eigen::VectorXd& k,
+                                                   const Eigen::VectorXd& center, Eigen::Index i,
+                                                   double redundancy, double margin,
+                                                   const std::vector<char>& state, char facet,
+                                                   char redundant, std::size_t& n_ldps) {
   const Eigen::Index m = H.rows();
+  // In y = x - centre: H y <= k - H centre = slack.
+  const Eigen::VectorXd slack = k - H * center;
+  Eigen::MatrixXd M(m, H.cols());
+  Eigen::VectorXd d(m);
+  std::vector<char> posed(static_cast<std::size_t>(m));
+  Eigen::Index rows = 0;
+  M.row(rows) = -H.row(i);
+  d[rows++] = -(slack[i] + redundancy);
+  auto rhs = [&](Eigen::Index j) { return slack[j] - std::min(margin, 0.5 * slack[j]); };
+  for (Eigen::Index j = 0; j < m; ++j) {
+    posed[static_cast<std::size_t>(j)] = j != i && state[static_cast<std::size_t>(j)] == facet;
+    if (!posed[static_cast<std::size_t>(j)]) continue;
+    M.row(rows) = H.row(j);
+    d[rows++] = rhs(j);
+  }
+  for (;;) {
+    ++n_ldps;
+    const ldp::LdpResult r =
+        ldp::solve_ldp(M.topRows(rows), d.head(rows), tol::kLdpFacetFeasibility);
+    if (r.status != ldp::LdpStatus::Optimal) return std::nullopt;
+    Eigen::Index worst = -1;
+    double worst_violation = tol::kLdpFacetFeasibility;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const std::size_t sj = static_cast<std::size_t>(j);
+      if (j == i || posed[sj] || state[sj] == redundant) continue;
+      const double v = H.row(j).dot(r.u) - rhs(j);
+      if (v > worst_violation) {
+        worst_violation = v;
+        worst = j;
+      }
+    }
+    if (worst < 0) return Eigen::VectorXd(center + r.u);
+    posed[static_cast<std::size_t>(worst)] = 1;
+    M.row(rows) = H.row(worst);
+    d[rows++] = rhs(worst);
+  }
+}
+
+// The rows left unknown by ray shooting, each decided by LDPs: row i is a facet iff some x lies
+// beyond it (by `redundancy`) and inside the other rows. For a facet, the segment from the centre
+// to such a point crosses row i in the facet's relative interior; the point is sought again with
+// the other rows tightened by tol::kLdpFacetPointMargin (or 1/100 of it), so that the facet point is not on a
+// ridge (the least-distance point sits on one, and a step out of the facet there would land in
+// the neighbour across the ridge).
+static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                          const Eigen::VectorXd& center, double redundancy,
+                          std::vector<char>& state, std::vector<Eigen::VectorXd>& point,
+                          std::size_t& n_ldps, char unknown, char facet, char redundant) {
+  const Eigen::Index m = H.rows();
+  const Eigen::VectorXd slack = k - H * center;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    if (state[si] != unknown) continue;
+    std::optional<Eigen::VectorXd> x =
+        point_beyond(H, k, center, i, redundancy, 0.0, state, facet, redundant, n_ldps);
+    if (!x) {
+      state[si] = redundant;
+      continue;
+    }
+    state[si] = facet;
+    // Deep inside first (half the centre's ball radius: a point at kLdpFacetPointMargin from a
+    // box facet was seen to leave 362 quadcopter facets unchecked), then the fixed margin, then
+    // a 100 x smaller one for a facet narrower than that (the step out of its point is capped
+    // at half the margin, still above tol::kMinFacetStep).
+    const double deep = std::max(tol::kLdpFacetPointMargin, 0.5 * slack.minCoeff());
+    for (double margin : {deep, tol::kLdpFacetPointMargin, 1e-2 * tol::kLdpFacetPointMargin}) {
+      if (auto inner = point_beyond(H, k, center, i, redundancy, margin, state, facet, redundant,
+                                    n_ldps)) {
+        x = inner;
+        break;
+      }
+    }
+    const double alpha = slack[i] / (H.row(i).dot(*x) - H.row(i).dot(center));
+    point[si] = center + alpha * (*x - center);
+  }
+}
+
+Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
+                   const Eigen::VectorXd& center, std::size_t& n_lps, double redundancy,
+                   RedundancyTest test) {
+  const Eigen::Index m = H.rows();
+  Facets out;
   const Eigen::VectorXd slack = k - H * center;
   const Eigen::MatrixXd rates = H * H.transpose();  // column i: H d for the ray d = H_i'
   enum : char { kUnknown, kFacet, kRedundant };
@@ -139,7 +232,10 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   // from the centre to x* crosses row i in the relative interior of its facet.
   int n_unknown = 0;
   for (char s : state) n_unknown += (s == kUnknown);
-  if (n_unknown > 0) {
+  if (n_unknown > 0 && test == RedundancyTest::Ldp) {
+    facets_by_ldp(H, k, center, redundancy, state, point, out.n_ldps, kUnknown, kFacet,
+                  kRedundant);
+  } else if (n_unknown > 0) {
     PolytopeLp lp(H, k);
     const Eigen::Index n = H.cols();
     if (n_unknown > 2 * n) {
@@ -185,7 +281,6 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
       }
     }
   }
-  Facets out;
   for (Eigen::Index i = 0; i < m; ++i) {
     if (state[static_cast<std::size_t>(i)] != kFacet) continue;
     out.rows.push_back(static_cast<int>(i));
