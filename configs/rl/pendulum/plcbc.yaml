@@ -27,9 +27,10 @@
 # pendulum-ablation --seeds 2) measured, without / with it: last evaluation -134.5 +- 189.8 /
 # -119.9 +- 5.3, episodes to threshold 42.0 / 41.5, violations 289.5 / 213.0 (README).
 # Tried and not taken (seed 0 and 1, 200 episodes, plcbc train ... --config X):
-#   train.violation_cost 10: violations 233 / 341 as without it (PLCBC's violations come
-#     from its swing-up: the evaluation policy itself reaches |thetadot| = 8 about 1.4 times
-#     an episode, and the price did not move it)
+#   (without the filter, seeds 0 / 1: 238 / 341 violations)
+#   train.violation_cost 10: 239 / 269 violations (PLCBC's violations come from its swing-up:
+#     the evaluation policy itself reaches |thetadot| = 8 about 1.4 times an episode, and the
+#     price did not stop it)
 #   off_policy.clip_gradient inward: 179 / 321 violations; seed 1 collapsed to -687 at
 #     episode 100 and recovered to -122
 #   70 % of the violations of seed 0 start outside the MPC's feasible set (violations_infeasible)
