@@ -176,10 +176,14 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
       break;
   }
   if (!agent) throw InputError("unknown algorithm");
-  const FilterBounds bounds = cfg.filter_box ? FilterBounds::AndBox : FilterBounds::Constraints;
+  // The monitor tells where violations happen by the MPC's own bounds; a filter on exactly
+  // those bounds is the same object, so it is condensed once.
+  auto monitor = std::make_shared<const SafetyFilter>(env.mpc_problem());
   if (cfg.safety_filter)
-    agent->set_safety_filter(std::make_shared<const SafetyFilter>(env.mpc_problem(), bounds));
-  agent->set_monitor(std::make_shared<const SafetyFilter>(env.mpc_problem()));
+    agent->set_safety_filter(
+        cfg.filter_box ? std::make_shared<const SafetyFilter>(env.mpc_problem(), FilterBounds::AndBox)
+                       : monitor);
+  agent->set_monitor(std::move(monitor));
   agent->set_violation_cost(cfg.violation_cost);
   return agent;
 }

@@ -10,6 +10,7 @@
 #include "control/condense.h"
 #include "control/problem_yaml.h"
 #include "cross_check.h"
+#include "shared_facet_problem.h"
 #include "mpqp/mpqp_solver.h"
 #include "mpqp/polytope.h"
 #include "sampling_check.h"
@@ -68,17 +69,7 @@ TEST(MpqpCompleteness, DiscardedCandidatesAreCounted) {
   // Duplicate-free problem with LICQ failures (two upper bounds through one line, see
   // MpqpDegenerate.MoreActiveRowsThanVariablesOnASharedFacet): the dependent candidate is
   // examined and counted; every examined set is a region or a counted discard.
-  MpQp qp;
-  qp.H = Eigen::MatrixXd::Identity(1, 1);
-  qp.F = Eigen::MatrixXd::Zero(2, 1);
-  qp.f = Eigen::VectorXd::Constant(1, -3.0);
-  qp.G.resize(3, 1);
-  qp.G << 1, 1, -1;
-  qp.W = Eigen::Vector3d(1, 1, 5);
-  qp.E.resize(3, 2);
-  qp.E << 1, 0, 0, 1, 0, 0;
-  qp.theta_min = -Eigen::Vector2d::Ones();
-  qp.theta_max = Eigen::Vector2d::Ones();
+  const MpQp qp = testing::two_upper_bounds_on_one_line();
   const MpqpSolution sol = testing::solve_cross_checked(qp);
   ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
   const MpqpInfo& i = sol.info;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "cross_check.h"
+#include "shared_facet_problem.h"
 #include "mpqp/mpqp_solver.h"
 #include "mpqp/region_builder.h"
 #include "mpqp/scaled_mpqp.h"
@@ -44,17 +45,7 @@ TEST(MpqpDegenerate, MoreActiveRowsThanVariablesOnASharedFacet) {
   // One variable, two parameters: min 1/2 u^2 - 3u s.t. u <= 1 + x1, u <= 1 + x2, -u <= 5.
   // Both upper bounds are active on the line x1 = x2 (LICQ fails there); the neighbour across
   // it is found by the QP fallback.
-  MpQp qp;
-  qp.H = Eigen::MatrixXd::Identity(1, 1);
-  qp.F = Eigen::MatrixXd::Zero(2, 1);
-  qp.f = Eigen::VectorXd::Constant(1, -3.0);
-  qp.G.resize(3, 1);
-  qp.G << 1, 1, -1;
-  qp.W = Eigen::Vector3d(1, 1, 5);
-  qp.E.resize(3, 2);
-  qp.E << 1, 0, 0, 1, 0, 0;
-  qp.theta_min = -Eigen::Vector2d::Ones();
-  qp.theta_max = Eigen::Vector2d::Ones();
+  const MpQp qp = testing::two_upper_bounds_on_one_line();
   const ScaledMpqp sp = scale_mpqp(qp);
   EXPECT_EQ(build_region(sp, {0, 1}).status, BuildStatus::Dependent);
   const MpqpSolution sol = testing::solve_cross_checked(qp);
