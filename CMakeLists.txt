@@ -10,16 +10,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PLCBC_WITH_TORCH "Build clone/ and rl/ (needs libtorch)" ON)
 option(PLCBC_BUILD_TESTS "Build GoogleTest tests" ON)
-option(PLCBC_BUILD_BENCH "Build Google Benchmark benchmarks" ON)
+option(PLCBC_BUILD_BENCH "Build the benchmarks of bench/ (each prints its figures)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(spdlog REQUIRED)
 find_package(TBB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 # Each folder is one stage of the data flow; sources are globbed so a new file needs no CMake edit.
 function(plcbc_folder_sources out folder)
@@ -35,7 +35,7 @@ plcbc_folder_sources(PWA_SRC pwa)
 add_library(plcbc_empc STATIC ${COMMON_SRC} ${CONTROL_SRC} ${MPQP_SRC} ${PWA_SRC})
 target_include_directories(plcbc_empc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(plcbc_empc PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
-                                        TBB::tbb spdlog::spdlog PkgConfig::CLP)
+                                        TBB::tbb PkgConfig::CLP PkgConfig::ZSTD)
 target_compile_options(plcbc_empc PRIVATE -Wall -Wextra)
 
 # --- Environments (no libtorch) ---

@@ -1,4 +1,3 @@
-find_package(benchmark REQUIRED)
 # One benchmark binary per file in bench/; each prints its figures.
 file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${_benches})
@@ -7,6 +6,6 @@ foreach(src ${_benches})
     continue()
   endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE plcbc benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE plcbc)
   target_compile_definitions(${name} PRIVATE PLCBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -5,8 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libtorch-dev coinor-libclp-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libtbb-dev libgtest-dev
-  libbenchmark-dev python3-matplotlib python3-numpy python3-scipy libopenblas0-pthread)
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libtbb-dev libgtest-dev libzstd-dev
+  python3-matplotlib python3-numpy python3-scipy libopenblas0-pthread)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -3,7 +3,10 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <vector>
 #include <nlohmann/json.hpp>
+#include <zstd.h>
 
 #include "common/errors.h"
 #include "pwa/law_io.h"
@@ -13,7 +16,14 @@ namespace plcbc {
 namespace {
 
 static_assert(sizeof(double) == 8 && std::numeric_limits<double>::is_iec559, "IEEE doubles");
-constexpr std::size_t kHeaderBytes = 48;
+constexpr std::size_t kHeaderBytesV1 = 48;  // version 1: the payload stored as is
+constexpr std::size_t kHeaderBytes = 56;    // version 2: + the payload's size before compression
+// zstd level 3 (its default): on the quadcopter law 3.7x smaller than the raw payload in ~1 s;
+// higher levels gain a few percent for several times the time.
+constexpr int kZstdLevel = 3;
+// A payload that claims to grow more than this when decompressed is corrupt (a law's payload
+// compresses ~4x; the bound keeps a forged size from allocating terabytes).
+constexpr std::uint64_t kMaxExpansion = 1024;
 
 bool little_endian() {
   const std::uint32_t one = 1;
@@ -54,10 +64,22 @@ class Writer {
   std::string out;
 };
 
+// Reads the payload in order, either from memory (the header; a version-1 payload) or straight
+// out of a zstd frame into each destination (version 2: no buffer of the whole payload, whose
+// allocation would cost more than the decompression itself).
 class Reader {
  public:
   Reader(const char* data, std::size_t size, const std::string& origin)
       : data_(data), size_(size), origin_(origin) {}
+  // `size` is the frame's content size (checked by the caller).
+  Reader(const char* frame, std::size_t frame_bytes, std::size_t size, const std::string& origin)
+      : size_(size), origin_(origin), zstd_(ZSTD_createDCtx()), in_{frame, frame_bytes, 0} {
+    if (!zstd_) throw std::bad_alloc();
+  }
+  ~Reader() { ZSTD_freeDCtx(zstd_); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
   template <class T>
   T get(const char* what) {
     T v;
@@ -67,16 +89,59 @@ class Reader {
   void read(void* dst, std::size_t n, const char* what) {
     if (n > size_ - pos_)
       throw InputError(origin_ + ": truncated binary law (while reading " + what + ")");
-    std::memcpy(dst, data_ + pos_, n);
+    if (n == 0) return;
+    if (zstd_)
+      inflate(dst, n, what);
+    else
+      std::memcpy(dst, data_ + pos_, n);
     pos_ += n;
   }
-  void align8() { pos_ = std::min(size_, (pos_ + 7) / 8 * 8); }
+  void align8() {
+    char pad[8];
+    const std::size_t n = std::min(size_, (pos_ + 7) / 8 * 8) - pos_;
+    if (n > 0) read(pad, n, "padding");
+  }
   std::size_t remaining() const { return size_ - pos_; }
 
  private:
-  const char* data_;
+  // Copies n bytes out of a 1 MiB window that is refilled from the frame: one zstd call per
+  // window, not one per small array (per-call overhead made that 4x slower than zstd itself).
+  void inflate(void* dst, std::size_t n, const char* what) {
+    char* out = static_cast<char*>(dst);
+    while (n > 0) {
+      if (window_pos_ == window_.size()) refill(what);
+      const std::size_t take = std::min(n, window_.size() - window_pos_);
+      std::memcpy(out, window_.data() + window_pos_, take);
+      window_pos_ += take;
+      out += take;
+      n -= take;
+    }
+  }
+  void refill(const char* what) {
+    window_.resize(std::min<std::size_t>(kWindow, size_ - inflated_));
+    ZSTD_outBuffer out{window_.data(), window_.size(), 0};
+    while (out.pos < out.size) {
+      const std::size_t in_before = in_.pos, out_before = out.pos;
+      const std::size_t ret = ZSTD_decompressStream(zstd_, &out, &in_);
+      if (ZSTD_isError(ret))
+        throw InputError(origin_ + ": binary law payload does not decompress (" +
+                         ZSTD_getErrorName(ret) + ", while reading " + what + "; corrupted file)");
+      if (in_.pos == in_before && out.pos == out_before)
+        throw InputError(origin_ + ": binary law payload ends early (while reading " + what +
+                         "; corrupted file)");
+    }
+    inflated_ += window_.size();
+    window_pos_ = 0;
+  }
+
+  static constexpr std::size_t kWindow = std::size_t{1} << 20;
+  const char* data_ = nullptr;
   std::size_t size_, pos_ = 0;
   const std::string& origin_;
+  ZSTD_DCtx* zstd_ = nullptr;
+  ZSTD_inBuffer in_{nullptr, 0, 0};
+  std::vector<char> window_;
+  std::size_t window_pos_ = 0, inflated_ = 0;
 };
 
 }  // namespace
@@ -86,10 +151,10 @@ bool is_binary_law(const std::string& bytes) {
          std::memcmp(bytes.data(), kLawBinaryMagic, sizeof kLawBinaryMagic) == 0;
 }
 
-std::string law_to_binary(const PwaLaw& law) {
-  if (!little_endian()) throw std::logic_error("binary law files are little-endian only");
-  const std::uint32_t nx = static_cast<std::uint32_t>(law.nx());
-  const std::uint32_t nv = static_cast<std::uint32_t>(law.problem.horizon * law.nu());
+namespace {
+
+// The payload before compression (docs/pwa.md): metadata, counts, then the arrays.
+std::string raw_payload(const PwaLaw& law) {
   Writer p;
   const std::string meta =
       nlohmann::json{{"problem", problem_to_json(law.problem)},
@@ -117,50 +182,91 @@ std::string law_to_binary(const PwaLaw& law) {
   for (const CriticalRegion& r : law.regions)
     for (int a : r.active_set) p.put(static_cast<std::int32_t>(a));
   p.align8();
+  return std::move(p.out);
+}
 
+std::string compress(const std::string& raw) {
+  std::string out(ZSTD_compressBound(raw.size()), '\0');
+  const std::size_t n = ZSTD_compress(out.data(), out.size(), raw.data(), raw.size(), kZstdLevel);
+  if (ZSTD_isError(n))
+    throw std::runtime_error(std::string("binary law: zstd compression failed: ") +
+                             ZSTD_getErrorName(n));
+  out.resize(n);
+  return out;
+}
+
+// The frame's announced content size must be the header's raw size, itself plausible for the
+// stored bytes (a forged size must not allocate terabytes); InputError naming `origin`.
+void check_frame(const char* data, std::size_t n, std::uint64_t size, const std::string& origin) {
+  if (size > kMaxExpansion * n + (1u << 20))
+    throw InputError(origin + ": binary law announces " + std::to_string(size) +
+                     " bytes of payload from " + std::to_string(n) +
+                     " compressed bytes (corrupted header)");
+  if (ZSTD_getFrameContentSize(data, n) != size)
+    throw InputError(origin + ": binary law payload is not one zstd frame of " +
+                     std::to_string(size) + " bytes (corrupted file)");
+}
+
+}  // namespace
+
+std::string law_to_binary(const PwaLaw& law) {
+  if (!little_endian()) throw std::logic_error("binary law files are little-endian only");
+  const std::string raw = raw_payload(law);
+  const std::string stored = compress(raw);
   Writer h;
   h.append(kLawBinaryMagic, sizeof kLawBinaryMagic);
   h.put(static_cast<std::uint32_t>(kLawBinaryVersion));
   h.put(static_cast<std::uint32_t>(kHeaderBytes));
-  h.put(static_cast<std::uint64_t>(p.out.size()));
-  h.put(checksum(p.out.data(), p.out.size()));
+  h.put(static_cast<std::uint64_t>(stored.size()));
+  h.put(checksum(stored.data(), stored.size()));
   h.put(static_cast<std::uint64_t>(law.regions.size()));
-  h.put(nx);
-  h.put(nv);
-  return h.out + p.out;
+  h.put(static_cast<std::uint32_t>(law.nx()));
+  h.put(static_cast<std::uint32_t>(law.problem.horizon * law.nu()));
+  h.put(static_cast<std::uint64_t>(raw.size()));
+  return h.out + stored;
 }
 
 PwaLaw law_from_binary(const std::string& bytes, const std::string& origin) {
   if (!little_endian()) throw std::logic_error("binary law files are little-endian only");
   if (!is_binary_law(bytes)) throw InputError(origin + ": not a binary plcbc law (wrong magic)");
-  if (bytes.size() < kHeaderBytes)
-    throw InputError(origin + ": truncated binary law (header of " + std::to_string(bytes.size()) +
-                     " bytes, expected " + std::to_string(kHeaderBytes) + ")");
-  Reader hr(bytes.data(), kHeaderBytes, origin);
+  auto truncated_header = [&](std::size_t expected) {
+    return InputError(origin + ": truncated binary law (header of " + std::to_string(bytes.size()) +
+                      " bytes, expected " + std::to_string(expected) + ")");
+  };
+  if (bytes.size() < 12) throw truncated_header(kHeaderBytesV1);
+  Reader hr(bytes.data(), bytes.size(), origin);
   char magic[8];
   hr.read(magic, 8, "magic");
   const auto version = hr.get<std::uint32_t>("version");
-  if (version != kLawBinaryVersion)
+  if (version != 1 && version != kLawBinaryVersion)
     throw InputError(origin + ": binary law version " + std::to_string(version) +
-                     ", this program reads version " + std::to_string(kLawBinaryVersion));
+                     ", this program reads versions 1 and " + std::to_string(kLawBinaryVersion));
+  const std::size_t expected_header = version == 1 ? kHeaderBytesV1 : kHeaderBytes;
+  if (bytes.size() < expected_header) throw truncated_header(expected_header);
   const auto header_bytes = hr.get<std::uint32_t>("header size");
   const auto payload_bytes = hr.get<std::uint64_t>("payload size");
   const auto sum = hr.get<std::uint64_t>("checksum");
   const auto n_regions = hr.get<std::uint64_t>("region count");
   const auto nx = hr.get<std::uint32_t>("nx");
   const auto nv = hr.get<std::uint32_t>("n_vars");
-  if (header_bytes != kHeaderBytes)
+  const std::uint64_t raw_bytes =
+      version == 1 ? payload_bytes : hr.get<std::uint64_t>("raw payload size");
+  if (header_bytes != expected_header)
     throw InputError(origin + ": binary law header size " + std::to_string(header_bytes) +
-                     ", expected " + std::to_string(kHeaderBytes));
-  if (payload_bytes != bytes.size() - kHeaderBytes)
+                     ", expected " + std::to_string(expected_header));
+  if (payload_bytes != bytes.size() - expected_header)
     throw InputError(origin + ": binary law is " + std::to_string(bytes.size()) +
-                     " bytes, its header announces " + std::to_string(kHeaderBytes) + " + " +
+                     " bytes, its header announces " + std::to_string(expected_header) + " + " +
                      std::to_string(payload_bytes) + " (truncated or extended file)");
-  const char* payload = bytes.data() + kHeaderBytes;
-  if (checksum(payload, payload_bytes) != sum)
+  const char* stored = bytes.data() + expected_header;
+  if (checksum(stored, payload_bytes) != sum)
     throw InputError(origin + ": binary law checksum mismatch (corrupted file)");
-
-  Reader r(payload, payload_bytes, origin);
+  // Version 2 stores the payload as one zstd frame; version 1 as is.
+  if (version != 1) check_frame(stored, payload_bytes, raw_bytes, origin);
+  std::unique_ptr<Reader> reader =
+      version == 1 ? std::make_unique<Reader>(stored, payload_bytes, origin)
+                   : std::make_unique<Reader>(stored, payload_bytes, raw_bytes, origin);
+  Reader& r = *reader;
   const auto meta_bytes = r.get<std::uint64_t>("metadata size");
   if (meta_bytes > r.remaining())
     throw InputError(origin + ": binary law metadata size does not fit the file");
@@ -204,7 +310,7 @@ PwaLaw law_from_binary(const std::string& bytes, const std::string& origin) {
   const std::uint64_t doubles = total_rows * (nx + 1ULL) + n_regions * (nv * (nx + 1ULL)) +
                                 n_regions * (nx + 1ULL);
   const std::uint64_t expected = doubles * 8 + total_active * 4;
-  if (total_rows > payload_bytes || total_active > payload_bytes ||
+  if (total_rows > raw_bytes || total_active > raw_bytes ||
       (expected + 7) / 8 * 8 != r.remaining())
     throw InputError(origin + ": binary law sizes do not add up (" + std::to_string(n_regions) +
                      " regions, " + std::to_string(total_rows) + " rows, " +
@@ -239,9 +345,12 @@ PwaLaw law_from_binary(const std::string& bytes, const std::string& origin) {
   for (CriticalRegion& cr : law.regions)
     r.read(cr.chebyshev_center.data(), 8 * cr.chebyshev_center.size(), "centres");
   for (CriticalRegion& cr : law.regions) r.read(&cr.chebyshev_radius, 8, "radii");
+  std::vector<std::int32_t> active;
   for (std::uint64_t i = 0; i < n_regions; ++i) {
     CriticalRegion& cr = law.regions[i];
-    for (int& a : cr.active_set) a = r.get<std::int32_t>("active sets");
+    active.resize(cr.active_set.size());
+    r.read(active.data(), 4 * active.size(), "active sets");
+    cr.active_set.assign(active.begin(), active.end());
     if (!cr.H.allFinite() || !cr.F.allFinite() || !cr.g.allFinite())
       throw InputError(origin + ": region " + std::to_string(i) + ": H, F and g must be finite");
   }

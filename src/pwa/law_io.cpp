@@ -116,12 +116,16 @@ CriticalRegion region_from_json(const json& j, int n, int n_vars, const std::str
 json info_to_json(const MpqpInfo& info) {
   return json{{"status", status_name(info.status)}, {"seconds", je::from_double(info.solve_time_s)},
               {"regions", info.n_regions},          {"lps", info.n_lps},
-              {"explored", info.n_explored},        {"threads", info.threads}};
+              {"ldps", info.n_ldps},                {"explored", info.n_explored},
+              {"threads", info.threads},            {"algorithm", to_string(info.algorithm)}};
 }
 
 MpqpInfo info_from_json(const json& j, const std::string& origin) {
   const std::string fld = "solver";
-  check_keys(j, {"status", "seconds", "regions", "lps", "explored", "threads"}, origin, fld);
+  // "ldps" and "algorithm" were added later: files without them are still read (their
+  // explorer is then not recorded, and info keeps the default).
+  check_keys(j, {"status", "seconds", "regions", "lps", "ldps", "explored", "threads", "algorithm"},
+             origin, fld);
   auto m = [&](const char* key) -> const json& { return je::member(j, key, origin, fld); };
   MpqpInfo info;
   if (!m("status").is_string())
@@ -132,6 +136,15 @@ MpqpInfo info_from_json(const json& j, const std::string& origin) {
   info.n_lps = to_count(m("lps"), origin, "solver.lps");
   info.n_explored = to_count(m("explored"), origin, "solver.explored");
   info.threads = to_int(m("threads"), origin, "solver.threads");
+  if (j.contains("ldps")) info.n_ldps = to_count(j["ldps"], origin, "solver.ldps");
+  if (j.contains("algorithm")) {
+    const json& a = j["algorithm"];
+    const auto algo = a.is_string() ? parse_mpqp_algorithm(a.get<std::string>()) : std::nullopt;
+    if (!algo)
+      throw InputError(origin + ": field 'solver.algorithm': expected one of combinatorial, "
+                       "facet_ldp, reference");
+    info.algorithm = *algo;
+  }
   return info;
 }
 

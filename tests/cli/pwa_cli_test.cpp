@@ -1,4 +1,4 @@
-// plcbc eval / verify / export end to end, on the exact 2-D separable law (9 boxes).
+// plcbc eval / verify / export / convert end to end, on the exact 2-D separable law (9 boxes).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -162,6 +162,29 @@ TEST_F(PwaCli, ExportWritesACompilableHeader) {
   EXPECT_STREQ(buf, "7 -0.5 -1\n");
   r = run_cli("export " + law_ + " --format rust -o " + header);
   EXPECT_EQ(r.status, 2);
+}
+
+TEST_F(PwaCli, ConvertGoesBothWaysAndKeepsTheLaw) {
+  const std::string bin = (dir_ / "law.bin").string(), back = (dir_ / "back.json").string();
+  CliRun r = run_cli("convert " + law_ + " " + bin);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("binary"), std::string::npos) << r.out;
+  r = run_cli("convert " + bin + " " + back);
+  ASSERT_EQ(r.status, 0) << r.out;
+  // JSON -> binary -> JSON gives the same text (doubles round-trip exactly both ways).
+  std::ifstream a(law_), b(back);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}),
+            std::string(std::istreambuf_iterator<char>(b), {}));
+  r = run_cli("eval " + bin + " --x \"1.0,3.0\"");
+  EXPECT_EQ(r.out, "7 -0.5 -1\n");
+  // Onto itself, or from a file that is no law: exit 2 naming the problem.
+  r = run_cli("convert " + bin + " " + bin);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("the law file"), std::string::npos) << r.out;
+  r = run_cli("convert " + file("junk.bin", "PLCBCLAW junk") + " " + (dir_ / "o.bin").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("junk.bin"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "o.bin"));
 }
 
 }  // namespace

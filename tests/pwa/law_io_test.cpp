@@ -51,6 +51,8 @@ void expect_bit_exact_round_trip(const std::string& ext) {
   law.info.solve_time_s = 1.25;
   law.info.n_lps = 12345;
   law.info.threads = 2;
+  law.info.n_ldps = 678;
+  law.info.algorithm = MpqpAlgorithm::Reference;
   const std::string path = temp_path("roundtrip" + ext);
   save_law(law, path);
   const PwaLaw back = load_law(path);
@@ -79,6 +81,8 @@ void expect_bit_exact_round_trip(const std::string& ext) {
   EXPECT_EQ(back.info.n_lps, 12345u);
   EXPECT_EQ(back.info.threads, 2);
   EXPECT_EQ(back.info.solve_time_s, 1.25);
+  EXPECT_EQ(back.info.n_ldps, 678u);
+  EXPECT_EQ(back.info.algorithm, MpqpAlgorithm::Reference);
 }
 
 TEST(LawIo, RoundTripIsBitExactIncludingInfinities) { expect_bit_exact_round_trip(".json"); }
@@ -135,6 +139,18 @@ TEST(LawIo, OtherBadFieldsAreNamed) {
   j = good;
   j["format"] = "other";
   expect_input_error([&] { law_from_json(j, "x.json"); }, {"field 'format'"});
+  j = good;
+  j["solver"]["algorithm"] = "simplex";
+  expect_input_error([&] { law_from_json(j, "x.json"); }, {"solver.algorithm"});
+}
+
+TEST(LawIo, FilesWithoutTheExplorerRecordAreStillRead) {
+  // Laws written before "algorithm" and "ldps" joined the solver record.
+  nlohmann::json j = law_to_json(synthetic::separable_law(2));
+  ASSERT_TRUE(j["solver"].contains("algorithm"));
+  j["solver"].erase("algorithm");
+  j["solver"].erase("ldps");
+  EXPECT_EQ(law_from_json(j, "old.json").regions.size(), synthetic::separable_law(2).regions.size());
 }
 
 std::string replaced(std::string s, const std::string& from, const std::string& to) {
