@@ -2,7 +2,11 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <limits>
+#include <map>
 #include <stdexcept>
 #include <vector>
 
@@ -22,10 +26,13 @@ std::string number(double v) {
   return buf;
 }
 
+// `empty_size` zeros for no values: C99 has no empty arrays (the entries are never read, but gcc's
+// -Warray-bounds wants a whole row of a strided table).
 template <class T>
-std::string table(const std::vector<T>& values) {
-  if (values.empty()) return "0";  // C99 has no empty arrays; the entry is never read
+std::string table(const std::vector<T>& values, int empty_size = 1) {
   std::string out;
+  if (values.empty())
+    for (int i = 0; i < empty_size; ++i) out += i ? ", 0" : "0";
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i) out += (i % 8 == 0) ? ",\n    " : ", ";
     if constexpr (std::is_floating_point_v<T>)
@@ -63,17 +70,60 @@ BstTree one_leaf(const PwaLaw& law) {
   t.nx = law.nx();
   t.root = -1;  // leaf 0
   t.leaf_start = {0, static_cast<std::int32_t>(law.regions.size())};
-  t.row_start.push_back(0);
-  for (std::size_t r = 0; r < law.regions.size(); ++r) {
-    const CriticalRegion& cr = law.regions[r];
+  for (std::size_t r = 0; r < law.regions.size(); ++r)
     t.leaf_regions.push_back(static_cast<std::int32_t>(r));
-    for (Eigen::Index i = 0; i < cr.H.rows(); ++i) {
-      for (Eigen::Index j = 0; j < cr.H.cols(); ++j) t.rows.push_back(cr.H(i, j));
-      t.rows.push_back(cr.k(i));
-    }
-    t.row_start.push_back(t.row_start.back() + static_cast<std::int32_t>(cr.H.rows()));
-  }
   t.stats.n_leaves = 1;
+  return t;
+}
+
+// The signed axis code of a unit row h = +-e_j (+(j+1) or -(j+1)), else 0. Such rows (the
+// parameter box, state bounds) are most rows of a large law; a literal costs the C compiler the
+// same time and memory whatever its value, so they are stored as one table index each.
+int unit_axis(const Eigen::Ref<const Eigen::RowVectorXd>& h) {
+  int axis = 0;
+  for (Eigen::Index j = 0; j < h.size(); ++j) {
+    if (h(j) == 0.0) continue;  // +0.0 or -0.0
+    if (axis != 0 || std::fabs(h(j)) != 1.0) return 0;
+    axis = h(j) > 0 ? static_cast<int>(j) + 1 : -static_cast<int>(j) - 1;
+  }
+  return axis;
+}
+
+// Region r's rows H x <= k split in two: unit rows as indices into the distinct (axis, k) pairs,
+// the other rows dense (h_1..h_NX, k). The order of rows within a region does not change which
+// regions contain x, so the C code checks the cheap unit rows first.
+struct RegionTables {
+  std::vector<std::int32_t> unit_start{0}, unit_rows, unit_axis, dense_start{0};
+  std::vector<double> unit_k, dense;
+};
+
+RegionTables region_tables(const PwaLaw& law) {
+  RegionTables t;
+  std::map<std::pair<int, std::uint64_t>, std::int32_t> unit_index;  // by (axis, bits of k)
+  for (const CriticalRegion& cr : law.regions) {
+    for (Eigen::Index i = 0; i < cr.H.rows(); ++i) {
+      const int axis = unit_axis(cr.H.row(i));
+      if (axis == 0) {
+        for (Eigen::Index j = 0; j < cr.H.cols(); ++j) t.dense.push_back(cr.H(i, j));
+        t.dense.push_back(cr.k(i));
+        continue;
+      }
+      std::uint64_t bits;
+      const double k = cr.k(i);
+      std::memcpy(&bits, &k, sizeof bits);
+      const auto [it, added] =
+          unit_index.emplace(std::make_pair(axis, bits), static_cast<std::int32_t>(t.unit_k.size()));
+      if (added) {
+        t.unit_axis.push_back(axis);
+        t.unit_k.push_back(k);
+      }
+      t.unit_rows.push_back(it->second);
+    }
+    t.unit_start.push_back(static_cast<std::int32_t>(t.unit_rows.size()));
+    t.dense_start.push_back(static_cast<std::int32_t>(t.dense.size() / (law.nx() + 1)));
+  }
+  if (t.dense.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    throw InputError("export: the law is too large for int offsets in C");
   return t;
 }
 
@@ -112,6 +162,7 @@ std::string export_c(const PwaLaw& law, const CExportSettings& settings) {
     throw InputError("export: prefix '" + settings.prefix + "' is not a C identifier");
   const BstTree tree =
       settings.locator == Locator::Bst ? build_bst(law, settings.bst) : one_leaf(law);
+  const RegionTables rt = region_tables(law);
   const int n = law.nx(), m = law.nu();
   std::vector<double> f0, g0;
   for (const CriticalRegion& r : law.regions) {
@@ -136,8 +187,13 @@ std::string export_c(const PwaLaw& law, const CExportSettings& settings) {
        {"CONTAINMENT", number(tol::kContainment)},
        {"BAND", number(tree.band)},
        {"ROOT", std::to_string(tree.root)},
-       {"ROW_START", table(tree.row_start)},
-       {"ROWS", table(tree.rows)},
+       {"N_UNIT", std::to_string(rt.unit_k.size())},
+       {"UNIT_START", table(rt.unit_start)},
+       {"UNIT_ROWS", table(rt.unit_rows)},
+       {"UNIT_AXIS", table(rt.unit_axis)},
+       {"UNIT_K", table(rt.unit_k)},
+       {"DENSE_START", table(rt.dense_start)},
+       {"DENSE", table(rt.dense, n + 1)},
        {"F0", table(f0)},
        {"G0", table(g0)},
        {"PLANE", table(tree.plane)},

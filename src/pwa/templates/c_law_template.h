@@ -8,7 +8,8 @@ inline constexpr const char* kCLawHeader = R"TEMPLATE(
  *   int {{PREFIX}}_eval(const double *x, double *u);
  *     writes u0 (the first optimal input, {{NU}} values) for the state x ({{NX}} values) and
  *     returns the region index (0-based, as in the law file), or {{PREFIX_UPPER}}_OUTSIDE (-1)
- *     when no region contains x or a component of x is NaN (u is then left untouched).
+ *     when no region contains x or a component of x is NaN or infinite (u is then left
+ *     untouched).
  *   int {{PREFIX}}_locate(const double *x);   the region index only.
  *
  * Tie rule: the lowest index r with H_r x <= k_r + {{PREFIX_UPPER}}_CONTAINMENT. Pure C99, no
@@ -27,9 +28,17 @@ inline constexpr const char* kCLawHeader = R"TEMPLATE(
 #define {{PREFIX_UPPER}}_ROOT {{ROOT}}
 #define {{PREFIX_UPPER}}_MAX_PENDING 64
 
-/* Region r: rows row_start[r] .. row_start[r+1]-1 of rows[], each (h_1..h_NX, k). */
-static const int {{PREFIX}}_row_start[] = {{{ROW_START}}};
-static const double {{PREFIX}}_rows[] = {{{ROWS}}};
+/* Region r is H_r x <= k_r; its rows are stored in two parts (any order of rows gives the same
+ * containment). Unit rows h = s e_j (s = +-1): unit_rows[unit_start[r] .. unit_start[r+1]-1],
+ * each an index u into the {{N_UNIT}} distinct rows, whose axis code unit_axis[u] is s (j+1) and
+ * whose bound is unit_k[u]. Other rows: dense rows dense_start[r] .. dense_start[r+1]-1 of
+ * dense[], each (h_1..h_NX, k). */
+static const int {{PREFIX}}_unit_start[] = {{{UNIT_START}}};
+static const int {{PREFIX}}_unit_rows[] = {{{UNIT_ROWS}}};
+static const int {{PREFIX}}_unit_axis[] = {{{UNIT_AXIS}}};
+static const double {{PREFIX}}_unit_k[] = {{{UNIT_K}}};
+static const int {{PREFIX}}_dense_start[] = {{{DENSE_START}}};
+static const double {{PREFIX}}_dense[] = {{{DENSE}}};
 /* Region r: u0 = F0_r x + g0_r, F0_r row-major NU x NX. */
 static const double {{PREFIX}}_f0[] = {{{F0}}};
 static const double {{PREFIX}}_g0[] = {{{G0}}};
@@ -42,8 +51,15 @@ static const int {{PREFIX}}_leaf_regions[] = {{{LEAF_REGIONS}}};
 
 static inline int {{PREFIX}}_contains(int r, const double *x) {
   int i, j;
-  for (i = {{PREFIX}}_row_start[r]; i < {{PREFIX}}_row_start[r + 1]; ++i) {
-    const double *h = &{{PREFIX}}_rows[i * ({{PREFIX_UPPER}}_NX + 1)];
+  for (i = {{PREFIX}}_unit_start[r]; i < {{PREFIX}}_unit_start[r + 1]; ++i) {
+    const int u = {{PREFIX}}_unit_rows[i], a = {{PREFIX}}_unit_axis[u];
+    /* The dense sum 0.0 + h_1 x_1 + .. + h_NX x_NX of a unit row, exactly: its other terms are
+     * +-0 for finite x and leave 0.0 + s x_j as it is (0.0 + turns -0 into +0, as the sum does). */
+    const double s = a > 0 ? 0.0 + x[a - 1] : 0.0 - x[-a - 1];
+    if (s - {{PREFIX}}_unit_k[u] > {{PREFIX_UPPER}}_CONTAINMENT) return 0;
+  }
+  for (i = {{PREFIX}}_dense_start[r]; i < {{PREFIX}}_dense_start[r + 1]; ++i) {
+    const double *h = &{{PREFIX}}_dense[i * ({{PREFIX_UPPER}}_NX + 1)];
     double s = 0.0;
     for (j = 0; j < {{PREFIX_UPPER}}_NX; ++j) s += h[j] * x[j];
     if (s - h[{{PREFIX_UPPER}}_NX] > {{PREFIX_UPPER}}_CONTAINMENT) return 0;
@@ -54,9 +70,10 @@ static inline int {{PREFIX}}_contains(int r, const double *x) {
 static inline int {{PREFIX}}_locate(const double *x) {
   int pending[{{PREFIX_UPPER}}_MAX_PENDING];
   int n_pending = 0, best = {{PREFIX_UPPER}}_N_REGIONS, ref = {{PREFIX_UPPER}}_ROOT, i, j;
-  /* A NaN component fails every comparison: without this check it would pass for inside. */
+  /* x_j - x_j is NaN for a NaN or infinite x_j: a NaN fails every comparison and would pass for
+   * inside, and 0 * inf = NaN in a dense row. No region of a bounded law contains such a state. */
   for (j = 0; j < {{PREFIX_UPPER}}_NX; ++j)
-    if (x[j] != x[j]) return {{PREFIX_UPPER}}_OUTSIDE;
+    if (!(x[j] - x[j] == 0.0)) return {{PREFIX_UPPER}}_OUTSIDE;
   for (;;) {
     while (ref >= 0) {
       const double *p = &{{PREFIX}}_plane[ref * ({{PREFIX_UPPER}}_NX + 1)];
