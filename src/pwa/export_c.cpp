@@ -21,6 +21,7 @@ namespace {
 // %.17g: C compilers round decimal literals correctly, so the tables hold the law's exact bits.
 std::string number(double v) {
   if (!std::isfinite(v)) throw InputError("export: the law holds a non-finite number");
+  if (v == 0.0 && std::signbit(v)) return "-0.0";  // %.17g's "-0" is the int 0, i.e. +0.0
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
@@ -111,8 +112,8 @@ RegionTables region_tables(const PwaLaw& law) {
       std::uint64_t bits;
       const double k = cr.k(i);
       std::memcpy(&bits, &k, sizeof bits);
-      const auto [it, added] =
-          unit_index.emplace(std::make_pair(axis, bits), static_cast<std::int32_t>(t.unit_k.size()));
+      const auto [it, added] = unit_index.emplace(std::make_pair(axis, bits),
+                                                  static_cast<std::int32_t>(t.unit_k.size()));
       if (added) {
         t.unit_axis.push_back(axis);
         t.unit_k.push_back(k);

@@ -5,9 +5,10 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -65,15 +66,17 @@ void compile_and_compare(const PwaLaw& law, Locator locator) {
 
   std::mt19937 gen(11);
   std::uniform_real_distribution<double> u(-1.25, 1.25);
-  std::uniform_int_distribution<int> lattice(-4, 4), region(0, static_cast<int>(law.regions.size()) - 1);
+  std::uniform_int_distribution<int> lattice(-4, 4),
+      region(0, static_cast<int>(law.regions.size()) - 1);
   std::vector<Eigen::VectorXd> pts;
   const Eigen::VectorXd mid = 0.5 * (law.problem.theta_max + law.problem.theta_min);
   const Eigen::VectorXd half = 0.5 * (law.problem.theta_max - law.problem.theta_min);
   for (int i = 0; i < 3000; ++i)
-    pts.push_back(mid + half.cwiseProduct(Eigen::VectorXd::NullaryExpr(law.nx(), [&] { return u(gen); })));
+    pts.push_back(
+        mid + half.cwiseProduct(Eigen::VectorXd::NullaryExpr(law.nx(), [&] { return u(gen); })));
   for (int i = 0; i < 500; ++i)
-    pts.push_back(mid + 0.25 * half.cwiseProduct(
-                                   Eigen::VectorXd::NullaryExpr(law.nx(), [&] { return lattice(gen); })));
+    pts.push_back(mid + 0.25 * half.cwiseProduct(Eigen::VectorXd::NullaryExpr(
+                                   law.nx(), [&] { return lattice(gen); })));
   int facet_points = 0;
   for (int i = 0; i < 300; ++i) {
     const CriticalRegion& cr = law.regions[static_cast<std::size_t>(region(gen))];
@@ -88,8 +91,9 @@ void compile_and_compare(const PwaLaw& law, Locator locator) {
   // NaN and +-inf in each component of an inside state: the C code returns -1 and leaves u alone.
   std::vector<Eigen::VectorXd> non_finite;
   for (int j = 0; j < law.nx(); ++j)
-    for (double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+    for (double v :
+         {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+          -std::numeric_limits<double>::infinity()}) {
       non_finite.push_back(mid);
       non_finite.back()(j) = v;
     }
@@ -155,8 +159,8 @@ TEST(ExportC, CompiledHeaderOfALawWithManyUnitRowsMatches) {
   // first 50 (its build solves LPs: 70 s for 200 regions in 12-D).
   MpqpSettings settings;
   settings.region_limit = 1000;
-  const PwaLaw law =
-      solve_law(load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/quadcopter_n3.yaml"), settings);
+  const PwaLaw law = solve_law(
+      load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/quadcopter_n3.yaml"), settings);
   ASSERT_EQ(law.regions.size(), 1000u);
   int rows = 0;
   for (const CriticalRegion& cr : law.regions) rows += static_cast<int>(cr.H.rows());
@@ -165,6 +169,95 @@ TEST(ExportC, CompiledHeaderOfALawWithManyUnitRowsMatches) {
   PwaLaw part = law;
   part.regions.resize(50);
   compile_and_compare(part, Locator::Bst);
+}
+
+// Prints every table entry of the header as it was compiled, %a (exact), region by region.
+constexpr const char* kTableDump = R"(#include <stdio.h>
+#include "law.h"
+int main(void) {
+  int r, i, j;
+  for (r = 0; r < TST_N_REGIONS; ++r) {
+    for (i = tst_unit_start[r]; i < tst_unit_start[r + 1]; ++i)
+      printf("%d %a\n", tst_unit_axis[tst_unit_rows[i]], tst_unit_k[tst_unit_rows[i]]);
+    for (i = tst_dense_start[r]; i < tst_dense_start[r + 1]; ++i) {
+      printf("0");
+      for (j = 0; j <= TST_NX; ++j) printf(" %a", tst_dense[i * (TST_NX + 1) + j]);
+      printf("\n");
+    }
+    for (i = 0; i < TST_NU * TST_NX; ++i) printf("%a\n", tst_f0[r * TST_NU * TST_NX + i]);
+    for (i = 0; i < TST_NU; ++i) printf("%a\n", tst_g0[r * TST_NU + i]);
+  }
+  return 0;
+}
+)";
+
+double read_hex(std::istream& in) {
+  std::string word;
+  in >> word;
+  return std::strtod(word.c_str(), nullptr);
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(ExportC, TablesHoldTheLawsExactBits) {
+  // Awkward numbers in H, k, F, g: -0.0 (a literal "-0" would be the int 0), the smallest
+  // subnormal, 0.1, 1/3, the largest double, a unit row and a unit row of -0.0 padding.
+  PwaLaw law = synthetic::kuhn_law(2, 2, 3);
+  CriticalRegion& cr = law.regions[0];
+  cr.H.row(0) << -0.0, -1.0;
+  cr.k(0) = -0.0;
+  cr.H(1, 0) = 5e-324;
+  cr.k(1) = 0.1;
+  cr.F(0, 0) = -0.0;
+  cr.F(0, 1) = 1.0 / 3.0;
+  cr.g(0) = std::numeric_limits<double>::max();
+  law.regions[1].g(0) = -0.0;
+  CExportSettings s;
+  s.prefix = "tst";
+  s.locator = Locator::Sequential;
+  const fs::path dir = fs::temp_directory_path() / ("plcbc_cexport_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "law.h") << export_c(law, s);
+  std::ofstream(dir / "main.c") << kTableDump;
+  const std::string cc = "cc -std=c99 -O2 -Wall -Wextra -pedantic -Werror -o " +
+                         (dir / "dump").string() + " " + (dir / "main.c").string() + " && " +
+                         (dir / "dump").string() + " > " + (dir / "out.txt").string();
+  ASSERT_EQ(std::system(cc.c_str()), 0) << cc;
+  std::ifstream out(dir / "out.txt");
+  const int n = law.nx();
+  for (std::size_t r = 0; r < law.regions.size(); ++r) {
+    const CriticalRegion& c = law.regions[r];
+    // Unit rows come first, then the others, each in the law's order.
+    std::vector<Eigen::Index> order;
+    for (int pass = 0; pass < 2; ++pass)
+      for (Eigen::Index i = 0; i < c.H.rows(); ++i) {
+        const bool unit =
+            (c.H.row(i).array() != 0.0).count() == 1 && c.H.row(i).cwiseAbs().maxCoeff() == 1.0;
+        if (unit == (pass == 0)) order.push_back(i);
+      }
+    for (Eigen::Index i : order) {
+      int axis = 99;
+      ASSERT_TRUE(out >> axis);
+      Eigen::RowVectorXd h = Eigen::RowVectorXd::Zero(n);
+      if (axis != 0) {
+        h(std::abs(axis) - 1) = axis > 0 ? 1.0 : -1.0;
+        EXPECT_EQ(h, c.H.row(i)) << "region " << r << " row " << i;  // == : -0.0 pads are zeros
+      } else {
+        for (int j = 0; j < n; ++j) h(j) = read_hex(out);
+        for (int j = 0; j < n; ++j)
+          EXPECT_TRUE(same_bits(h(j), c.H(i, j))) << r << " " << i << " " << j;
+      }
+      EXPECT_TRUE(same_bits(read_hex(out), c.k(i))) << "k of region " << r << " row " << i;
+    }
+    for (int i = 0; i < law.nu(); ++i)
+      for (int j = 0; j < n; ++j)
+        EXPECT_TRUE(same_bits(read_hex(out), c.F(i, j))) << r << " F " << i << j;
+    for (int i = 0; i < law.nu(); ++i)
+      EXPECT_TRUE(same_bits(read_hex(out), c.g(i))) << r << " g " << i;
+  }
+  std::string rest;
+  EXPECT_FALSE(out >> rest) << "the header has more rows than the law";
+  fs::remove_all(dir);
 }
 
 TEST(ExportC, RejectsBadPrefix) {
