@@ -164,7 +164,7 @@ TEST(ExportC, CompiledHeaderOfALawWithManyUnitRowsMatches) {
   ASSERT_EQ(law.regions.size(), 1000u);
   int rows = 0;
   for (const CriticalRegion& cr : law.regions) rows += static_cast<int>(cr.H.rows());
-  EXPECT_GT(count_unit_rows(law), rows / 3) << rows;
+  EXPECT_GT(count_unit_rows(law), rows / 2) << rows;  // 56 %
   compile_and_compare(law, Locator::Sequential);
   PwaLaw part = law;
   part.regions.resize(50);
