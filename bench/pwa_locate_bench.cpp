@@ -10,7 +10,8 @@
 // least-violation rule; for a law of the first N regions these include states whose region
 // was cut off), the
 // share of inside states the QP route answers itself, and mismatches against the Flat scan
-// (itself tested equal to the sequential reference) on every state, which must be 0.
+// (itself tested equal to the sequential reference) on every state, which must be 0; then the
+// same mismatch count on points within 2e-9 of a random facet (where the tie rule decides).
 #include <time.h>
 
 #include <algorithm>
@@ -86,6 +87,21 @@ void run_case(const std::string& name, const PwaLaw& law) {
       expect_out.push_back(flat.least_violation(x.data()));
     }
   }
+  // Points within round-off of a random region's random facet (0.5e-9 and 2e-9 across it, on
+  // both sides), where the tie rule decides: not timed, only compared with the flat scan.
+  std::vector<Eigen::VectorXd> facet_points;
+  std::vector<int> expect_facet;
+  std::mt19937_64 pick(7);
+  for (int i = 0; i < n_states / 2; ++i) {
+    const plcbc::CriticalRegion& cr = law.regions[pick() % law.regions.size()];
+    if (cr.H.rows() == 0) continue;
+    const Eigen::Index row = static_cast<Eigen::Index>(pick() % static_cast<std::uint64_t>(cr.H.rows()));
+    const Eigen::VectorXd h = cr.H.row(row).transpose();
+    const double offset = (i % 4 < 2 ? 0.5e-9 : 2e-9) * (i % 2 ? 1.0 : -1.0);
+    facet_points.push_back(cr.chebyshev_center + (cr.k(row) - h.dot(cr.chebyshev_center) + offset) * h);
+    const int r = flat.locate(facet_points.back().data());
+    expect_facet.push_back(r != plcbc::kOutside ? r : flat.least_violation(facet_points.back().data()));
+  }
   std::vector<Locator> kinds = {Locator::Flat, Locator::ActiveSet};
   if (plcbc::default_locator(law) == Locator::Bst) kinds.push_back(Locator::Bst);
   for (Locator kind : kinds) {
@@ -104,6 +120,9 @@ void run_case(const std::string& name, const PwaLaw& law) {
     for (std::size_t i = 0; i < inside.size(); ++i) mismatches += loc.safe_region(inside[i]) != expect_in[i];
     for (std::size_t i = 0; i < outside.size(); ++i)
       mismatches += loc.safe_region(outside[i]) != expect_out[i];
+    int facet_mismatches = 0;
+    for (std::size_t i = 0; i < facet_points.size(); ++i)
+      facet_mismatches += loc.safe_region(facet_points[i]) != expect_facet[i];
     double qp_share = 0.0;
     if (kind == Locator::ActiveSet) {
       const plcbc::ActiveSetLocator qp(law);
@@ -111,9 +130,10 @@ void run_case(const std::string& name, const PwaLaw& law) {
       for (const auto& x : inside) answered += qp.qp_locate(x.data(), flat) != plcbc::ActiveSetLocator::kNoAnswer;
       qp_share = inside.empty() ? 0.0 : static_cast<double>(answered) / static_cast<double>(inside.size());
     }
-    std::printf("%s,%d,%zu,%s,%.3f,%zu,%.1f,%zu,%.1f,%.3f,%d\n", name.c_str(), n,
+    std::printf("%s,%d,%zu,%s,%.3f,%zu,%.1f,%zu,%.1f,%.3f,%d,%zu,%d\n", name.c_str(), n,
                 law.regions.size(), plcbc::to_string(kind), build_s, inside.size(), in_ns,
-                outside.size(), out_ns, qp_share, mismatches);
+                outside.size(), out_ns, qp_share, mismatches, facet_points.size(),
+                facet_mismatches);
     if (sink == 42) std::printf("#\n");  // keeps the loops from being optimised away
   }
 }
@@ -131,7 +151,7 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as each case finishes
   std::printf(
       "case,nx,regions,locator,build_s,inside_states,inside_ns,outside_states,outside_ns,"
-      "qp_route_share,mismatches\n");
+      "qp_route_share,mismatches,facet_states,facet_mismatches\n");
   std::vector<std::string> laws;
   std::vector<std::size_t> sizes;
   for (int i = 1; i < argc; ++i) {

@@ -50,25 +50,32 @@ ActiveSetLocator::ActiveSetLocator(const PwaLaw& law) {
     by_hash_[hash_set(a)].push_back(static_cast<int>(r));  // ascending r
     active_sets_.push_back(std::move(a));
   }
-  // The route is exact only if each region's stored active set is the QP's: checked at every
-  // region's Chebyshev centre (S <= A_r <= W there). One mismatch and every query falls back.
-  std::atomic<bool> ok{true};
+  // The route finds a region through its active set, so it can find only regions whose
+  // stored active set is the QP's: checked at every region's Chebyshev centre (S <= A_r <= W
+  // there). A region that fails (typically a sliver, whose centre has many weakly active rows)
+  // is a suspect: every query checks it by its rows as well. Too many suspects (a law whose
+  // active sets mean nothing, e.g. the synthetic test laws) and the route is off.
+  std::vector<char> consistent(law.regions.size(), 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, law.regions.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       std::vector<int> strong, free_rows;
-                      for (std::size_t r = range.begin(); r < range.end() && ok; ++r) {
+                      for (std::size_t r = range.begin(); r < range.end(); ++r) {
                         const std::vector<int>& a = active_sets_[r];
-                        if (!partition(law.regions[r].chebyshev_center.data(), strong, free_rows) ||
-                            !std::includes(a.begin(), a.end(), strong.begin(), strong.end()) ||
-                            !std::all_of(a.begin(), a.end(), [&](int i) {
+                        consistent[r] =
+                            partition(law.regions[r].chebyshev_center.data(), strong, free_rows) &&
+                            std::includes(a.begin(), a.end(), strong.begin(), strong.end()) &&
+                            std::all_of(a.begin(), a.end(), [&](int i) {
                               return std::binary_search(strong.begin(), strong.end(), i) ||
                                      std::find(free_rows.begin(), free_rows.end(), i) !=
                                          free_rows.end();
-                            }))
-                          ok = false;
+                            });
                       }
                     });
-  usable_ = ok && !law.regions.empty();
+  for (std::size_t r = 0; r < law.regions.size(); ++r)
+    if (!consistent[r]) suspects_.push_back(static_cast<int>(r));
+  usable_ = !law.regions.empty() &&
+            static_cast<double>(suspects_.size()) <=
+                std::max<double>(kMinSuspects, kSuspectShare * static_cast<double>(law.regions.size()));
 }
 
 bool ActiveSetLocator::partition(const double* x, std::vector<int>& strong,
@@ -118,7 +125,10 @@ bool ActiveSetLocator::candidates(const double* x, const FlatLocator& flat,
       if (active_sets_[static_cast<std::size_t>(r)] == set)
         found.emplace_back(r, flat.violation(r, x, std::numeric_limits<double>::infinity()));
   }
+  for (int r : suspects_)
+    found.emplace_back(r, flat.violation(r, x, std::numeric_limits<double>::infinity()));
   std::sort(found.begin(), found.end());
+  found.erase(std::unique(found.begin(), found.end()), found.end());
   out = Candidates{};
   out.least = std::numeric_limits<double>::infinity();
   for (const auto& [r, v] : found) {
@@ -126,6 +136,14 @@ bool ActiveSetLocator::candidates(const double* x, const FlatLocator& flat,
     out.least = std::min(out.least, v);
   }
   if (out.lowest_containing < 0) return false;
+  // Near a facet of the region found, a region the QP route did not propose may contain x
+  // within kContainment as well (measured: a steep multiplier row puts its 5e-10 violation
+  // at 5e-6, above the strong threshold), and the tie rule must see it: the exact scan decides.
+  // Deeper inside, another region could only reach x through its own facets, which the law's
+  // regions (disjoint interiors) keep at least kRouteMargin away up to their conditioning.
+  const double margin = -flat.violation(out.lowest_containing, x,
+                                        std::numeric_limits<double>::infinity());
+  if (margin < kRouteMargin) return false;
   // The least-violation rule over the candidates; exact over the whole law when least <= 0,
   // because every other region then has a violation > kContainment >= least + kContainment.
   out.least_region = least_violation_rule(static_cast<int>(found.size()), [&](int i, double) {

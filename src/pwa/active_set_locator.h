@@ -23,8 +23,14 @@ namespace plcbc {
 ///   - the rows of W are linearly dependent (degenerate point) or W \ S has more than
 ///     kMaxFree rows;
 ///   - no candidate contains x (a hole in the law, or a state just outside the domain);
-///   - always, if some region's stored active set is not the QP's at its Chebyshev centre
-///     (checked once, when built: a law whose active sets mean nothing is still located exactly).
+///   - x is within kRouteMargin of a facet of the region found (there the tie rule may need a
+///     region the route did not propose: steep multiplier rows make the KKT residuals of a
+///     region containing x within kContainment exceed eps);
+///   - always, if more than max(kMinSuspects, kSuspectShare x regions) regions are suspects
+///     (a law whose active sets mean nothing is still located exactly).
+/// A suspect is a region whose stored active set is not the QP's at its Chebyshev centre
+/// (checked once, when built; typically a sliver, whose centre has many weakly active rows):
+/// the QP route cannot find it, so every query also checks each suspect by its rows.
 /// Outside the domain the cost is therefore FlatLocator's (one pruned pass for the least
 /// violation and one for the answer).
 class ActiveSetLocator {
@@ -42,6 +48,16 @@ class ActiveSetLocator {
   int qp_locate(const double* x, const FlatLocator& flat) const;
 
   static constexpr int kMaxFree = 8;  // candidates enumerated: at most 2^kMaxFree
+  // Distance (unit rows) from the found region's facets below which the scan decides: 1000x
+  // kContainment, so only regions with corners sharper than ~1/1000 rad could be missed.
+  static constexpr double kRouteMargin = 1e-6;
+  // Suspects allowed before the route is off: each costs one row scan per query.
+  static constexpr int kMinSuspects = 64;
+  static constexpr double kSuspectShare = 0.01;
+
+  /// Regions the QP route cannot find (checked by their rows on every query), ascending.
+  const std::vector<int>& suspects() const { return suspects_; }
+  bool route_usable() const { return usable_; }
 
  private:
   /// The confirmed candidates' lowest containing index and the least violation among the
@@ -59,7 +75,8 @@ class ActiveSetLocator {
   Eigen::MatrixXd H_, F_, G_, E_;
   Eigen::VectorXd f_, W_, g_norm_;
   double dual_scale_ = 1.0;
-  bool usable_ = false;  // every region's active set agrees with the QP (checked when built)
+  bool usable_ = false;        // few enough suspects for the QP route (checked when built)
+  std::vector<int> suspects_;  // regions whose active set the QP does not give at their centre
   std::unordered_map<std::uint64_t, std::vector<int>> by_hash_;  // hash(active set) -> regions
   std::vector<std::vector<int>> active_sets_;                    // per region
 };

@@ -26,8 +26,11 @@ const PwaLaw& mass_spring_law() {
 /// uniform states in a box 25% wider than the parameter box (so many are outside), on grid
 /// points (shared facets of the synthetic laws) and on points 0.5e-9 / 2e-9 off a region's
 /// facet (inside / outside the containment tolerance). `inside`: the states some region
-/// contains; `by_qp`: those the QP route of the active-set locator answered itself.
-void expect_same_answers(const PwaLaw& law, int samples, int& inside_count, int& by_qp) {
+/// contains; `uniform_inside`: those of them drawn uniformly (not on the grid or a facet, where
+/// the route leaves the tie rule to the scan by design); `by_qp`: how many of these the QP
+/// route of the active-set locator answered itself.
+void expect_same_answers(const PwaLaw& law, int samples, int& inside_count, int& by_qp,
+                         int& uniform_inside) {
   std::vector<PointLocator> locators;
   for (Locator l : kAll)  // the BST's own tests cover it; its build on 2k regions in 4-D is slow
     if (l != Locator::Bst || law.regions.size() <= 500) locators.emplace_back(law, l);
@@ -38,7 +41,7 @@ void expect_same_answers(const PwaLaw& law, int samples, int& inside_count, int&
   std::uniform_real_distribution<double> u(-0.125, 1.125);
   std::uniform_int_distribution<int> grid(-8, 8), region(0, static_cast<int>(law.regions.size()) - 1);
   int outside = 0;
-  by_qp = inside_count = 0;
+  by_qp = inside_count = uniform_inside = 0;
   for (int s = 0; s < samples; ++s) {
     Eigen::VectorXd x(n);
     for (int j = 0; j < n; ++j) {
@@ -62,48 +65,86 @@ void expect_same_answers(const PwaLaw& law, int samples, int& inside_count, int&
       EXPECT_EQ(inside, seq != kOutside);
     }
     const int q = qp.qp_locate(x.data(), flat);
+    const bool uniform = s % 4 >= 2;
     if (q != ActiveSetLocator::kNoAnswer) {
       ASSERT_EQ(q, seq) << "QP route at " << x.transpose();
-      ++by_qp;
+      by_qp += uniform;
     }
+    uniform_inside += uniform && seq != kOutside;
     outside += seq == kOutside;
     inside_count += seq != kOutside;
   }
   EXPECT_GT(outside, samples / 20) << "the sample should reach outside the domain";
+  // The regions the QP route cannot find (slivers): at their centres and on a facet, every
+  // locator and the route itself must still answer exactly.
+  for (int r : qp.suspects()) {
+    const CriticalRegion& cr = law.regions[static_cast<std::size_t>(r)];
+    const Eigen::VectorXd h = cr.H.row(0).transpose();
+    for (const Eigen::VectorXd& x :
+         {Eigen::VectorXd(cr.chebyshev_center),
+          Eigen::VectorXd(cr.chebyshev_center + (cr.k(0) - h.dot(cr.chebyshev_center)) * h)}) {
+      const int seq = locate_sequential(law, x);
+      for (const PointLocator& loc : locators) ASSERT_EQ(loc.locate(x), seq) << "suspect " << r;
+      const int q = qp.qp_locate(x.data(), flat);
+      if (q != ActiveSetLocator::kNoAnswer) ASSERT_EQ(q, seq) << "QP route, suspect " << r;
+    }
+  }
+}
+
+/// The held-out mass-spring law with four slivers (Chebyshev radius ~1e-6, tests/mpqp), where
+/// the QP route once returned a higher index than the tie rule on 5 of 1,500 facet points.
+const PwaLaw& sliver_law() {
+  static const PwaLaw law = solve_complete_law(
+      load_problem(std::string(PLCBC_SOURCE_DIR) + "/tests/mpqp/fixtures/mass_spring_2m1u_n5.yaml"),
+      "mass_spring_2m1u_n5");
+  return law;
 }
 
 TEST(PointLocator, SameAnswersOnTheSeparableGrid) {
-  int inside = 0, by_qp = 0;
-  expect_same_answers(synthetic::separable_law(2), 3000, inside, by_qp);
-  expect_same_answers(synthetic::separable_law(3), 3000, inside, by_qp);
+  int inside = 0, by_qp = 0, uniform = 0;
+  expect_same_answers(synthetic::separable_law(2), 3000, inside, by_qp, uniform);
+  expect_same_answers(synthetic::separable_law(3), 3000, inside, by_qp, uniform);
 }
 
 TEST(PointLocator, SameAnswersOnAShuffledTriangulation) {
   // Arbitrary laws whose active sets mean nothing: the active-set locator falls back to the scan.
-  int inside = 0, by_qp = 0;
-  expect_same_answers(synthetic::kuhn_law(3, 4), 2000, inside, by_qp);
+  int inside = 0, by_qp = 0, uniform = 0;
+  expect_same_answers(synthetic::kuhn_law(3, 4), 2000, inside, by_qp, uniform);
 }
 
 TEST(PointLocator, SameAnswersOnASolvedLaw) {
   const PwaLaw& law = mass_spring_law();
   ASSERT_GT(law.regions.size(), 50u);
-  int inside = 0, by_qp = 0;
-  expect_same_answers(law, 2000, inside, by_qp);
+  int inside = 0, by_qp = 0, uniform = 0;
+  expect_same_answers(law, 2000, inside, by_qp, uniform);
   EXPECT_GT(inside, 300);
-  // The complete mass-spring law (with the thin regions the explorer now finds) has regions
-  // whose active set the QP does not confirm at their Chebyshev centre, so the QP route is off
-  // there and the exact scan answers (the answers above are still the sequential rule's).
+  // The complete mass-spring law has thin regions whose active set the QP does not confirm at
+  // their Chebyshev centre. They are suspects, checked by their rows on every query, and the QP
+  // route stays on for the rest (it used to be switched off for the whole law).
+  const ActiveSetLocator qp(law);
+  EXPECT_TRUE(qp.route_usable()) << qp.suspects().size() << " suspects";
+  EXPECT_GE(by_qp, uniform * 9 / 10) << uniform << " uniform states inside";
+}
+
+TEST(PointLocator, QpRouteStaysExactOnALawWithSlivers) {
+  const PwaLaw& law = sliver_law();
+  const ActiveSetLocator qp(law);
+  EXPECT_TRUE(qp.route_usable()) << qp.suspects().size() << " suspects of " << law.regions.size();
+  int inside = 0, by_qp = 0, uniform = 0;
+  expect_same_answers(law, 4000, inside, by_qp, uniform);
+  EXPECT_GT(inside, 50);
+  EXPECT_GE(by_qp, uniform * 9 / 10) << uniform << " uniform states inside";
 }
 
 TEST(PointLocator, QpRouteAnswersAlmostEveryInsideStateOnTheDoubleIntegrator) {
   const PwaLaw law = solve_complete_law(
       load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/double_integrator_n10.yaml"),
       "double_integrator_n10");
-  int inside = 0, by_qp = 0;
-  expect_same_answers(law, 2000, inside, by_qp);
+  int inside = 0, by_qp = 0, uniform = 0;
+  expect_same_answers(law, 2000, inside, by_qp, uniform);
   // The QP route answers every inside state except degenerate ones (then the scan does).
   EXPECT_GT(inside, 300);
-  EXPECT_GE(by_qp, inside * 9 / 10) << inside << " states inside";
+  EXPECT_GE(by_qp, uniform * 9 / 10) << uniform << " uniform states inside";
 }
 
 TEST(PointLocator, NearTiesOutsideGoToTheLowestIndex) {
