@@ -3,25 +3,20 @@
 //   law_io_bench LAW ...        (.json or .bin, read by content)
 //   law_io_bench --write LAW    also write LAW as .json and .bin next to /tmp and time those
 // One CSV row per file: bytes, read CPU-s, decode CPU-s, total, regions.
-#include <time.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "bench/cpu_time.h"
 #include "pwa/law_binary.h"
 #include "pwa/law_io.h"
 
 namespace {
 
 // Process CPU time (user + sys): page faults of a large allocation count as the load's cost.
-double cpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+double cpu_s() { return plcbc::bench::process_cpu_seconds(); }
 
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);

@@ -12,7 +12,6 @@
 // share of inside states the QP route answers itself, and mismatches against the Flat scan
 // (itself tested equal to the sequential reference) on every state, which must be 0; then the
 // same mismatch count on points within 2e-9 of a random facet (where the tie rule decides).
-#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/cpu_time.h"
 #include "control/condense.h"
 #include "control/problem_yaml.h"
 #include "mpqp/mpqp_solver.h"
@@ -35,12 +35,7 @@ namespace {
 
 using plcbc::PwaLaw;
 
-// Thread CPU time: the machine is shared, so wall time would count other processes' turns.
-std::chrono::nanoseconds::rep cpu_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<std::chrono::nanoseconds::rep>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
+std::chrono::nanoseconds::rep cpu_ns() { return plcbc::bench::thread_cpu_ns(); }
 
 // Uniform states in the parameter box widened by a quarter of its width on each side, so that
 // a law covering its whole box still gets states outside the domain.
