@@ -6,6 +6,7 @@
 #include <coin/ClpSimplex.hpp>
 #include <limits>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 #include "common/tolerances.h"
@@ -33,8 +34,25 @@ void keep_freed_memory() {
   });
 }
 
+// Every ClpSimplex builds CLP's and CoinUtils' message tables (hundreds of strings) unless
+// constructed with emptyMessages; that was about 5 % of a facet_ldp solve (one model per
+// Chebyshev LP). Models are made empty and get a copy of one compact table (a block copy):
+// CLP still looks its messages up, even when quiet.
+void share_messages(ClpSimplex& model) {
+  static const std::pair<CoinMessages, CoinMessages> tables = [] {
+    ClpSimplex proto;
+    std::pair<CoinMessages, CoinMessages> t{proto.messages(), proto.coinMessages()};
+    t.first.toCompact();
+    t.second.toCompact();
+    return t;
+  }();
+  *model.messagesPointer() = tables.first;
+  *model.coinMessagesPointer() = tables.second;
+}
+
 void configure(ClpSimplex& model) {
   keep_freed_memory();
+  share_messages(model);
   model.setLogLevel(0);
   model.messageHandler()->setLogLevel(0);
   model.setPrimalTolerance(tol::kLpTolerance);  // CLP's 1e-7 is too loose (see the header)
@@ -130,7 +148,7 @@ LpResult solve_lp(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const Eige
     }
     return r;
   }
-  ClpSimplex model;
+  ClpSimplex model(/*emptyMessages=*/true);  // tables from share_messages
   configure(model);
   if (algorithm == LpAlgorithm::PrimalUnscaled) model.scaling(0);
   load(model, A, to_vec(lb), to_vec(ub), to_vec(c), to_vec(b));
@@ -148,7 +166,7 @@ LpResult solve_lp(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const Eige
 }
 
 struct PolytopeLp::Impl {
-  ClpSimplex model;
+  ClpSimplex model{/*emptyMessages=*/true};  // tables from share_messages
   int n = 0;
   bool warm = false;    // work areas and factorisation of the previous solve kept
   Eigen::MatrixXd H;    // the rows, for a from-scratch retry
