@@ -8,7 +8,40 @@
 
 namespace plcbc::ldp {
 
-LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double feasibility) {
+namespace {
+
+// Per-thread storage reused by every LDP: the solver runs hundreds of thousands of them with at
+// most n + 1 working rows, and allocating its vectors and QR objects per call and per step was
+// a sizeable part of the time. The arithmetic is exactly that of the allocating version
+// (HouseholderQR of the working columns, its solve, the same products), with the same column
+// strides (n + 1), so every result is bit-for-bit the same.
+struct Workspace {
+  Eigen::MatrixXd E, EP;
+  Eigen::VectorXd y, w, hcoeffs, temp, c;
+  std::vector<char> in_set, blocked;
+  std::vector<Eigen::Index> working, kept;
+};
+
+Workspace& workspace(Eigen::Index m, Eigen::Index n) {
+  thread_local Workspace ws;
+  if (ws.E.rows() != n + 1 || ws.E.cols() < m) ws.E.resize(n + 1, std::max(m, 2 * ws.E.cols()));
+  if (ws.EP.rows() != n + 1) ws.EP.resize(n + 1, n + 1);
+  if (ws.y.size() < m) {
+    ws.y.resize(std::max(m, 2 * ws.y.size()));
+    ws.w.resize(ws.y.size());
+  }
+  if (ws.c.size() != n + 1) {
+    ws.hcoeffs.resize(n + 1);
+    ws.temp.resize(n + 1);
+    ws.c.resize(n + 1);
+  }
+  return ws;
+}
+
+}  // namespace
+
+LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
+                    const Eigen::Ref<const Eigen::VectorXd>& d, double feasibility) {
   LdpResult out;
   const Eigen::Index m = M.rows(), n = M.cols();
   if (m == 0) {
@@ -16,28 +49,31 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
     out.u = Eigen::VectorXd::Zero(n);
     return out;
   }
+  Workspace& ws = workspace(m, n);
   // Gx >= h with G = -M, h = -d:  E = [G'; h'] ((n+1) x m), e = [0; 1]. NNLS min |E y - e|.
-  Eigen::MatrixXd E(n + 1, m);
+  auto E = ws.E.leftCols(m);
   E.topRows(n) = -M.transpose();
   E.row(n) = -d.transpose();
   Eigen::VectorXd e = Eigen::VectorXd::Zero(n + 1);
   e[n] = 1.0;
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
-  std::vector<char> in_set(static_cast<std::size_t>(m), 0);
+  auto y = ws.y.head(m);
+  y.setZero();
+  std::vector<char>& in_set = ws.in_set;
+  in_set.assign(static_cast<std::size_t>(m), 0);
   // A row whose weight comes out <= 0 right after it enters (round-off: its gradient entry was
   // barely positive) is blocked until the working set changes, else it would re-enter forever.
-  std::vector<char> blocked(static_cast<std::size_t>(m), 0);
-  std::vector<Eigen::Index> working;
-  working.reserve(static_cast<std::size_t>(n + 1));
+  std::vector<char>& blocked = ws.blocked;
+  blocked.assign(static_cast<std::size_t>(m), 0);
+  std::vector<Eigen::Index>& working = ws.working;
+  working.clear();
   const double scale = std::max(1.0, E.cwiseAbs().maxCoeff());
   const double gradient_tol = tol::kLdpGradient * scale;
   Eigen::VectorXd residual = e;  // e - E y
-  Eigen::MatrixXd EP(n + 1, n + 1);
-  Eigen::VectorXd s;
+  auto w = ws.w.head(m);
   const int max_iterations = static_cast<int>(3 * m + 3 * n + 10);
   while (out.iterations++ < max_iterations) {
     // The most violated dual condition among the rows outside the working set.
-    const Eigen::VectorXd w = E.transpose() * residual;
+    w.noalias() = E.transpose() * residual;
     Eigen::Index t = -1;
     double best = gradient_tol;
     for (Eigen::Index j = 0; j < m; ++j) {
@@ -53,9 +89,22 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
     bool first = true;
     for (;;) {  // least squares on the working set; step back while a weight would go negative
       const Eigen::Index p = static_cast<Eigen::Index>(working.size());
-      EP.resize(n + 1, p);
+      // s = argmin |EP s - e| by Householder QR of EP (independent columns: NNLS keeps them
+      // so); written out as Eigen's HouseholderQR::compute and solve do it (p <= n + 1 rows:
+      // one unblocked panel), on storage kept between calls.
+      Eigen::Block<Eigen::MatrixXd> EP = ws.EP.block(0, 0, n + 1, p);
       for (Eigen::Index k = 0; k < p; ++k) EP.col(k) = E.col(working[static_cast<std::size_t>(k)]);
-      s = EP.householderQr().solve(e);  // independent columns (NNLS keeps them so)
+      Eigen::Block<Eigen::VectorXd, Eigen::Dynamic, 1> hcoeffs = ws.hcoeffs.segment(0, p);
+      Eigen::internal::householder_qr_inplace_unblocked(EP, hcoeffs, ws.temp.data());
+      Eigen::VectorXd& c = ws.c;
+      c = e;
+      c.applyOnTheLeft(
+          Eigen::HouseholderSequence<Eigen::Block<Eigen::MatrixXd>,
+                                     Eigen::Block<Eigen::VectorXd, Eigen::Dynamic, 1>>(EP, hcoeffs)
+              .setLength(p)
+              .adjoint());
+      EP.topLeftCorner(p, p).triangularView<Eigen::Upper>().solveInPlace(c.topRows(p));
+      const auto s = c.head(p);
       if (first && !(s[p - 1] > 0.0)) {  // the entering row cannot take a positive weight
         working.pop_back();
         in_set[static_cast<std::size_t>(t)] = 0;
@@ -85,7 +134,8 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
         y[j] += alpha * (s[k] - y[j]);
       }
       // Leave the working set: the row that reached zero (and any other at zero).
-      std::vector<Eigen::Index> kept;
+      std::vector<Eigen::Index>& kept = ws.kept;
+      kept.clear();
       for (Eigen::Index k = 0; k < p; ++k) {
         const Eigen::Index j = working[static_cast<std::size_t>(k)];
         if (k == drop || y[j] <= 0.0) {
@@ -95,7 +145,7 @@ LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double f
           kept.push_back(j);
         }
       }
-      working = std::move(kept);
+      working.swap(kept);
       if (working.empty()) break;
     }
     residual = e - E * y;

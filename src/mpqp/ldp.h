@@ -19,6 +19,8 @@ struct LdpResult {
 
 /// Solves the LDP; `Optimal` is only returned for a point u that satisfies M u <= d up to
 /// `feasibility` (checked on the returned point, so a numerical failure reads as infeasible).
-LdpResult solve_ldp(const Eigen::MatrixXd& M, const Eigen::VectorXd& d, double feasibility);
+/// Not reentrant within a thread (per-thread workspace); safe across threads.
+LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
+                    const Eigen::Ref<const Eigen::VectorXd>& d, double feasibility);
 
 }  // namespace plcbc::ldp
