@@ -70,16 +70,27 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   lb.setConstant(-kInf);
   ub.setConstant(kInf);
   lb[n] = 0.0;
+  // LpAlgorithm::Auto written out, to know which algorithms it ran: the first optimal of
+  // Dual, PrimalUnscaled, Initial, else Dual's answer.
+  const LpAlgorithm order[] = {LpAlgorithm::Dual, LpAlgorithm::PrimalUnscaled, LpAlgorithm::Initial};
   ++n_lps;
-  LpResult r = solve_lp(c, A, b, lb, ub);
+  int ran = 0;  // order[0 .. ran) have been solved
+  LpResult r;
+  while (ran < 3) {
+    LpResult attempt = solve_lp(c, A, b, lb, ub, order[ran++]);
+    if (ran == 1 || attempt.status == LpStatus::Optimal) r = std::move(attempt);
+    if (r.status == LpStatus::Optimal) break;
+  }
   if (r.status != LpStatus::Unbounded &&
       !(r.status == LpStatus::Optimal && r.x[n] >= tol::kRecheckRadius)) {
     // Empty or thin: CLP's algorithms disagree now and then on such LPs (a wrong "infeasible",
     // a wrong radius 0), so every algorithm is asked and the largest ball that is verified to
-    // fit is taken. Rare (only rejected candidates and thin regions), so cheap.
-    for (LpAlgorithm alg : {LpAlgorithm::Dual, LpAlgorithm::PrimalUnscaled, LpAlgorithm::Initial}) {
+    // fit is taken. Rare (only rejected candidates and thin regions), so cheap. The algorithms
+    // already run above are not run again: CLP is deterministic, so they would return the
+    // same answer, which cannot replace r (a failure, or r itself).
+    for (int a = ran; a < 3; ++a) {
       ++n_lps;
-      const LpResult other = solve_lp(c, A, b, lb, ub, alg);
+      const LpResult other = solve_lp(c, A, b, lb, ub, order[a]);
       if (other.status != LpStatus::Optimal) continue;
       const double excess = (A * other.x - b).maxCoeff();
       if (!(excess <= tol::kPrimalFeas * (1.0 + b.cwiseAbs().maxCoeff()))) continue;
