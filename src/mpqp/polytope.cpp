@@ -135,17 +135,20 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
 // only (P lies inside them, so "empty" is final), and a row its point violates is added until
 // the point satisfies every row.
 static std::optional<Eigen::VectorXd> point_beyond(const Eigen::MatrixXd& H,
-                                                   const Eigen::VectorXd& k,
-                                                   const Eigen::VectorXd& center, Eigen::Index i,
+                                                   const Eigen::VectorXd& center,
+                                                   const Eigen::VectorXd& slack, Eigen::Index i,
                                                    double redundancy, double margin,
                                                    const std::vector<char>& state, char facet,
                                                    char redundant, std::size_t& n_ldps) {
   const Eigen::Index m = H.rows();
-  // In y = x - centre: H y <= k - H centre = slack.
-  const Eigen::VectorXd slack = k - H * center;
-  Eigen::MatrixXd M(m, H.cols());
-  Eigen::VectorXd d(m);
-  std::vector<char> posed(static_cast<std::size_t>(m));
+  // In y = x - centre: H y <= k - H centre = slack. The LDP's rows are written into storage
+  // kept per thread (a polytope's rows are posed several times each, for the same m).
+  thread_local Eigen::MatrixXd M;
+  thread_local Eigen::VectorXd d;
+  thread_local std::vector<char> posed;
+  if (M.rows() != m || M.cols() != H.cols()) M.resize(m, H.cols());
+  d.resize(m);
+  posed.assign(static_cast<std::size_t>(m), 0);
   Eigen::Index rows = 0;
   M.row(rows) = -H.row(i);
   d[rows++] = -(slack[i] + redundancy);
@@ -195,7 +198,7 @@ static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
     const std::size_t si = static_cast<std::size_t>(i);
     if (state[si] != unknown) continue;
     std::optional<Eigen::VectorXd> x =
-        point_beyond(H, k, center, i, redundancy, 0.0, state, facet, redundant, n_ldps);
+        point_beyond(H, center, slack, i, redundancy, 0.0, state, facet, redundant, n_ldps);
     if (!x) {
       state[si] = redundant;
       continue;
@@ -207,8 +210,8 @@ static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
     // at half the margin, still above tol::kMinFacetStep).
     const double deep = std::max(tol::kLdpFacetPointMargin, 0.5 * slack.minCoeff());
     for (double margin : {deep, tol::kLdpFacetPointMargin, 1e-2 * tol::kLdpFacetPointMargin}) {
-      if (auto inner = point_beyond(H, k, center, i, redundancy, margin, state, facet, redundant,
-                                    n_ldps)) {
+      if (auto inner = point_beyond(H, center, slack, i, redundancy, margin, state, facet,
+                                    redundant, n_ldps)) {
         x = inner;
         break;
       }
