@@ -24,7 +24,13 @@ struct Workspace {
 
 Workspace& workspace(Eigen::Index m, Eigen::Index n) {
   thread_local Workspace ws;
-  if (ws.E.rows() != n + 1 || ws.E.cols() < m) ws.E.resize(n + 1, std::max(m, 2 * ws.E.cols()));
+  // E keeps exactly n + 1 rows (the column stride of the allocating version); its columns grow
+  // geometrically for one n and restart at m when n changes.
+  if (ws.E.rows() != n + 1) {
+    ws.E.resize(n + 1, m);
+  } else if (ws.E.cols() < m) {
+    ws.E.resize(n + 1, std::max(m, 2 * ws.E.cols()));
+  }
   if (ws.EP.rows() != n + 1) ws.EP.resize(n + 1, n + 1);
   if (ws.y.size() < m) {
     ws.y.resize(std::max(m, 2 * ws.y.size()));

@@ -103,6 +103,46 @@ TEST(Ldp, RandomPolytopesAgreeWithClp) {
   EXPECT_GT(vertices, 4 * feasible);
 }
 
+TEST(Ldp, WorkspaceCarriesNoStateBetweenCalls) {
+  // solve_ldp keeps its storage per thread: an LDP gives the same bits whatever was solved
+  // before it (other sizes in between) and whether M is a block of a larger matrix or a copy.
+  std::mt19937 gen(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  auto random_ldp = [&](int m, int n, Eigen::MatrixXd& M, Eigen::VectorXd& d) {
+    // Feasible (holds x0, |x0| = 2) and, for most rows' draws, away from the origin.
+    Eigen::VectorXd x0(n);
+    for (int j = 0; j < n; ++j) x0[j] = normal(gen);
+    x0 *= 2.0 / x0.norm();
+    M.resize(m, n);
+    d.resize(m);
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < n; ++j) M(i, j) = normal(gen);
+      M.row(i).normalize();
+      d[i] = M.row(i).dot(x0) + std::abs(normal(gen));
+    }
+  };
+  Eigen::MatrixXd M, other_M;
+  Eigen::VectorXd d, other_d;
+  random_ldp(25, 4, M, d);
+  const ldp::LdpResult first = ldp::solve_ldp(M, d, 1e-10);
+  ASSERT_EQ(first.status, ldp::LdpStatus::Optimal);
+  ASSERT_GT(first.u.norm(), 0.1);  // not the trivial u = 0
+  random_ldp(60, 9, other_M, other_d);
+  ldp::solve_ldp(other_M, other_d, 1e-10);
+  random_ldp(3, 2, other_M, other_d);
+  ldp::solve_ldp(other_M, other_d, 1e-10);
+  const ldp::LdpResult again = ldp::solve_ldp(M, d, 1e-10);
+  Eigen::MatrixXd taller = Eigen::MatrixXd::Constant(40, 4, 7.0);
+  taller.topRows(25) = M;
+  const ldp::LdpResult block = ldp::solve_ldp(taller.topRows(25), d, 1e-10);
+  for (const ldp::LdpResult* r : {&again, &block}) {
+    EXPECT_EQ(r->status, first.status);
+    EXPECT_EQ(r->iterations, first.iterations);
+    ASSERT_EQ(r->u.size(), first.u.size());
+    for (Eigen::Index j = 0; j < first.u.size(); ++j) EXPECT_EQ(r->u[j], first.u[j]) << j;
+  }
+}
+
 MpQp shipped(const std::string& name) {
   return condense(load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/" + name + ".yaml"));
 }
