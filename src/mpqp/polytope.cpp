@@ -70,16 +70,27 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   lb.setConstant(-kInf);
   ub.setConstant(kInf);
   lb[n] = 0.0;
+  // LpAlgorithm::Auto written out, to know which algorithms it ran: the first optimal of
+  // Dual, PrimalUnscaled, Initial, else Dual's answer.
+  const LpAlgorithm order[] = {LpAlgorithm::Dual, LpAlgorithm::PrimalUnscaled, LpAlgorithm::Initial};
   ++n_lps;
-  LpResult r = solve_lp(c, A, b, lb, ub);
+  int ran = 0;  // order[0 .. ran) have been solved
+  LpResult r;
+  while (ran < 3) {
+    LpResult attempt = solve_lp(c, A, b, lb, ub, order[ran++]);
+    if (ran == 1 || attempt.status == LpStatus::Optimal) r = std::move(attempt);
+    if (r.status == LpStatus::Optimal) break;
+  }
   if (r.status != LpStatus::Unbounded &&
       !(r.status == LpStatus::Optimal && r.x[n] >= tol::kRecheckRadius)) {
     // Empty or thin: CLP's algorithms disagree now and then on such LPs (a wrong "infeasible",
     // a wrong radius 0), so every algorithm is asked and the largest ball that is verified to
-    // fit is taken. Rare (only rejected candidates and thin regions), so cheap.
-    for (LpAlgorithm alg : {LpAlgorithm::Dual, LpAlgorithm::PrimalUnscaled, LpAlgorithm::Initial}) {
+    // fit is taken. Rare (only rejected candidates and thin regions), so cheap. The algorithms
+    // already run above are not run again: CLP is deterministic, so they would return the
+    // same answer, which cannot replace r (a failure, or r itself).
+    for (int a = ran; a < 3; ++a) {
       ++n_lps;
-      const LpResult other = solve_lp(c, A, b, lb, ub, alg);
+      const LpResult other = solve_lp(c, A, b, lb, ub, order[a]);
       if (other.status != LpStatus::Optimal) continue;
       const double excess = (A * other.x - b).maxCoeff();
       if (!(excess <= tol::kPrimalFeas * (1.0 + b.cwiseAbs().maxCoeff()))) continue;
@@ -124,17 +135,20 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
 // only (P lies inside them, so "empty" is final), and a row its point violates is added until
 // the point satisfies every row.
 static std::optional<Eigen::VectorXd> point_beyond(const Eigen::MatrixXd& H,
-                                                   const Eigen::VectorXd& k,
-                                                   const Eigen::VectorXd& center, Eigen::Index i,
+                                                   const Eigen::VectorXd& center,
+                                                   const Eigen::VectorXd& slack, Eigen::Index i,
                                                    double redundancy, double margin,
                                                    const std::vector<char>& state, char facet,
                                                    char redundant, std::size_t& n_ldps) {
   const Eigen::Index m = H.rows();
-  // In y = x - centre: H y <= k - H centre = slack.
-  const Eigen::VectorXd slack = k - H * center;
-  Eigen::MatrixXd M(m, H.cols());
-  Eigen::VectorXd d(m);
-  std::vector<char> posed(static_cast<std::size_t>(m));
+  // In y = x - centre: H y <= k - H centre = slack. The LDP's rows are written into storage
+  // kept per thread (a polytope's rows are posed several times each, for the same m).
+  thread_local Eigen::MatrixXd M;
+  thread_local Eigen::VectorXd d;
+  thread_local std::vector<char> posed;
+  if (M.rows() != m || M.cols() != H.cols()) M.resize(m, H.cols());
+  d.resize(m);
+  posed.assign(static_cast<std::size_t>(m), 0);
   Eigen::Index rows = 0;
   M.row(rows) = -H.row(i);
   d[rows++] = -(slack[i] + redundancy);
@@ -184,7 +198,7 @@ static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
     const std::size_t si = static_cast<std::size_t>(i);
     if (state[si] != unknown) continue;
     std::optional<Eigen::VectorXd> x =
-        point_beyond(H, k, center, i, redundancy, 0.0, state, facet, redundant, n_ldps);
+        point_beyond(H, center, slack, i, redundancy, 0.0, state, facet, redundant, n_ldps);
     if (!x) {
       state[si] = redundant;
       continue;
@@ -196,8 +210,8 @@ static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
     // at half the margin, still above tol::kMinFacetStep).
     const double deep = std::max(tol::kLdpFacetPointMargin, 0.5 * slack.minCoeff());
     for (double margin : {deep, tol::kLdpFacetPointMargin, 1e-2 * tol::kLdpFacetPointMargin}) {
-      if (auto inner = point_beyond(H, k, center, i, redundancy, margin, state, facet, redundant,
-                                    n_ldps)) {
+      if (auto inner = point_beyond(H, center, slack, i, redundancy, margin, state, facet,
+                                    redundant, n_ldps)) {
         x = inner;
         break;
       }
