@@ -9,7 +9,6 @@
 // the figure to compare with the one-core target (mass_spring_2m_n4: ~2,300 regions
 // in under 7 s).
 #include <sys/resource.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -20,16 +19,13 @@
 #include <string>
 #include <vector>
 
+#include "bench/cpu_time.h"
 #include "control/condense.h"
 #include "control/problem_yaml.h"
 #include "mpqp/mpqp_solver.h"
 
 namespace {
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+double cpu_seconds() { return plcbc::bench::process_cpu_seconds(); }
 // FNV-1a over the regions' active sets (sorted by the solver), with a separator per region.
 std::uint64_t hash_of_sets(const plcbc::MpqpSolution& sol) {
   std::uint64_t h = 1469598103934665603ull;
