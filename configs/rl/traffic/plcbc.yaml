@@ -17,7 +17,7 @@ off_policy:
 #   session-4 file (noise 0.1):        final -30,737 ± 426,   last eval -30,811 ± 598
 #   noise_std 0.05 (chosen):           final -30,036 ± 1,374, last eval -28,803 ± 2,865
 #                                      (per seed final -31,228 / -29,022 / -30,835 / -28,730 / -30,363)
-#   noise 0.05, kl_lambda 3:           final -30,259 ± 904 (4 seeds), last eval -31,550 ± 2,744
+#   noise 0.05, kl_lambda 3:           final -30,399 ± 725,   last eval -31,501 ± 1,859
 #   kl_reference previous, lambda 1:   final -36,366 ± 6,679 (3 seeds): the evaluation reaches
 #                                      -24,300 by episode 70, then collapses (no anchor to the MPC)
 # Less exploration noise is what helps: the training return is measured with the noise on, and
