@@ -34,6 +34,12 @@
 #   off_policy.clip_gradient inward: 179 / 321 violations; seed 1 collapsed to -687 at
 #     episode 100 and recovered to -122
 #   70 % of the violations of seed 0 start outside the MPC's feasible set (violations_infeasible)
+# Session 5, less exploration noise (seeds 0-4, 200 episodes, law out/pendulum5/laws; eval after
+# 10 / 20, last, violations per run; this file: -209 +- 98 / -139 +- 45, -128.7 +- 24.5, 215 +- 66):
+#   noise_std 0.05: -256 +- 210 / -133 +- 31, -119.9 +- 0.7, 244 +- 48
+#   noise_std 0.02: -182 +- 2 / -161 +- 106, -121.4 +- 1.5, 218 +- 43
+# Both end higher and tighter, but neither lowers the violations (they come from the policy's
+# own swing-up, not from the noise) nor separates the early evaluations; not taken.
 off_policy:
   gamma: 0.98
   kl_lambda: 1.0
