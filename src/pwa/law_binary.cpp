@@ -104,8 +104,8 @@ class Reader {
   std::size_t remaining() const { return size_ - pos_; }
 
  private:
-  // Copies n bytes out of a 1 MiB window that is refilled from the frame: one zstd call per
-  // window, not one per small array (per-call overhead made that 4x slower than zstd itself).
+  // Copies n bytes out of a 1 MiB window that is refilled from the frame (one zstd call per
+  // window; the arrays of one region are a few hundred bytes each).
   void inflate(void* dst, std::size_t n, const char* what) {
     char* out = static_cast<char*>(dst);
     while (n > 0) {
