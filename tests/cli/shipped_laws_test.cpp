@@ -21,9 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // Too slow for CI (figures in docs/mpqp.md): 12-D quadcopter (tens of thousands of regions,
-// minutes) and the 4,809-region mass-spring N = 5 (over 10 s). The 2,405-region
-// mass_spring_2m_n4 stays in.
-const std::set<std::string> kTooBig = {"quadcopter_n3", "mass_spring_2m_n5"};
+// minutes), the 4,817-region mass-spring N = 5 (over 10 s) and the 27,047-region N = 10 (23 s
+// on one core). The 2,437-region mass_spring_2m_n4 stays in.
+const std::set<std::string> kTooBig = {"quadcopter_n3", "mass_spring_2m_n5", "mass_spring_2m_n10"};
 
 using test::CliRun;
 using test::run_cli;
