@@ -4,7 +4,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -131,8 +130,12 @@ bool ActiveSetLocator::candidates(const double* x, const FlatLocator& flat,
   found.erase(std::unique(found.begin(), found.end()), found.end());
   out = Candidates{};
   out.least = std::numeric_limits<double>::infinity();
+  double found_violation = 0.0;  // of the lowest containing candidate
   for (const auto& [r, v] : found) {
-    if (v <= tol::kContainment && out.lowest_containing < 0) out.lowest_containing = r;
+    if (v <= tol::kContainment && out.lowest_containing < 0) {
+      out.lowest_containing = r;
+      found_violation = v;
+    }
     out.least = std::min(out.least, v);
   }
   if (out.lowest_containing < 0) return false;
@@ -141,9 +144,7 @@ bool ActiveSetLocator::candidates(const double* x, const FlatLocator& flat,
   // at 5e-6, above the strong threshold), and the tie rule must see it: the exact scan decides.
   // Deeper inside, another region could only reach x through its own facets, which the law's
   // regions (disjoint interiors) keep at least kRouteMargin away up to their conditioning.
-  const double margin = -flat.violation(out.lowest_containing, x,
-                                        std::numeric_limits<double>::infinity());
-  if (margin < kRouteMargin) return false;
+  if (-found_violation < kRouteMargin) return false;
   // The least-violation rule over the candidates; exact over the whole law when least <= 0,
   // because every other region then has a violation > kContainment >= least + kContainment.
   out.least_region = least_violation_rule(static_cast<int>(found.size()), [&](int i, double) {
