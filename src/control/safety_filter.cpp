@@ -1,5 +1,6 @@
 #include "control/safety_filter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -19,9 +20,11 @@ MpcProblem with_bounds(MpcProblem p, FilterBounds bounds) {
 }
 }  // namespace
 
-SafetyFilter::SafetyFilter(const MpcProblem& problem, FilterBounds bounds) {
+SafetyFilter::SafetyFilter(const MpcProblem& problem, FilterBounds bounds, FilterOutside outside)
+    : outside_(outside) {
   validate(problem);
-  qp_ = condense(with_bounds(problem, bounds));
+  const MpcProblem bounded = with_bounds(problem, bounds);
+  qp_ = condense(bounded);
   const int m = qp_.nu, nv = qp_.n_vars();
   u_min_ = problem.u_min;
   u_max_ = problem.u_max;
@@ -31,6 +34,17 @@ SafetyFilter::SafetyFilter(const MpcProblem& problem, FilterBounds bounds) {
       scale_[j] = 0.5 * (u_max_[j] - u_min_[j]);
   H_ = Eigen::MatrixXd::Identity(nv, nv) * tol::kFilterTailWeight;
   for (int j = 0; j < m; ++j) H_(j, j) = 1.0 / (scale_[j] * scale_[j]);
+  // A state row's relaxation is measured in its bound's half range (a one-sided bound: its
+  // magnitude, at least 1), so one t relaxes every bound by the same fraction.
+  row_scale_ = Eigen::VectorXd::Zero(qp_.n_constraints());
+  for (int i = 0; i < qp_.n_constraints(); ++i) {
+    const MpQp::RowOrigin& o = qp_.row_origin[i];
+    if (o.kind < 2) continue;
+    const double lo = bounded.x_min[o.component], hi = bounded.x_max[o.component];
+    row_scale_[i] = std::isfinite(lo) && std::isfinite(hi)
+                        ? std::max(0.5 * (hi - lo), tol::kPrimalFeas)
+                        : std::max(1.0, std::fabs(o.kind == 2 ? hi : lo));
+  }
 }
 
 FilterResult SafetyFilter::filter(const Eigen::VectorXd& x, const Eigen::VectorXd& u) const {
@@ -52,8 +66,10 @@ FilterResult SafetyFilter::filter(const Eigen::VectorXd& x, const Eigen::VectorX
   lin.head(qp_.nu) = -(H_.diagonal().head(qp_.nu).array() * clipped.array()).matrix();
   const QpSolution s = solve_qp(H_, lin, qp_.G, rhs);
   if (s.status != QpStatus::Optimal) {
-    out.u0 = clipped;
     out.outcome = FilterOutcome::Outside;
+    out.u0 = clipped;
+    if (outside_ == FilterOutside::LeastViolation)
+      if (auto u0 = least_violation_input(rhs, lin)) out.u0 = *u0;
     return out;
   }
   out.u0 = s.z.head(qp_.nu).cwiseMax(u_min_).cwiseMin(u_max_);
@@ -68,6 +84,34 @@ bool SafetyFilter::in_feasible_set(const Eigen::VectorXd& x) const {
   return solve_qp(Eigen::MatrixXd::Identity(nv, nv), Eigen::VectorXd::Zero(nv), qp_.G,
                   qp_.W + qp_.E * x)
              .status == QpStatus::Optimal;
+}
+
+std::optional<Eigen::VectorXd> SafetyFilter::least_violation_input(
+    const Eigen::VectorXd& rhs, const Eigen::VectorXd& lin) const {
+  // Stage 1: min t (+ 1/2 t^2, and rho/2 ||U||^2 to make the QP strictly convex) over
+  // G U - row_scale t <= rhs, t >= 0. t + t^2/2 increases for t >= 0, so t is the least
+  // uniform relaxation up to the rho term.
+  const int nv = qp_.n_vars(), nc = qp_.n_constraints();
+  Eigen::MatrixXd H1 = Eigen::MatrixXd::Identity(nv + 1, nv + 1) * tol::kFilterTailWeight;
+  H1(nv, nv) = 1.0;
+  Eigen::VectorXd f1 = Eigen::VectorXd::Zero(nv + 1);
+  f1[nv] = 1.0;
+  Eigen::MatrixXd A1 = Eigen::MatrixXd::Zero(nc + 1, nv + 1);
+  A1.topLeftCorner(nc, nv) = qp_.G;
+  A1.col(nv).head(nc) = -row_scale_;
+  A1(nc, nv) = -1.0;
+  Eigen::VectorXd b1(nc + 1);
+  b1 << rhs, 0.0;
+  const QpSolution relax = solve_qp(H1, f1, A1, b1);
+  if (relax.status != QpStatus::Optimal) return std::nullopt;
+  // Stage 2: the input nearest the proposal with the bounds relaxed by stage 1's t (which
+  // stage 1's own U satisfies, so this is feasible up to round-off: kPrimalFeas covers it).
+  const Eigen::VectorXd relaxed =
+      rhs + row_scale_ * relax.z[nv] + (row_scale_.array() > 0).cast<double>().matrix() * tol::kPrimalFeas;
+  const QpSolution s = solve_qp(H_, lin, qp_.G, relaxed);
+  const Eigen::VectorXd u0 =
+      s.status == QpStatus::Optimal ? s.z.head(qp_.nu) : relax.z.head(qp_.nu);
+  return u0.cwiseMax(u_min_).cwiseMin(u_max_);
 }
 
 bool SafetyFilter::feasible_with_first_input(const Eigen::VectorXd& rhs,

@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Dense>
+#include <optional>
 
 #include "control/condense.h"
 #include "control/mpc_problem.h"
@@ -20,6 +21,16 @@ enum class FilterBounds {
                 // states stay where the law (and its clone) is defined and certified
 };
 
+/// What the filter applies at a state outside the MPC's feasible set (no input sequence keeps
+/// every bound over the horizon).
+enum class FilterOutside {
+  Pass,            // the proposal unchanged (clipped to the input box)
+  LeastViolation,  // the input that keeps the predicted state bounds violated least: the
+                   // smallest uniform relaxation t* of the state bounds (each row in units of
+                   // its bound's half range) that makes the horizon feasible, then the input
+                   // nearest the proposal among those feasible with that relaxation
+};
+
 struct FilterResult {
   Eigen::VectorXd u0;  // the input to apply, in the MPC's coordinates
   FilterOutcome outcome = FilterOutcome::Accepted;
@@ -33,14 +44,17 @@ struct FilterResult {
 /// half range of input j (so the distance is scale free). The first input of the minimiser is
 /// the nearest u0 for which the rest of the horizon can still satisfy every constraint. The
 /// proposal is accepted unchanged when the constraints with u0 fixed to it are feasible (checked
-/// first, exactly, by a QP over U_{m:} alone); only otherwise is the projection solved. If the QP is infeasible, x is outside the MPC's feasible set: the documented
-/// fallback is to apply the proposal unchanged (clipped to the input box), since the MPC has no
-/// constraint-satisfying alternative to offer there. rho (tol::kFilterTailWeight) only makes the
-/// QP strictly convex; it does not change which u0 are feasible.
+/// first, exactly, by a QP over U_{m:} alone); only otherwise is the projection solved. If the QP
+/// is infeasible, x is outside the MPC's feasible set and `FilterOutside` says what is applied:
+/// the proposal unchanged, or the least-violation input (a soft-constrained recovery, as
+/// predictive safety filters do when the hard problem has no solution). rho
+/// (tol::kFilterTailWeight) only makes the QP strictly convex; it does not change which u0 are
+/// feasible.
 class SafetyFilter {
  public:
   explicit SafetyFilter(const MpcProblem& problem,
-                        FilterBounds bounds = FilterBounds::Constraints);
+                        FilterBounds bounds = FilterBounds::Constraints,
+                        FilterOutside outside = FilterOutside::Pass);
 
   /// x: the MPC parameter; u: the proposed first input (MPC coordinates, size nu).
   /// InputError for wrong sizes or non-finite values.
@@ -50,17 +64,24 @@ class SafetyFilter {
   /// feasible set). InputError as filter().
   bool in_feasible_set(const Eigen::VectorXd& x) const;
 
+  FilterOutside outside_rule() const { return outside_; }
   int n_inputs() const { return qp_.nu; }
   int n_states() const { return qp_.nx; }
 
  private:
   /// True if G U <= rhs has a solution with U's first input fixed to u0.
   bool feasible_with_first_input(const Eigen::VectorXd& rhs, const Eigen::VectorXd& u0) const;
+  /// FilterOutside::LeastViolation's input (in the input box), or nullopt if even the relaxed
+  /// problem fails (then the proposal passes).
+  std::optional<Eigen::VectorXd> least_violation_input(const Eigen::VectorXd& rhs,
+                                                       const Eigen::VectorXd& lin) const;
 
   MpQp qp_;
   Eigen::VectorXd scale_;  // half range of each input (1 where a bound is infinite)
   Eigen::VectorXd u_min_, u_max_;
   Eigen::MatrixXd H_;      // the filter's Hessian (constant)
+  FilterOutside outside_ = FilterOutside::Pass;
+  Eigen::VectorXd row_scale_;  // per row of G: half range of its state bound, 0 for input rows
 };
 
 }  // namespace plcbc

@@ -38,6 +38,28 @@ bool clearly_above(const MeanCi& a, const MeanCi& b) {
   return a.mean - ha > b.mean + hb;
 }
 
+// Why `a` is not clearly above `b`, in measured figures ("" when it is): below, or above by
+// less than the two half-widths together (a split between seeds shows as a wide interval).
+std::string why_not_above(const std::string& a_name, const MeanCi& a, const std::string& b_name,
+                          const MeanCi& b) {
+  if (clearly_above(a, b)) return "";
+  const double ha = std::isfinite(a.half_width) ? a.half_width : 0;
+  const double hb = std::isfinite(b.half_width) ? b.half_width : 0;
+  const double gap = a.mean - b.mean;
+  if (gap <= 0)
+    return a_name + " is not above " + b_name + " (" + fmt(-gap) + " below it)";
+  return a_name + " is above " + b_name + " by " + fmt(gap) + ", less than the half-widths " +
+         fmt(ha) + " + " + fmt(hb) + " together";
+}
+
+void add_reason(std::string& reasons, const std::string& r) {
+  if (!r.empty()) reasons += (reasons.empty() ? "" : "; ") + r;
+}
+
+std::string with_reasons(std::string evidence, const std::string& reasons) {
+  return reasons.empty() ? evidence : evidence + ". Not separated: " + reasons;
+}
+
 ClaimCheck claim(std::string text, bool testable, bool ok, std::string evidence) {
   return {std::move(text),
           !testable ? "not testable here"
@@ -147,17 +169,18 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
       if (pe == p->eval_at.end()) continue;
       bool ok = true;
       std::string ev = "evaluation before episode " + std::to_string(e) + ": PLCBC " +
-                       fmt_ci(pe->second);
+                       fmt_ci(pe->second), reasons;
       for (const auto* b : learners) {
         const auto be = b->eval_at.find(e);
         if (be == b->eval_at.end()) continue;
         ok = ok && clearly_above(pe->second, be->second);
         ev += ", " + b->series + " " + fmt_ci(be->second);
+        add_reason(reasons, why_not_above("PLCBC", pe->second, b->series, be->second));
       }
       out.push_back(claim("PLCBC learns faster: after " + std::to_string(e) +
                               " episodes its evaluation is above every RL baseline's (intervals "
                               "separated)",
-                          true, ok, ev));
+                          true, ok, with_reasons(ev, reasons)));
     }
     bool ends_ok = true;
     std::string ev = "last evaluation: PLCBC " + fmt_ci(p->last_eval);
@@ -181,21 +204,24 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
              fmt_ci(s.last_eval_violations, 2) + " per episode";
       return w.empty() ? w : " (" + w + ")";
     };
-    std::string sv = "violations per run: PLCBC " + fmt_ci(p->violations) + where(*p);
+    std::string sv = "violations per run: PLCBC " + fmt_ci(p->violations) + where(*p), reasons;
     for (const auto* b : learners) {
       if (b->series == "dppo") continue;
       safer = safer && clearly_above(b->violations, p->violations);
       sv += ", " + b->series + " " + fmt_ci(b->violations) + where(*b);
+      add_reason(reasons, why_not_above(b->series + "'s count", b->violations, "PLCBC's",
+                                        p->violations));
     }
     out.push_back(claim("PLCBC is safer while learning: fewer constraint violations than DDPG, "
                         "TD3 and SP+DDPG (intervals separated)",
-                        true, safer, sv));
+                        true, safer, with_reasons(sv, reasons)));
   }
   if (p && m && spec.name == "quadcopter") {
     out.push_back(claim("PLCBC ends above the MPC (last evaluation, intervals separated)", true,
                         clearly_above(p->last_eval, m->last_eval),
-                        "last evaluation: PLCBC " + fmt_ci(p->last_eval) + ", MPC " +
-                            fmt_ci(m->last_eval)));
+                        with_reasons("last evaluation: PLCBC " + fmt_ci(p->last_eval) + ", MPC " +
+                                         fmt_ci(m->last_eval),
+                                     why_not_above("PLCBC", p->last_eval, "the MPC", m->last_eval))));
     out.push_back(claim("PLCBC never crashes while learning (no training episode ends early)",
                         p->early_terminations.n > 0,
                         p->early_terminations.n > 0 && p->early_terminations.mean == 0,
@@ -206,8 +232,10 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
   if (p && m && spec.name == "traffic") {
     out.push_back(claim("PLCBC ends above the MPC (final return, intervals separated)", true,
                         clearly_above(p->final_return, m->final_return),
-                        "final return: PLCBC " + fmt_ci(p->final_return) + ", MPC " +
-                            fmt_ci(m->final_return)));
+                        with_reasons("final return: PLCBC " + fmt_ci(p->final_return) + ", MPC " +
+                                         fmt_ci(m->final_return),
+                                     why_not_above("PLCBC", p->final_return, "the MPC",
+                                                   m->final_return))));
   }
   if (sp && d) {
     out.push_back(claim(

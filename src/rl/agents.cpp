@@ -181,8 +181,12 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
   auto monitor = std::make_shared<const SafetyFilter>(env.mpc_problem());
   if (cfg.safety_filter)
     agent->set_safety_filter(
-        cfg.filter_box ? std::make_shared<const SafetyFilter>(env.mpc_problem(), FilterBounds::AndBox)
-                       : monitor);
+        cfg.filter_box || cfg.filter_outside != FilterOutside::Pass
+            ? std::make_shared<const SafetyFilter>(
+                  env.mpc_problem(),
+                  cfg.filter_box ? FilterBounds::AndBox : FilterBounds::Constraints,
+                  cfg.filter_outside)
+            : monitor);
   agent->set_monitor(std::move(monitor));
   agent->set_violation_cost(cfg.violation_cost);
   return agent;

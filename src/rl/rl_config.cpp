@@ -41,6 +41,11 @@ struct EnumNames<ClipGradient> {
   static constexpr const char* names[] = {"zero", "inward"};
 };
 
+template <>
+struct EnumNames<FilterOutside> {
+  static constexpr const char* names[] = {"pass", "least_violation"};
+};
+
 template <class E>
 const char* enum_name(E e) {
   return EnumNames<E>::names[static_cast<int>(e)];
@@ -61,7 +66,8 @@ E parse_enum(const std::string& text, const std::string& where) {
 struct Field {
   const char* section;
   const char* key;
-  std::variant<int*, double*, std::uint64_t*, bool*, KlReference*, CriticInput*, ClipGradient*>
+  std::variant<int*, double*, std::uint64_t*, bool*, KlReference*, CriticInput*, ClipGradient*,
+               FilterOutside*>
       target;
 };
 
@@ -76,6 +82,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"train", "checkpoint_every", &c.checkpoint_every},
       {"train", "safety_filter", &c.safety_filter},
       {"train", "filter_box", &c.filter_box},
+      {"train", "filter_outside", &c.filter_outside},
       {"train", "violation_cost", &c.violation_cost},
       {"off_policy", "hidden", &o.hidden},
       {"off_policy", "batch_size", &o.batch_size},

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "control/safety_filter.h"
+
 namespace plcbc::rl {
 
 /// The training algorithms of `plcbc train --algo`.
@@ -105,6 +107,8 @@ struct TrainConfig {
   bool safety_filter = false;         // act through the MPC safety filter (control/safety_filter.h)
   bool filter_box = false;            // the filter also keeps the predicted states in the law's
                                       // parameter box (FilterBounds::AndBox)
+  FilterOutside filter_outside = FilterOutside::Pass;  // what the filter applies outside the
+                                      // MPC's feasible set: pass | least_violation
   double violation_cost = 0.0;        // learners see r - this * (MPC constraint violations of the
                                       // step): a fixed Lagrangian weight (rl/learning_reward.h)
   OffPolicyConfig off_policy;

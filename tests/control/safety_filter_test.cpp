@@ -114,6 +114,67 @@ TEST(SafetyFilter, AndBoxKeepsThePredictedStatesInTheParameterBox) {
   EXPECT_GT(infeasible, 20);
 }
 
+// FilterOutside::LeastViolation against CLP. With every state row scaled by its bound's half
+// range (5 for the double integrator's |x_j| <= 5), the least uniform relaxation is the LP
+//   t* = min t  s.t.  G U - 5 t <= W + E x (state rows), G U <= W + E x (input rows), t >= 0,
+// and the applied input must (a) keep that least violation: the same LP with u0 fixed to it
+// reaches t* too, and (b) be the proposal clamped into the interval of first inputs admissible
+// with the bounds relaxed by t*.
+TEST(SafetyFilter, OutsideTheFeasibleSetLeastViolationKeepsTheLeastRelaxation) {
+  const MpcProblem p = load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/double_integrator_n5.yaml");
+  const SafetyFilter filter(p, FilterBounds::Constraints, FilterOutside::LeastViolation);
+  const SafetyFilter pass(p);
+  const MpQp qp = condense(p);
+  const int nv = qp.n_vars(), nc = qp.n_constraints();
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd scale(nc);
+  for (int i = 0; i < nc; ++i) scale[i] = qp.row_origin[i].kind >= 2 ? 5.0 : 0.0;
+  Eigen::MatrixXd A(nc, nv + 1);
+  A << qp.G, -scale;
+  Eigen::VectorXd lb = Eigen::VectorXd::Constant(nv + 1, -inf), ub = -lb;
+  lb[nv] = 0.0;
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(nv + 1);
+  c[nv] = 1.0;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> state(-6.0, 6.0), input(-1.5, 1.5);
+  int outside = 0, moved = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector2d x(state(rng), state(rng));
+    const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, input(rng));
+    const FilterResult r = filter.filter(x, u);
+    const FilterResult r_pass = pass.filter(x, u);
+    ASSERT_EQ(r.outcome, r_pass.outcome) << "x = " << x.transpose();
+    if (r.outcome != FilterOutcome::Outside) {
+      EXPECT_EQ(r.u0[0], r_pass.u0[0]);  // inside the feasible set the rule changes nothing
+      continue;
+    }
+    ++outside;
+    const Eigen::VectorXd rhs = qp.W + qp.E * x;
+    const auto least = lp::solve_lp(c, A, rhs, lb, ub);
+    ASSERT_EQ(least.status, lp::LpStatus::Optimal);
+    const double t_star = least.objective;
+    EXPECT_GT(t_star, 0.0);
+    Eigen::VectorXd lb_fixed = lb, ub_fixed = ub;
+    lb_fixed[0] = ub_fixed[0] = r.u0[0];
+    const auto kept = lp::solve_lp(c, A, rhs, lb_fixed, ub_fixed);
+    ASSERT_EQ(kept.status, lp::LpStatus::Optimal);
+    EXPECT_NEAR(kept.objective, t_star, 1e-6) << "x = " << x.transpose();
+    Eigen::VectorXd cu = Eigen::VectorXd::Zero(nv + 1);
+    cu[0] = 1.0;
+    Eigen::VectorXd lb_t = lb, ub_t = ub;
+    lb_t[nv] = ub_t[nv] = t_star;
+    const auto lo = lp::solve_lp(cu, A, rhs, lb_t, ub_t);
+    const auto hi = lp::solve_lp(-cu, A, rhs, lb_t, ub_t);
+    ASSERT_EQ(lo.status, lp::LpStatus::Optimal);
+    ASSERT_EQ(hi.status, lp::LpStatus::Optimal);
+    EXPECT_NEAR(r.u0[0], std::clamp(std::clamp(u[0], -1.0, 1.0), lo.objective, -hi.objective), 1e-5)
+        << "x = " << x.transpose() << ", u = " << u[0];
+    moved += std::fabs(r.u0[0] - r_pass.u0[0]) > 1e-6;
+  }
+  EXPECT_GT(outside, 20);
+  EXPECT_GT(moved, 5);  // the rule acts: it does not just pass the proposal
+}
+
 TEST(SafetyFilter, RejectsWrongSizesAndNonFiniteValues) {
   const MpcProblem p = load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/double_integrator_n5.yaml");
   const SafetyFilter filter(p);

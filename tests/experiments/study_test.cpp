@@ -95,6 +95,38 @@ TEST(Study, ManyMoreEpisodesNeedsSeparatedIntervals) {
   EXPECT_EQ(verdict({37.0, 17.5, 5}, {40.2, 8.4, 3}, 3), "supported");  // DDPG fails 2 seeds
 }
 
+// A separation claim that fails says why in figures: the 5-seed pendulum report's episode-20
+// evaluations (PLCBC -138.9 +- 45.4, DDPG -583.1 +- 603.0: DDPG's seeds split) are 444.2 apart,
+// less than 45.4 + 603.0; a baseline above PLCBC is named as such.
+TEST(Study, AFailedSeparationGivesTheMeasuredReason) {
+  StudySpec spec = make_studies("pendulum", 1)[0];
+  SeriesStats p, d, t;
+  p.series = "plcbc";
+  d.series = "ddpg";
+  t.series = "td3";
+  p.eval_at[20] = {-138.9, 45.4, 5};
+  d.eval_at[20] = {-583.1, 603.0, 5};
+  t.eval_at[20] = {-100.0, 5.0, 5};
+  std::string evidence;
+  for (const auto& c : judge_claims(spec, {p, d, t}))
+    if (c.claim.find("after 20 episodes") != std::string::npos) {
+      EXPECT_EQ(c.verdict, "not supported");
+      evidence = c.evidence;
+    }
+  EXPECT_NE(evidence.find("PLCBC is above ddpg by 444.2, less than the half-widths 45.4 + 603.0"),
+            std::string::npos)
+      << evidence;
+  EXPECT_NE(evidence.find("PLCBC is not above td3 (38.9 below it)"), std::string::npos) << evidence;
+  p.eval_at[20] = {-100.0, 1.0, 5};
+  d.eval_at[20] = {-500.0, 10.0, 5};
+  t.eval_at[20] = {-400.0, 10.0, 5};
+  for (const auto& c : judge_claims(spec, {p, d, t}))
+    if (c.claim.find("after 20 episodes") != std::string::npos) {
+      EXPECT_EQ(c.verdict, "supported");
+      EXPECT_EQ(c.evidence.find("Not separated"), std::string::npos) << c.evidence;
+    }
+}
+
 // The queue runs a stand-in for `plcbc train`, marks success with DONE, skips DONE runs on a
 // second call, and reports a failing run without marking it.
 TEST(RunQueue, RunsSkipsAndReportsFailures) {

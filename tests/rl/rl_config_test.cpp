@@ -33,6 +33,10 @@ TEST(RlConfig, YamlOverridesKnownKeys) {
   EXPECT_TRUE(c.safety_filter);
   apply_yaml(c, "off_policy: {clip_gradient: inward}\n", "t.yaml");
   EXPECT_EQ(c.off_policy.clip_gradient, ClipGradient::Inward);
+  EXPECT_EQ(c.filter_outside, FilterOutside::Pass);
+  apply_yaml(c, "train: {filter_outside: least_violation}\n", "t.yaml");
+  EXPECT_EQ(c.filter_outside, FilterOutside::LeastViolation);
+  EXPECT_THROW(apply_yaml(c, "train: {filter_outside: brake}\n", "k.yaml"), InputError);
 }
 
 TEST(RlConfig, EnumKeysRejectUnknownNamesListingTheValidOnes) {
