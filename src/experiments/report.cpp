@@ -91,8 +91,12 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
                           true,
                           p->final_return.mean > p->first_return.mean &&
                               p->final_return.mean > m->final_return.mean,
+                          // The training return carries the exploration noise; the noise-free
+                          // policy's evaluation tells whether the noise is what costs.
                           "PLCBC first " + fmt_ci(p->first_return) + " -> final " +
-                              fmt_ci(p->final_return) + "; MPC final " + fmt_ci(m->final_return)));
+                              fmt_ci(p->final_return) + "; MPC final " + fmt_ci(m->final_return) +
+                              "; last evaluation (noise-free) PLCBC " + fmt_ci(p->last_eval) +
+                              ", MPC " + fmt_ci(m->last_eval)));
     }
     return out;
   }
@@ -138,7 +142,8 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
     out.push_back(claim(
         "PLCBC improves along the iterations", true, p->final_return.mean > p->first_return.mean,
         "PLCBC first " + fmt_ci(p->first_return) + " -> final " + fmt_ci(p->final_return) +
-            " (MPC final " + fmt_ci(m->final_return) + ")"));
+            " (MPC final " + fmt_ci(m->final_return) + "); noise-free evaluation " +
+            fmt_ci(p->first_eval) + " -> " + fmt_ci(p->last_eval)));
   }
   if (p && d) {
     out.push_back(claim("DDPG needs many more episodes than PLCBC to reach a good return", true,
@@ -147,11 +152,17 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
                         p->seeds_reaching == p->seeds &&
                             (d->seeds_reaching < d->seeds ||
                              clearly_above(d->episodes_to_threshold, p->episodes_to_threshold)),
-                        "episodes to threshold: PLCBC " + fmt_ci(p->episodes_to_threshold) + " (" +
-                            std::to_string(p->seeds_reaching) + "/" + std::to_string(p->seeds) +
-                            " seeds), DDPG " + fmt_ci(d->episodes_to_threshold) + " (" +
-                            std::to_string(d->seeds_reaching) + "/" + std::to_string(d->seeds) +
-                            " seeds)"));
+                        with_reasons(
+                            "episodes to threshold: PLCBC " + fmt_ci(p->episodes_to_threshold) +
+                                " (" + std::to_string(p->seeds_reaching) + "/" +
+                                std::to_string(p->seeds) + " seeds), DDPG " +
+                                fmt_ci(d->episodes_to_threshold) + " (" +
+                                std::to_string(d->seeds_reaching) + "/" +
+                                std::to_string(d->seeds) + " seeds)",
+                            p->seeds_reaching < p->seeds || d->seeds_reaching < d->seeds
+                                ? std::string()
+                                : why_not_above("DDPG's count", d->episodes_to_threshold,
+                                                "PLCBC's", p->episodes_to_threshold))));
     if (spec.name == "quadcopter") {
       out.push_back(claim(
           "DDPG converges to a worse solution than PLCBC", true,
@@ -233,7 +244,9 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
     out.push_back(claim("PLCBC ends above the MPC (final return, intervals separated)", true,
                         clearly_above(p->final_return, m->final_return),
                         with_reasons("final return: PLCBC " + fmt_ci(p->final_return) + ", MPC " +
-                                         fmt_ci(m->final_return),
+                                         fmt_ci(m->final_return) +
+                                         "; last evaluation (noise-free) PLCBC " +
+                                         fmt_ci(p->last_eval) + ", MPC " + fmt_ci(m->last_eval),
                                      why_not_above("PLCBC", p->final_return, "the MPC",
                                                    m->final_return))));
   }
