@@ -47,3 +47,18 @@ off_policy:
   critic_input: mpc_parameter
 train:
   safety_filter: true
+# Session 6 (seeds 0-4, 200 episodes, law out/pendulum5/laws; final training return, eval
+# after 10 / 20, last eval, violations per run, training episodes after 20 that hang at the
+# bottom all episode (return < -1,500); this file: -230 +- 155, -209 +- 98 / -139 +- 45,
+# -128.7 +- 24.5, 215 +- 66, 14.4 +- 9.0; DDPG: -140 +- 18, ..., 102 +- 40, 0.4 +- 1.1):
+#   no filter:                  -198 +- 53, -204 +- 83 / -133 +- 19, -145.0 +- 52.1, 267 +- 78, 1.6 +- 4.4
+#   filter_outside least_violation (variants/plcbc-least-violation.yaml):
+#                               -631 +- 278, -433 +- 191 / -253 +- 52, -544 +- 456, 47 +- 130
+#                               (0 in four seeds), 46 +- 52: safe, but the swing-up is blocked
+#   residual 64, residual_lr 1e-4: -167 +- 54, -209 +- 62 / -786 +- 782, -136 +- 42, 645 +- 746
+#                               (two seeds spin after the swing-up), 14 +- 13
+#   critic_input both (2 seeds): 368 / 446 violations by the end, final -368 / -446
+# The hanging episodes come with the filter: its linear model (15 th for 15 sin th) is wrong near
+# the bottom, and its projections there undo the pumping in some episodes (without the filter
+# four seeds of five have none). Without the filter, violations rise instead. No setting tried
+# gives both; the filter stays (the lower violations and the better last evaluation).
