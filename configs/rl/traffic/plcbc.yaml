@@ -1,6 +1,6 @@
 # traffic, PLCBC-DDPG: the MPC clone fine-tuned per region, held near the MPC by the KL term.
 off_policy:
-  kl_lambda: 10.0
+  kl_lambda: 5.0
   kl_reference: initial
   noise_std: 0.05
 # Session 4, tried and not taken (plcbc train --env traffic --algo plcbc --episodes 300 --seed S
@@ -22,3 +22,18 @@ off_policy:
 #                                      -24,300 by episode 70, then collapses (no anchor to the MPC)
 # Less exploration noise is what helps: the training return is measured with the noise on, and
 # the policy's evaluation improves as well. No setting separates the final return from the MPC's.
+# Session 6 (same command; seeds 0-4 unless noted; final / last evaluation; MPC final -31,062 ± 12
+# on seeds 0-4, -31,069 ± 12 on seeds 5-9, last evaluation -31,055):
+#   session-5 file (lambda 10):        final -30,036 ± 1,374, last eval -28,803 ± 2,865
+#     the same, seeds 5-9:             final -30,747 ± 616,   last eval -30,732 ± 477
+#   kl_lambda 5 (chosen):              final -29,926 ± 865,   last eval -29,858 ± 892
+#     the same, seeds 5-9 (a check on seeds not used to choose):
+#                                      final -30,334 ± 924,   last eval -29,861 ± 1,504
+#     all 10 seeds:                    final -30,130 ± 510,   last eval -29,859 ± 672
+#                                      (lambda 10, 10 seeds: final -30,390 ± 637)
+#   kl_lambda 5, noise 0.03:           final -30,488 ± 242,   last eval -29,986 ± 1,619
+#   noise 0.03:                        final -30,368 ± 736,   last eval -30,428 ± 680
+#   noise 0.02:                        final -30,105 ± 959,   last eval -30,327 ± 961
+#   residual 64 (residual_lr 3e-4):    final -30,263 ± 1,034, last eval -30,370 ± 1,308
+# lambda 5 is ahead of lambda 10 on both seed sets. Its final return is separated from the MPC's
+# on seeds 0-4 and on all 10 seeds, not on seeds 5-9 alone (one seed, 9, ends at the MPC's level).
