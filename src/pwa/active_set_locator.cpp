@@ -144,7 +144,12 @@ bool ActiveSetLocator::candidates(const double* x, const FlatLocator& flat,
   // at 5e-6, above the strong threshold), and the tie rule must see it: the exact scan decides.
   // Deeper inside, another region could only reach x through its own facets, which the law's
   // regions (disjoint interiors) keep at least kRouteMargin away up to their conditioning.
-  if (-found_violation < kRouteMargin) return false;
+  // The parameter box's own facets do not count: no region lies beyond them (the law's regions
+  // are in its box), so no neighbour can be missed there. This keeps the route for states on the
+  // box boundary, where the safe answer (pwa/locate.h) locates every clipped state.
+  if (-found_violation < kRouteMargin &&
+      -flat.violation_off_box(out.lowest_containing, x) < kRouteMargin)
+    return false;
   // The least-violation rule over the candidates; exact over the whole law when least <= 0,
   // because every other region then has a violation > kContainment >= least + kContainment.
   out.least_region = least_violation_rule(static_cast<int>(found.size()), [&](int i, double) {

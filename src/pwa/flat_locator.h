@@ -28,11 +28,16 @@ class FlatLocator {
   double violation(int r, const double* x, double bound) const;
   /// H_r x <= k_r + tol::kContainment.
   bool contains(int r, const double* x) const;
+  /// max_i (H_r x - k_r)_i over region r's rows that are not a facet of the parameter box
+  /// (h = +-e_j with k the box bound, exactly); -inf if there are none. For the active-set
+  /// route's facet margin: no region lies beyond the box, so its facets need no margin.
+  double violation_off_box(int r, const double* x) const;
 
  private:
   int nx_ = 0;
   std::vector<std::int64_t> row_start_;  // n_regions + 1 offsets into rows_ (in rows)
   std::vector<double> rows_;             // per row: h (nx) then k
+  std::vector<char> box_row_;            // per row: 1 if it is a facet of the parameter box
 };
 
 }  // namespace plcbc

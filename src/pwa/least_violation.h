@@ -5,6 +5,19 @@
 
 namespace plcbc {
 
+/// THE clip of the safe answer (pwa/locate.h), written once: c_j = lo_j if x_j < lo_j, hi_j if
+/// x_j > hi_j, else x_j itself (its own bits, so inside the box c = x exactly). Returns whether
+/// some component was clipped (x outside the box). No checks: n doubles each, no NaN.
+inline bool clip_to_box(const double* x, const double* lo, const double* hi, int n, double* c) {
+  bool clipped = false;
+  for (int j = 0; j < n; ++j) {
+    const double v = x[j] < lo[j] ? lo[j] : (x[j] > hi[j] ? hi[j] : x[j]);
+    clipped |= v != x[j];
+    c[j] = v;
+  }
+  return clipped;
+}
+
 /// h'x - k of one packed row [h_1 .. h_n, k] (the dot product first, in index order, then k):
 /// the one containment expression of the packed locators (flat, BST, active set, C export).
 inline double row_violation(const double* row, const double* x, int n) {

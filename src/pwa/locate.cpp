@@ -1,5 +1,6 @@
 #include "pwa/locate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -70,6 +71,29 @@ int locate_sequential(const PwaLaw& law, const Eigen::VectorXd& x) {
   return kOutside;
 }
 
+ParameterBox::ParameterBox(const PwaLaw& law) : nx_(law.nx()) {
+  const MpcProblem& p = law.problem;
+  if (p.theta_min.size() != nx_ || p.theta_max.size() != nx_) return;
+  lo_.assign(p.theta_min.data(), p.theta_min.data() + nx_);
+  hi_.assign(p.theta_max.data(), p.theta_max.data() + nx_);
+}
+
+bool ParameterBox::clip(const double* x, double* c) const {
+  if (lo_.empty()) {
+    std::copy(x, x + nx_, c);
+    return false;
+  }
+  return clip_to_box(x, lo_.data(), hi_.data(), nx_, c);
+}
+
+Eigen::VectorXd clip_to_box(const PwaLaw& law, const Eigen::VectorXd& x) {
+  check_state(law.nx(), x);
+  const ParameterBox box(law);
+  Eigen::VectorXd c(x.size());
+  box.clip(x.data(), c.data());
+  return c;
+}
+
 int least_violation_region(const PwaLaw& law, const Eigen::VectorXd& x) {
   check_state(law.nx(), x);
   std::vector<double> v(law.regions.size());
@@ -78,8 +102,17 @@ int least_violation_region(const PwaLaw& law, const Eigen::VectorXd& x) {
                               [&](int r, double) { return v[static_cast<std::size_t>(r)]; });
 }
 
+int safe_region_sequential(const PwaLaw& law, const Eigen::VectorXd& x, bool* inside) {
+  check_state(law.nx(), x);
+  Eigen::VectorXd c(x.size());
+  const bool clipped = ParameterBox(law).clip(x.data(), c.data());
+  const int r = locate_sequential(law, c);
+  if (inside) *inside = r != kOutside && !clipped;
+  return r != kOutside ? r : least_violation_region(law, c);
+}
+
 PointLocator::PointLocator(const PwaLaw& law, Locator kind)
-    : kind_(kind), nx_(law.nx()), n_regions_(static_cast<int>(law.regions.size())) {
+    : kind_(kind), nx_(law.nx()), n_regions_(static_cast<int>(law.regions.size())), box_(law) {
   switch (kind) {
     case Locator::Sequential:
       law_ = &law;
@@ -102,8 +135,7 @@ PointLocator::~PointLocator() = default;
 PointLocator::PointLocator(PointLocator&&) noexcept = default;
 PointLocator& PointLocator::operator=(PointLocator&&) noexcept = default;
 
-int PointLocator::locate(const Eigen::VectorXd& x) const {
-  check_state(nx_, x);
+int PointLocator::locate_unchecked(const Eigen::VectorXd& x) const {
   switch (kind_) {
     case Locator::Sequential:
       return locate_sequential(*law_, x);
@@ -117,8 +149,7 @@ int PointLocator::locate(const Eigen::VectorXd& x) const {
   return kOutside;
 }
 
-int PointLocator::least_violation(const Eigen::VectorXd& x) const {
-  check_state(nx_, x);
+int PointLocator::least_violation_unchecked(const Eigen::VectorXd& x) const {
   switch (kind_) {
     case Locator::Sequential:
       return least_violation_region(*law_, x);
@@ -131,10 +162,25 @@ int PointLocator::least_violation(const Eigen::VectorXd& x) const {
   return kOutside;
 }
 
+int PointLocator::locate(const Eigen::VectorXd& x) const {
+  check_state(nx_, x);
+  return locate_unchecked(x);
+}
+
+int PointLocator::least_violation(const Eigen::VectorXd& x) const {
+  check_state(nx_, x);
+  return least_violation_unchecked(x);
+}
+
 int PointLocator::safe_region(const Eigen::VectorXd& x, bool* inside) const {
-  const int r = locate(x);
-  if (inside) *inside = r != kOutside;
-  return r != kOutside ? r : least_violation(x);
+  check_state(nx_, x);
+  // The one rule of safe_region_sequential: clip to the box, this locator's own search at c,
+  // the least-violation scan at c only when no region contains c.
+  Eigen::VectorXd c(x.size());
+  const bool clipped = box_.clip(x.data(), c.data());
+  const int r = locate_unchecked(c);
+  if (inside) *inside = r != kOutside && !clipped;
+  return r != kOutside ? r : least_violation_unchecked(c);
 }
 
 Eigen::VectorXd safe_action(const PwaLaw& law, const PointLocator& locator,

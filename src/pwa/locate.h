@@ -2,6 +2,7 @@
 #include <Eigen/Dense>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "pwa/pwa_law.h"
 
@@ -11,8 +12,9 @@ namespace plcbc {
 inline constexpr int kOutside = -1;
 
 /// Point-location strategies behind one contract (PointLocator). Every one returns the same
-/// region for every state: the tie rule below, and outside the domain the least-violation rule
-/// (pwa/least_violation.h).
+/// region for every state: the tie rule below, and as the safe answer outside the domain the
+/// tie rule at the state clipped to the parameter box, else the least-violation rule there
+/// (safe_region_sequential below, pwa/least_violation.h).
 ///   Sequential  the reference: every region in index order (Eigen, on the law itself);
 ///   Flat        the same scan over all rows packed in one array, early exit (pwa/flat_locator.h);
 ///   Bst         binary search tree (pwa/bst.h): < 100 ns on small laws, does not scale to 12-D;
@@ -39,9 +41,39 @@ Locator default_locator(const PwaLaw& law);
 /// network clone, the C export) returns exactly this region, or kOutside when there is none.
 int locate_sequential(const PwaLaw& law, const Eigen::VectorXd& x);
 
-/// least_violation_rule (pwa/least_violation.h) over the law's regions: the "safe answer"
-/// outside the domain. For a state inside the domain it is a containing region.
+/// least_violation_rule (pwa/least_violation.h) over the law's regions, AT x itself (no clip).
+/// For a state inside the domain it is a containing region. Not the safe answer outside the
+/// parameter box (that is safe_region_sequential); it is what the safe answer applies at the
+/// clipped state when no region contains it.
 int least_violation_region(const PwaLaw& law, const Eigen::VectorXd& x);
+
+/// The law's parameter box [theta_min, theta_max] (MpcProblem) as the clip of the safe answer.
+/// A law whose problem has no box (theta sizes other than nx: hand-built laws) clips nothing.
+class ParameterBox {
+ public:
+  explicit ParameterBox(const PwaLaw& law);
+  bool has_box() const { return !lo_.empty(); }
+  /// c = clip_to_box (pwa/least_violation.h) of x, nx doubles each, no checks; true when x is
+  /// outside the box (some component clipped).
+  bool clip(const double* x, double* c) const;
+
+ private:
+  int nx_ = 0;
+  std::vector<double> lo_, hi_;
+};
+
+/// clip_to_box of x to the law's parameter box. Checks size and NaN (InputError).
+Eigen::VectorXd clip_to_box(const PwaLaw& law, const Eigen::VectorXd& x);
+
+/// THE safe answer, the sequential reference of every locator (PointLocator::safe_region, the
+/// clone, the C export): with c = clip_to_box(law, x), locate_sequential(law, c) if some region
+/// contains c, else least_violation_region(law, c). Inside the box c = x, so it is the tie rule
+/// in the domain. Saturating the state to the box is what an embedded explicit MPC does, and
+/// beyond a box face the answer is the region of the nearest box point rather than the lowest
+/// of the thousands of regions that tie on that face's row. `inside` (optional): x is in the
+/// box and some region contains it (the region found is then locate_sequential(law, x)).
+/// InputError for a NaN or wrong-size state.
+int safe_region_sequential(const PwaLaw& law, const Eigen::VectorXd& x, bool* inside = nullptr);
 
 class FlatLocator;
 class BstTree;
@@ -62,16 +94,23 @@ class PointLocator {
   int nx() const { return nx_; }
   int n_regions() const { return n_regions_; }
 
-  /// The tie rule: lowest containing region, else kOutside. Checks size and NaN (InputError).
+  /// The tie rule at x: lowest containing region, else kOutside. Checks size and NaN
+  /// (InputError).
   int locate(const Eigen::VectorXd& x) const;
-  /// The least-violation rule (a containing region inside the domain).
+  /// The least-violation rule at x itself, unclipped (a containing region inside the domain):
+  /// least_violation_region's answer. Not the safe answer beyond the box; use safe_region.
   int least_violation(const Eigen::VectorXd& x) const;
-  /// locate(x), else least_violation(x); `inside` (optional) tells which.
+  /// The safe answer, safe_region_sequential's: c = clip to the box, this locator's search at c,
+  /// else the least-violation rule at c. `inside` (optional): x is in the box and in a region.
   int safe_region(const Eigen::VectorXd& x, bool* inside = nullptr) const;
 
  private:
+  int locate_unchecked(const Eigen::VectorXd& x) const;
+  int least_violation_unchecked(const Eigen::VectorXd& x) const;
+
   Locator kind_;
   int nx_ = 0, n_regions_ = 0;
+  ParameterBox box_;
   const PwaLaw* law_ = nullptr;  // Sequential only
   std::unique_ptr<FlatLocator> flat_;
   std::unique_ptr<BstTree> bst_;
@@ -85,9 +124,12 @@ class PointLocator {
 ///                baseline and the supervised labels of rl/.
 enum class Clip { OutsideOnly, Always };
 
-/// The law's action everywhere: inside the domain the tie-rule region's u0, outside the
-/// least-violation region's u0, clipped as `clip` says. `region` and `inside` (optional) report
-/// which region and case applied. InputError for a NaN or wrong-size state or a law without
+/// The law's action everywhere: the safe region's (locator.safe_region(x)) u0 evaluated at x
+/// itself, clipped as `clip` says (OutsideOnly: when x is not inside, i.e. outside the box or
+/// the feasible set). Inside the domain that is the tie-rule region's u0. Beyond the box the
+/// region is the clipped state's and u0 is extended affinely from it, so the action is
+/// continuous across the box boundary. `region` and `inside` (optional) report which region
+/// and case applied. InputError for a NaN or wrong-size state or a law without
 /// regions.
 Eigen::VectorXd safe_action(const PwaLaw& law, const PointLocator& locator,
                             const Eigen::VectorXd& x, Clip clip, int* region = nullptr,

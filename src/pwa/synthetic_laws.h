@@ -123,4 +123,33 @@ inline PwaLaw kuhn_law(int n, int cells, unsigned seed = 1) {
   return law;
 }
 
+/// Box [0, 3] x [0, 1] (separable_problem(2) otherwise); region 0 = [0, 1] x [0, 1] with
+/// u0 = (0, 0), region 1 = [1, 2] x [0, 1] with u0 = (1, 1); [2, 3] x [0, 1] is in the box but in
+/// no region (outside the feasible set). Every row is a box facet or the shared facet x_1 = 1, so
+/// the safe answer (pwa/locate.h: clip to the box first) is known by hand at every state, and
+/// beyond the top face it differs from the least-violation rule at x itself (a tie of both
+/// regions on the row x_2 <= 1, which goes to region 0).
+inline PwaLaw two_box_law() {
+  PwaLaw law;
+  law.problem = separable_problem(2);
+  law.problem.theta_min = Eigen::Vector2d(0.0, 0.0);
+  law.problem.theta_max = Eigen::Vector2d(3.0, 1.0);
+  for (int r = 0; r < 2; ++r) {
+    CriticalRegion cr;
+    cr.H.setZero(4, 2);
+    cr.H(0, 0) = 1.0;
+    cr.H(1, 0) = -1.0;
+    cr.H(2, 1) = 1.0;
+    cr.H(3, 1) = -1.0;
+    cr.k = Eigen::Vector4d(r + 1.0, -static_cast<double>(r), 1.0, 0.0);
+    cr.F = Eigen::MatrixXd::Zero(2, 2);
+    cr.g = Eigen::VectorXd::Constant(2, r);
+    cr.chebyshev_center = Eigen::Vector2d(r + 0.5, 0.5);
+    cr.chebyshev_radius = 0.5;
+    law.regions.push_back(cr);
+  }
+  law.info.n_regions = law.regions.size();
+  return law;
+}
+
 }  // namespace plcbc::synthetic
