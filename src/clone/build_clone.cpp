@@ -28,7 +28,7 @@ void check_region(const CriticalRegion& cr, int r, int n, int m) {
 torch::Tensor bound_or(const Eigen::VectorXd& v, int m, double fallback, const char* name) {
   if (v.size() == 0) return torch::full({m}, fallback, torch::kDouble);
   if (v.size() != m)
-    throw InputError(std::string("law problem: ") + name + " must have m = " + std::to_string(m) +
+    throw InputError(std::string("law problem: ") + name + " must have " + std::to_string(m) +
                      " entries");
   auto t = torch::empty({m}, torch::kDouble);
   for (int i = 0; i < m; ++i) t[i] = v(i);
@@ -70,7 +70,11 @@ PlcbcNetwork build_clone(const PwaLaw& law) {
     }
   }
   const double inf = std::numeric_limits<double>::infinity();
-  return PlcbcNetwork(LocationNetwork(H, k, rows), PolicyNetwork(W, b),
+  // The parameter box of the safe answer (pwa/locate.h: clip first); a law without one (a
+  // hand-built law) clips nothing, as pwa's ParameterBox.
+  return PlcbcNetwork(LocationNetwork(H, k, rows, bound_or(law.problem.theta_min, n, -inf, "theta_min"),
+                                      bound_or(law.problem.theta_max, n, inf, "theta_max")),
+                      PolicyNetwork(W, b),
                       bound_or(law.problem.u_min, m, -inf, "u_min"),
                       bound_or(law.problem.u_max, m, inf, "u_max"));
 }

@@ -17,6 +17,8 @@ void save_clone(const PlcbcNetwork& net, const std::string& path) {
   archive.write("H", -net->location->weight1.detach());
   archive.write("k", net->location->bias1.detach());
   archive.write("rows_per_region", torch::tensor(net->location->rows_per_region(), torch::kLong));
+  archive.write("theta_min", net->location->theta_min);
+  archive.write("theta_max", net->location->theta_max);
   archive.write("policy_weight", net->policy->weight.detach());
   archive.write("policy_bias", net->policy->bias.detach());
   archive.write("u_min", net->u_min);
@@ -55,6 +57,11 @@ PlcbcNetwork load_clone(const std::string& path) {
   const auto format = read_entry(archive, "format", path, torch::kLong);
   if (format.numel() != 2 || format[0].item<int64_t>() != kCloneMagic)
     throw InputError(path + ": 'format' is not the plcbc clone marker");
+  if (format[1].item<int64_t>() == 1)
+    throw InputError(path + ": clone format version 1 has no parameter box; since version 2 the "
+                     "clone clips states to the law's box before locating them (the safe answer "
+                     "outside the domain, docs/pwa.md). Rebuild it from its law: plcbc clone LAW -o " +
+                     path);
   if (format[1].item<int64_t>() != kCloneVersion)
     throw InputError(path + ": clone format version " + std::to_string(format[1].item<int64_t>()) +
                      " is not supported (expected " + std::to_string(kCloneVersion) + ")");
@@ -64,7 +71,9 @@ PlcbcNetwork load_clone(const std::string& path) {
                                   rows_t.data_ptr<int64_t>() + rows_t.numel());
   try {
     PlcbcNetwork net(LocationNetwork(read_entry(archive, "H", path, torch::kDouble),
-                                     read_entry(archive, "k", path, torch::kDouble), rows),
+                                     read_entry(archive, "k", path, torch::kDouble), rows,
+                                     read_entry(archive, "theta_min", path, torch::kDouble),
+                                     read_entry(archive, "theta_max", path, torch::kDouble)),
                      PolicyNetwork(read_entry(archive, "policy_weight", path, torch::kDouble),
                                    read_entry(archive, "policy_bias", path, torch::kDouble)),
                      read_entry(archive, "u_min", path, torch::kDouble),

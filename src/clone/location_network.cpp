@@ -24,12 +24,16 @@ void check_state_batch(const torch::Tensor& x, int64_t n) {
 }  // namespace
 
 LocationNetworkImpl::LocationNetworkImpl(const torch::Tensor& H, const torch::Tensor& k,
-                                         const std::vector<int64_t>& rows_per_region)
+                                         const std::vector<int64_t>& rows_per_region,
+                                         const torch::Tensor& lo, const torch::Tensor& hi)
     : n_regions_(static_cast<int64_t>(rows_per_region.size())), rows_per_region_(rows_per_region) {
   const int64_t total = std::accumulate(rows_per_region.begin(), rows_per_region.end(), int64_t{0});
   if (H.dim() != 2 || k.dim() != 1 || H.size(0) != total || k.size(0) != total)
     throw InputError("clone: location network needs H [N_c, n] and k [N_c] with N_c = " +
                      std::to_string(total) + " (sum of rows per region)");
+  if (lo.dim() != 1 || hi.dim() != 1 || lo.size(0) != H.size(1) || hi.size(0) != H.size(1))
+    throw InputError("clone: the parameter box needs theta_min and theta_max of n = " +
+                     std::to_string(H.size(1)) + " entries");
   if (n_regions_ == 0) throw InputError("clone: location network needs at least one region");
   std::vector<int64_t> owner;
   owner.reserve(static_cast<std::size_t>(total));
@@ -42,6 +46,11 @@ LocationNetworkImpl::LocationNetworkImpl(const torch::Tensor& H, const torch::Te
     minus_nc.push_back(-static_cast<double>(rows_per_region[static_cast<std::size_t>(r)]));
   }
   const auto f64 = torch::TensorOptions().dtype(torch::kDouble);
+  theta_min = register_buffer("theta_min", lo.to(torch::kDouble).clone());
+  theta_max = register_buffer("theta_max", hi.to(torch::kDouble).clone());
+  if (torch::isnan(theta_min).any().item<bool>() || torch::isnan(theta_max).any().item<bool>() ||
+      (theta_min > theta_max).any().item<bool>())
+    throw InputError("clone: the parameter box needs theta_min <= theta_max (no NaN)");
   weight1 = register_parameter("weight1", -H.to(torch::kDouble).clone());
   bias1 = register_parameter("bias1", k.to(torch::kDouble).clone());
   row_region = register_buffer(
@@ -61,16 +70,28 @@ LocationNetworkImpl::LocationNetworkImpl(const torch::Tensor& H, const torch::Te
                                     .reshape({n_regions_, width}));
 }
 
-torch::Tensor LocationNetworkImpl::layer1(const torch::Tensor& x) const {
+torch::Tensor LocationNetworkImpl::clip(const torch::Tensor& x) const {
   check_state_batch(x, n_inputs());
-  return torch::addmm(bias1, x, weight1.t());  // k - H x, one column per region inequality
+  // lo + relu(x - lo) - relu(x - hi) in exact arithmetic; written as selections so that c has
+  // x's own bits inside the box (the rounded relu form would not), as pwa's ParameterBox::clip.
+  const auto lo = theta_min.unsqueeze(0), hi = theta_max.unsqueeze(0);
+  return torch::where(x < lo, lo, torch::where(x > hi, hi, x));
 }
 
-torch::Tensor LocationNetworkImpl::layer1_by_row(const torch::Tensor& x) const {
-  check_state_batch(x, n_inputs());
+torch::Tensor LocationNetworkImpl::outside_box(const torch::Tensor& x) const {
+  return ((x < theta_min.unsqueeze(0)) | (x > theta_max.unsqueeze(0))).any(1);
+}
+
+torch::Tensor LocationNetworkImpl::layer1(const torch::Tensor& c) const {
+  check_state_batch(c, n_inputs());
+  return torch::addmm(bias1, c, weight1.t());  // k - H c, one column per region inequality
+}
+
+torch::Tensor LocationNetworkImpl::layer1_by_row(const torch::Tensor& c) const {
+  check_state_batch(c, n_inputs());
   // Row-major layout [N_c, B] for the exact path: gathers and segment sums over regions then
   // move whole contiguous rows (along dim 1 they are an order of magnitude slower on CPU).
-  return torch::addmm(bias1.unsqueeze(1), weight1, x.t());
+  return torch::addmm(bias1.unsqueeze(1), weight1, c.t());
 }
 
 torch::Tensor LocationNetworkImpl::lowest_index(const torch::Tensor& mask) const {
@@ -125,16 +146,16 @@ Location LocationNetworkImpl::locate(const torch::Tensor& x) {
 }
 
 Location LocationNetworkImpl::locate_chunk(const torch::Tensor& x) {
-  const auto z1 = layer1_by_row(x);  // [N_c, B]
+  const auto z1 = layer1_by_row(clip(x));  // [N_c, B], at c = clip(x) to the parameter box
   const int64_t B = x.size(0);
   // Segment sum of each region's block: sums of 0/1 in float64 are exact integers.
   const auto a1 = (z1 >= -tol::kContainment).to(torch::kDouble);
   const auto z2 =
       torch::zeros({n_regions_, B}, x.options()).index_add(0, row_region, a1) + bias2.unsqueeze(1);
   auto region = lowest_index(z2 >= 0.0);
-  const auto inside = region < n_regions_;
-  if (!inside.all().item<bool>()) region = torch::where(inside, region, least_violation_by_row(z1));
-  return {region, inside};
+  const auto found = region < n_regions_;  // some region contains c
+  if (!found.all().item<bool>()) region = torch::where(found, region, least_violation_by_row(z1));
+  return {region, found & ~outside_box(x)};
 }
 
 torch::Tensor LocationNetworkImpl::region_index(const torch::Tensor& x) { return locate(x).region; }
@@ -148,7 +169,7 @@ torch::Tensor LocationNetworkImpl::forward_relaxed(const torch::Tensor& x, doubl
     throw InputError("clone: relaxed temperature must be > 0, got " + std::to_string(temperature));
   const auto log_soft_and =
       torch::zeros({x.size(0), n_regions_}, x.options())
-          .index_add(1, row_region, torch::log_sigmoid(layer1(x) / temperature));
+          .index_add(1, row_region, torch::log_sigmoid(layer1(clip(x)) / temperature));
   return torch::softmax(log_soft_and, 1);
 }
 

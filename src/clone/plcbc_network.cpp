@@ -79,7 +79,8 @@ ParameterCount PlcbcNetworkImpl::parameter_count() const {
 PlcbcNetwork deep_copy(const PlcbcNetwork& net) {
   torch::NoGradGuard no_grad;
   LocationNetwork loc(-net->location->weight1.detach(), net->location->bias1.detach(),
-                      net->location->rows_per_region());
+                      net->location->rows_per_region(), net->location->theta_min,
+                      net->location->theta_max);
   PolicyNetwork pol(net->policy->weight.detach(), net->policy->bias.detach());
   PlcbcNetwork copy(loc, pol, net->u_min, net->u_max);
   if (!net->location_frozen()) copy->unfreeze_location();

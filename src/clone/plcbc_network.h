@@ -35,8 +35,10 @@ struct CloneOutput {
 ///  - inside the domain (some region contains x, tolerance tol::kContainment) the region is the
 ///    lowest containing index and the action is that region's policy, unclipped: at construction
 ///    it equals the law's u0 exactly (to rounding);
-///  - outside, the region is the one of least violation and its action is clipped to
-///    [u_min, u_max] of the law's problem: the documented safe answer.
+///  - elsewhere (beyond the parameter box, or in it but in no region) the region is the safe
+///    answer of pwa/locate.h (the state clamped to the box, located; least violation at the
+///    clamped state if no region holds it) and its policy, evaluated at x itself, is clipped
+///    to [u_min, u_max] of the law's problem.
 /// The location part starts frozen (the paper fine-tunes only the policies); it has no gradient
 /// through the exact steps anyway, only through relaxed_action.
 class PlcbcNetworkImpl : public torch::nn::Module {
@@ -49,7 +51,7 @@ class PlcbcNetworkImpl : public torch::nn::Module {
   /// Region, containment and action in one pass. The action is differentiable in the policy
   /// parameters (it is the routed perceptron's output; clipped entries have zero gradient).
   CloneOutput evaluate(const torch::Tensor& x);
-  /// Region index, long [B] (least violation for states outside the domain).
+  /// Region index, long [B] (the safe answer of pwa/locate.h outside the domain).
   torch::Tensor region_index(const torch::Tensor& x);
   /// evaluate(x).action: [B, m].
   torch::Tensor action(const torch::Tensor& x);

@@ -42,6 +42,8 @@ TEST_F(CloneIo, RoundTripIsExact) {
   EXPECT_TRUE(torch::equal(back->policy->bias, net->policy->bias));
   EXPECT_TRUE(torch::equal(back->u_min, net->u_min));
   EXPECT_TRUE(torch::equal(back->u_max, net->u_max));
+  EXPECT_TRUE(torch::equal(back->location->theta_min, net->location->theta_min));
+  EXPECT_TRUE(torch::equal(back->location->theta_max, net->location->theta_max));
   EXPECT_TRUE(back->location_frozen());
   const auto x = test::to_batch(test::uniform_states(2, 500, 3.0, 1));
   EXPECT_TRUE(torch::equal(back->action(x), net->action(x)));
@@ -76,6 +78,8 @@ TEST_F(CloneIo, BadFilesAreInputErrors) {
   broken.write("H", torch::zeros({16, 2}, torch::kDouble));
   broken.write("k", torch::zeros({15}, torch::kDouble));  // should be 16
   broken.write("rows_per_region", torch::full({4}, 4, torch::kLong));
+  broken.write("theta_min", net->location->theta_min);
+  broken.write("theta_max", net->location->theta_max);
   broken.write("policy_weight", net->policy->weight.detach());
   broken.write("policy_bias", net->policy->bias.detach());
   broken.write("u_min", net->u_min);
@@ -87,6 +91,30 @@ TEST_F(CloneIo, BadFilesAreInputErrors) {
     FAIL() << "mis-sized k accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("broken.pt"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CloneIo, VersionOneFilesAreRefusedWithTheUpgrade) {
+  // A version-1 file (before the clamp to the parameter box): every entry of that format, no box.
+  PlcbcNetwork net = build_clone(test::law_grid(2, 1));
+  torch::serialize::OutputArchive v1;
+  v1.write("format", torch::tensor({kCloneMagic, int64_t{1}}, torch::kLong));
+  v1.write("H", -net->location->weight1.detach());
+  v1.write("k", net->location->bias1.detach());
+  v1.write("rows_per_region", torch::tensor(net->location->rows_per_region(), torch::kLong));
+  v1.write("policy_weight", net->policy->weight.detach());
+  v1.write("policy_bias", net->policy->bias.detach());
+  v1.write("u_min", net->u_min);
+  v1.write("u_max", net->u_max);
+  v1.write("location_frozen", torch::ones({1}, torch::kLong));
+  v1.save_to(path("v1.pt"));
+  try {
+    load_clone(path("v1.pt"));
+    FAIL() << "a version-1 clone was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("version 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("plcbc clone LAW -o"), std::string::npos) << what;
   }
 }
 

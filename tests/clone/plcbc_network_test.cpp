@@ -38,17 +38,18 @@ TEST(PlcbcNetwork, InsideActionsAreNotClipped) {
   EXPECT_GT(y.action.abs().max().item<double>(), 0.5);
 }
 
-TEST(PlcbcNetwork, OutsideActionIsTheLeastViolationPolicyClipped) {
+TEST(PlcbcNetwork, OutsideActionIsTheSafeRegionsPolicyClipped) {
   const PwaLaw law = test::law_grid(4, 7, 2, {5});
   PlcbcNetwork net = build_clone(law);
   const Eigen::MatrixXd X = test::uniform_states(2, 3000, 4.0, 9);
   const auto y = net->evaluate(to_batch(X));
   int outside = 0, clipped = 0;
   for (Eigen::Index s = 0; s < X.cols(); ++s) {
-    if (locate_sequential(law, X.col(s)) != kOutside) continue;
+    bool inside = false;
+    const int r = safe_region_sequential(law, X.col(s), &inside);  // clip, locate, else least violation
+    if (inside) continue;
     ++outside;
     ASSERT_FALSE(y.inside[s].item<bool>());
-    const int r = least_violation_region(law, X.col(s));
     ASSERT_EQ(y.region[s].item<int64_t>(), r);
     const Eigen::VectorXd raw = region_u0(law, r, X.col(s));
     const Eigen::VectorXd safe = raw.cwiseMin(law.problem.u_max).cwiseMax(law.problem.u_min);

@@ -90,7 +90,8 @@ TEST(VerifyClone, LawSafeActionClipsOnlyOutside) {
   EXPECT_DOUBLE_EQ(law_safe_action(law, Eigen::VectorXd::Constant(1, 0.3), &r, &inside)(0), -0.3);
   EXPECT_TRUE(inside);
   EXPECT_EQ(r, 0);
-  // Outside at x = 7: region 1 (u = -1) by least violation, already within bounds.
+  // Outside at x = 7: clipped to the box [-5, 5], c = 5 is in region 1 (u = -1), already
+  // within bounds.
   EXPECT_DOUBLE_EQ(law_safe_action(law, Eigen::VectorXd::Constant(1, 7.0), &r, &inside)(0), -1.0);
   EXPECT_FALSE(inside);
   EXPECT_EQ(r, 1);
