@@ -172,6 +172,21 @@ std::string export_c(const PwaLaw& law, const CExportSettings& settings) {
       g0.push_back(r.g(i));
     }
   }
+  const MpcProblem& pr = law.problem;
+  if (pr.theta_min.size() != n || pr.theta_max.size() != n || !pr.theta_min.allFinite() ||
+      !pr.theta_max.allFinite())
+    throw InputError("export: the law's problem has no finite parameter box (theta_min, theta_max)");
+  const double huge = std::numeric_limits<double>::max();
+  // An absent or infinite input bound as -+DBL_MAX: the same clip of every finite u.
+  auto bounds = [&](const Eigen::VectorXd& v, double none) {
+    std::vector<double> out(static_cast<std::size_t>(m), none);
+    if (v.size() == m)
+      for (int i = 0; i < m; ++i)
+        if (std::isfinite(v(i))) out[static_cast<std::size_t>(i)] = v(i);
+    return out;
+  };
+  const std::vector<double> theta_min(pr.theta_min.data(), pr.theta_min.data() + n),
+      theta_max(pr.theta_max.data(), pr.theta_max.data() + n);
   const std::string P = settings.prefix, PU = upper(settings.prefix);
   return render_template(
       templates::kCLawHeader,
@@ -197,6 +212,10 @@ std::string export_c(const PwaLaw& law, const CExportSettings& settings) {
        {"DENSE", table(rt.dense, n + 1)},
        {"F0", table(f0)},
        {"G0", table(g0)},
+       {"THETA_MIN", table(theta_min)},
+       {"THETA_MAX", table(theta_max)},
+       {"U_MIN", table(bounds(pr.u_min, -huge))},
+       {"U_MAX", table(bounds(pr.u_max, huge))},
        {"PLANE", table(tree.plane)},
        {"CHILD", table(tree.child)},
        {"LEAF_START", table(tree.leaf_start)},

@@ -14,6 +14,7 @@
 
 #include "common/errors.h"
 #include "control/problem_yaml.h"
+#include "pwa/locate.h"
 #include "pwa/synthetic_laws.h"
 
 namespace plcbc {
@@ -21,16 +22,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Reads "x_1 .. x_n" lines from stdin, prints "region u_1 .. u_m" with all digits.
+// Reads "x_1 .. x_n" lines from stdin, prints "region u_1 .. u_m" of tst_eval, then
+// "safe_region inside" of tst_safe_region and "region u_1 .. u_m" of tst_safe_eval, all digits.
 constexpr const char* kDriver = R"(#include <stdio.h>
 #include "law.h"
 int main(void) {
   double x[TST_NX], u[TST_NU];
-  int i;
+  int i, inside = -1;
   for (;;) {
     for (i = 0; i < TST_NX; ++i) if (scanf("%lf", &x[i]) != 1) return 0;
     for (i = 0; i < TST_NU; ++i) u[i] = 0.0;
     printf("%d", tst_eval(x, u));
+    for (i = 0; i < TST_NU; ++i) printf(" %.17g", u[i]);
+    printf(" %d", tst_safe_region(x, &inside));
+    printf(" %d", inside);
+    for (i = 0; i < TST_NU; ++i) u[i] = 0.0;
+    printf(" %d", tst_safe_eval(x, u));
     for (i = 0; i < TST_NU; ++i) printf(" %.17g", u[i]);
     printf("\n");
   }
@@ -51,8 +58,12 @@ int count_unit_rows(const PwaLaw& law) {
 // Compiles the exported header with the system C compiler and compares it with the C++ locator
 // on uniform states in the parameter box widened 25 % (some outside), lattice points (the box
 // facets and the synthetic laws' shared facets), points on and 0.5e-9 / 2e-9 off region facets
-// (inside / outside the containment tolerance), then NaN and infinite states.
-void compile_and_compare(const PwaLaw& law, Locator locator) {
+// (inside / outside the containment tolerance), then NaN and infinite states. The safe answer
+// (tst_safe_region, tst_safe_eval) against safe_region_sequential / law_safe_action on the same
+// states and on far copies of the uniform ones (10 and 1000 times their offset from the centre
+// of the box); `hand`: states with their safe region known by construction.
+void compile_and_compare(const PwaLaw& law, Locator locator,
+                         const std::vector<std::pair<Eigen::VectorXd, int>>& hand = {}) {
   CExportSettings s;
   s.prefix = "tst";
   s.locator = locator;
@@ -74,6 +85,8 @@ void compile_and_compare(const PwaLaw& law, Locator locator) {
   for (int i = 0; i < 3000; ++i)
     pts.push_back(
         mid + half.cwiseProduct(Eigen::VectorXd::NullaryExpr(law.nx(), [&] { return u(gen); })));
+  for (int i = 0; i < 300; ++i)
+    for (double far : {10.0, 1000.0}) pts.push_back(mid + far * (pts[static_cast<std::size_t>(i)] - mid));
   for (int i = 0; i < 500; ++i)
     pts.push_back(mid + 0.25 * half.cwiseProduct(Eigen::VectorXd::NullaryExpr(
                                    law.nx(), [&] { return lattice(gen); })));
@@ -88,6 +101,7 @@ void compile_and_compare(const PwaLaw& law, Locator locator) {
     for (double off : {0.0, 0.5e-9, -0.5e-9, 2e-9, -2e-9}) pts.push_back(on + off / h.norm() * h);
     facet_points += 5;
   }
+  for (const auto& [x, r] : hand) pts.push_back(x);  // last: checked by index below
   // NaN and +-inf in each component of an inside state: the C code returns -1 and leaves u alone.
   std::vector<Eigen::VectorXd> non_finite;
   for (int j = 0; j < law.nx(); ++j)
@@ -107,7 +121,8 @@ void compile_and_compare(const PwaLaw& law, Locator locator) {
                           (dir / "out.txt").string();
   ASSERT_EQ(std::system(run.c_str()), 0);
   std::ifstream out(dir / "out.txt");
-  int mismatches = 0, outside = 0;
+  int mismatches = 0, outside = 0, safe_mismatches = 0, beyond_box = 0, least_violation = 0;
+  std::size_t k = 0;
   for (const auto& x : pts) {
     int region = -2;
     ASSERT_TRUE(out >> region);
@@ -117,6 +132,20 @@ void compile_and_compare(const PwaLaw& law, Locator locator) {
     Eigen::VectorXd uc(law.nu());
     for (int i = 0; i < law.nu(); ++i) out >> uc(i);
     if (expect >= 0) EXPECT_LE((uc - region_u0(law, expect, x)).cwiseAbs().maxCoeff(), 1e-12);
+    // The safe answer: region and inside as the C++ reference, u as law_safe_action.
+    int safe = -2, inside = -2, safe_eval = -2;
+    ASSERT_TRUE(out >> safe >> inside >> safe_eval);
+    for (int i = 0; i < law.nu(); ++i) out >> uc(i);
+    bool inside_ref = false;
+    const int safe_ref = safe_region_sequential(law, x, &inside_ref);
+    const Eigen::VectorXd c = clip_to_box(law, x);
+    beyond_box += !(c.array() == x.array()).all();
+    least_violation += locate_sequential(law, c) == kOutside;
+    if (safe != safe_ref || inside != static_cast<int>(inside_ref)) ++safe_mismatches;
+    EXPECT_EQ(safe_eval, safe_ref) << x.transpose();
+    EXPECT_LE((uc - law_safe_action(law, x)).cwiseAbs().maxCoeff(), 1e-12) << x.transpose();
+    if (k >= pts.size() - hand.size()) EXPECT_EQ(safe, hand[k - (pts.size() - hand.size())].second);
+    ++k;
   }
   for (const auto& x : non_finite) {
     int region = -2;
@@ -127,8 +156,18 @@ void compile_and_compare(const PwaLaw& law, Locator locator) {
     Eigen::VectorXd uc(law.nu());
     for (int i = 0; i < law.nu(); ++i) out >> uc(i);
     EXPECT_EQ(uc.cwiseAbs().maxCoeff(), 0.0) << "u must be left untouched";
+    // The safe region clips +-inf to the box (as the C++ reference) and gives -1 for NaN;
+    // safe_eval gives -1 for both (the action at an infinite state is not finite).
+    int safe = -2, inside = -2, safe_eval = -2;
+    ASSERT_TRUE(out >> safe >> inside >> safe_eval);
+    EXPECT_EQ(safe, x.hasNaN() ? kOutside : safe_region_sequential(law, x)) << x.transpose();
+    EXPECT_EQ(safe_eval, kOutside);
+    for (int i = 0; i < law.nu(); ++i) out >> uc(i);
+    EXPECT_EQ(uc.cwiseAbs().maxCoeff(), 0.0) << "u must be left untouched";
   }
   EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(safe_mismatches, 0);
+  EXPECT_GT(beyond_box, 600);
   EXPECT_GT(outside, 0);
   EXPECT_LT(outside, static_cast<int>(pts.size()));
   if (law.regions.front().chebyshev_center.size() == law.nx()) EXPECT_GT(facet_points, 0);
@@ -142,6 +181,18 @@ TEST(ExportC, CompiledHeaderMatchesLocateWithTree) {
 
 TEST(ExportC, CompiledHeaderMatchesLocateSequential) {
   compile_and_compare(synthetic::kuhn_law(3, 2, 22), Locator::Sequential);
+}
+
+TEST(ExportC, SafeRegionClipsToTheBoxFirst) {
+  // synthetic::two_box_law: box [0, 3] x [0, 1], regions [0, 1] and [1, 2] in x_1, the rest in
+  // no region; by hand from c = clip(x) (the old rule, least violation at x, gave 0 at the
+  // first two). Both C searches.
+  const std::vector<std::pair<Eigen::VectorXd, int>> hand = {
+      {Eigen::Vector2d(1.5, 5.0), 1}, {Eigen::Vector2d(2.5, 9.0), 1},
+      {Eigen::Vector2d(1.0, 5.0), 0}, {Eigen::Vector2d(-1e6, -1e6), 0},
+      {Eigen::Vector2d(7.0, 0.5), 1}, {Eigen::Vector2d(2.5, 0.5), 1}};
+  compile_and_compare(synthetic::two_box_law(), Locator::Sequential, hand);
+  compile_and_compare(synthetic::two_box_law(), Locator::Bst, hand);
 }
 
 TEST(ExportC, CompiledHeaderOfASolvedLawMatches) {
