@@ -180,7 +180,12 @@ int PointLocator::safe_region(const Eigen::VectorXd& x, bool* inside) const {
   const bool clipped = box_.clip(x.data(), c.data());
   const int r = locate_unchecked(c);
   if (inside) *inside = r != kOutside && !clipped;
-  return r != kOutside ? r : least_violation_unchecked(c);
+  if (r != kOutside) return r;
+  // No region holds c. The active-set locator's least_violation would solve the QP at c again
+  // only to fall back to the scan (its shortcut needs a containing candidate, and locate found
+  // none), so every packed locator goes straight to the flat scan's least-violation passes.
+  return kind_ == Locator::Sequential ? least_violation_region(*law_, c)
+                                      : flat_->least_violation(c.data());
 }
 
 Eigen::VectorXd safe_action(const PwaLaw& law, const PointLocator& locator,
