@@ -4,14 +4,17 @@
 // LAW is a .json or .bin law; --sizes adds, for each LAW, the laws of its first N regions
 // (how the figures at ~2k, 20k and 70k regions in 12-D are made from the quadcopter law).
 // Without LAW it solves every configs/*.yaml (30 s limit each) and adds synthetic laws of
-// ~2,000 regions in 2-D..5-D. One CSV row per law and locator: ns/query (thread CPU time,
-// best of 3 passes) over uniform states of the parameter box widened by 25% on each side, split
-// into those some region contains ("inside") and the others ("outside", answered by the
-// least-violation rule; for a law of the first N regions these include states whose region
-// was cut off), the
-// share of inside states the QP route answers itself, and mismatches against the Flat scan
-// (itself tested equal to the sequential reference) on every state, which must be 0; then the
-// same mismatch count on points within 2e-9 of a random facet (where the tie rule decides).
+// ~2,000 regions in 2-D..5-D. One CSV row per law and locator: ns/query of safe_region (thread
+// CPU time, best of 3 passes) over uniform states of the parameter box widened by 25% on each
+// side, split into those some region contains ("inside") and the others ("outside": beyond the
+// box, or in it but in no region), which the safe answer (pwa/locate.h) clips to the box c and
+// locates there; "lv" are the outside states where no region contains c either, answered by
+// the least-violation scan at c (for a law of the first N regions these include states whose
+// region was cut off). Then the share of inside states, and of outside states' clipped points
+// c, that the QP route answers itself, and mismatches against the reference answer made of the
+// Flat scan (itself tested equal to the sequential reference: clip, flat locate, flat least
+// violation) on every state, which must be 0; then the same mismatch count on points within
+// 2e-9 of a random facet (where the tie rule decides).
 
 #include <algorithm>
 #include <chrono>
@@ -69,17 +72,32 @@ void run_case(const std::string& name, const PwaLaw& law) {
   const int n_states = law.regions.size() > 20000 ? 600 : 3000;
   const std::vector<double> xs = uniform_states(law, n_states, 42);
   const plcbc::FlatLocator flat(law);
-  std::vector<Eigen::VectorXd> inside, outside;
+  const plcbc::ParameterBox box(law);
+  // The reference safe answer from the flat scan: clip, locate c, else least violation at c.
+  auto safe_answer = [&](const Eigen::VectorXd& x, bool& in, bool& by_lv) {
+    Eigen::VectorXd c(x.size());
+    const bool clipped = box.clip(x.data(), c.data());
+    const int r = flat.locate(c.data());
+    in = r != plcbc::kOutside && !clipped;
+    by_lv = r == plcbc::kOutside;
+    return r != plcbc::kOutside ? r : flat.least_violation(c.data());
+  };
+  std::vector<Eigen::VectorXd> inside, outside, lv, outside_clipped;
   std::vector<int> expect_in, expect_out;
   for (int i = 0; i < n_states; ++i) {
     const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(&xs[static_cast<std::size_t>(i) * n], n);
-    const int r = flat.locate(x.data());
-    if (r != plcbc::kOutside) {
+    bool in = false, by_lv = false;
+    const int r = safe_answer(x, in, by_lv);
+    if (in) {
       inside.push_back(x);
       expect_in.push_back(r);
     } else {
       outside.push_back(x);
-      expect_out.push_back(flat.least_violation(x.data()));
+      expect_out.push_back(r);
+      if (by_lv) lv.push_back(x);
+      Eigen::VectorXd c(n);
+      box.clip(x.data(), c.data());
+      outside_clipped.push_back(c);
     }
   }
   // Points within round-off of a random region's random facet (0.5e-9 and 2e-9 across it, on
@@ -94,8 +112,8 @@ void run_case(const std::string& name, const PwaLaw& law) {
     const Eigen::VectorXd h = cr.H.row(row).transpose();
     const double offset = (i % 4 < 2 ? 0.5e-9 : 2e-9) * (i % 2 ? 1.0 : -1.0);
     facet_points.push_back(cr.chebyshev_center + (cr.k(row) - h.dot(cr.chebyshev_center) + offset) * h);
-    const int r = flat.locate(facet_points.back().data());
-    expect_facet.push_back(r != plcbc::kOutside ? r : flat.least_violation(facet_points.back().data()));
+    bool in = false, by_lv = false;
+    expect_facet.push_back(safe_answer(facet_points.back(), in, by_lv));
   }
   std::vector<Locator> kinds = {Locator::Flat, Locator::ActiveSet};
   if (plcbc::default_locator(law) == Locator::Bst) kinds.push_back(Locator::Bst);
@@ -111,6 +129,9 @@ void run_case(const std::string& name, const PwaLaw& law) {
     const double out_ns = best_ns_per_query(outside.size(), [&] {
       for (const auto& x : outside) sink += loc.safe_region(x);
     });
+    const double lv_ns = best_ns_per_query(lv.size(), [&] {
+      for (const auto& x : lv) sink += loc.safe_region(x);
+    });
     int mismatches = 0;
     for (std::size_t i = 0; i < inside.size(); ++i) mismatches += loc.safe_region(inside[i]) != expect_in[i];
     for (std::size_t i = 0; i < outside.size(); ++i)
@@ -118,17 +139,22 @@ void run_case(const std::string& name, const PwaLaw& law) {
     int facet_mismatches = 0;
     for (std::size_t i = 0; i < facet_points.size(); ++i)
       facet_mismatches += loc.safe_region(facet_points[i]) != expect_facet[i];
-    double qp_share = 0.0;
+    double qp_share = 0.0, qp_share_out = 0.0;
     if (kind == Locator::ActiveSet) {
       const plcbc::ActiveSetLocator qp(law);
-      int answered = 0;
-      for (const auto& x : inside) answered += qp.qp_locate(x.data(), flat) != plcbc::ActiveSetLocator::kNoAnswer;
-      qp_share = inside.empty() ? 0.0 : static_cast<double>(answered) / static_cast<double>(inside.size());
+      auto share = [&](const std::vector<Eigen::VectorXd>& states) {
+        int answered = 0;
+        for (const auto& x : states)
+          answered += qp.qp_locate(x.data(), flat) != plcbc::ActiveSetLocator::kNoAnswer;
+        return states.empty() ? 0.0 : static_cast<double>(answered) / static_cast<double>(states.size());
+      };
+      qp_share = share(inside);
+      qp_share_out = share(outside_clipped);
     }
-    std::printf("%s,%d,%zu,%s,%.3f,%zu,%.1f,%zu,%.1f,%.3f,%d,%zu,%d\n", name.c_str(), n,
-                law.regions.size(), plcbc::to_string(kind), build_s, inside.size(), in_ns,
-                outside.size(), out_ns, qp_share, mismatches, facet_points.size(),
-                facet_mismatches);
+    std::printf("%s,%d,%zu,%s,%.3f,%zu,%.1f,%zu,%.1f,%zu,%.1f,%.3f,%.3f,%d,%zu,%d\n", name.c_str(),
+                n, law.regions.size(), plcbc::to_string(kind), build_s, inside.size(), in_ns,
+                outside.size(), out_ns, lv.size(), lv_ns, qp_share, qp_share_out, mismatches,
+                facet_points.size(), facet_mismatches);
     if (sink == 42) std::printf("#\n");  // keeps the loops from being optimised away
   }
 }
@@ -146,7 +172,8 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as each case finishes
   std::printf(
       "case,nx,regions,locator,build_s,inside_states,inside_ns,outside_states,outside_ns,"
-      "qp_route_share,mismatches,facet_states,facet_mismatches\n");
+      "lv_states,lv_ns,qp_route_share,qp_route_share_outside,mismatches,facet_states,"
+      "facet_mismatches\n");
   std::vector<std::string> laws;
   std::vector<std::size_t> sizes;
   for (int i = 1; i < argc; ++i) {
