@@ -15,7 +15,7 @@
 namespace plcbc::rl {
 namespace {
 
-/// The law's own region of x (pwa's rule, least violation outside the domain).
+/// The law's own region of x (pwa's safe answer: outside the domain, clip to the box first).
 int law_region(const PwaLaw& law, const Eigen::VectorXd& x) {
   int r = kOutside;
   law_safe_action(law, x, &r);
