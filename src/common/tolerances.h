@@ -99,6 +99,21 @@ inline constexpr double kCertifyKkt = 1e-6;
 /// Two hyperplanes of the location tree closer than this (max norm, normalised) are one.
 inline constexpr double kSamePlane = 1e-12;
 
+/// The location tree's LP box of a region is widened by this (relative + absolute,
+/// kBstBoxSlack * (1 + |v|)) so that it is a safe outer bound despite LP round-off.
+inline constexpr double kBstBoxSlack = 1e-7;
+
+/// Active-set locator (pwa/active_set_locator.h): a row is taken as active at the online QP's
+/// optimum when its multiplier exceeds this (times the dual scale) or its slack is below it (times
+/// max(1, row norm)). Generous on purpose: a larger value only adds candidates (each confirmed by
+/// a membership check); a smaller one could miss a region that contains x within kContainment.
+inline constexpr double kRouteActive = 1e-6;
+
+/// Active-set locator: within this distance (unit rows) of a facet of the region the QP route
+/// found, the flat scan decides (1000 x kContainment, so only regions with corners sharper than
+/// ~1/1000 rad could be missed).
+inline constexpr double kRouteMargin = 1e-6;
+
 
 // ---- control ----
 

@@ -17,9 +17,6 @@ namespace plcbc {
 
 namespace {
 
-// Generous on purpose: a larger eps only adds candidates (each is confirmed by a membership
-// check), a smaller one could miss a region that contains x within kContainment.
-constexpr double kActiveEps = 1e-6;
 
 std::uint64_t hash_set(const std::vector<int>& s) {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
@@ -87,9 +84,9 @@ bool ActiveSetLocator::partition(const double* x, std::vector<int>& strong,
   strong.clear();
   free_rows.clear();
   for (Eigen::Index i = 0; i < G_.rows(); ++i) {
-    if (sol.lambda(i) > kActiveEps * dual_scale_)
+    if (sol.lambda(i) > tol::kRouteActive * dual_scale_)
       strong.push_back(static_cast<int>(i));
-    else if (slack(i) <= kActiveEps * std::max(1.0, g_norm_(i)))
+    else if (slack(i) <= tol::kRouteActive * std::max(1.0, g_norm_(i)))
       free_rows.push_back(static_cast<int>(i));
   }
   if (static_cast<int>(free_rows.size()) > kMaxFree) return false;
@@ -143,12 +140,12 @@ bool ActiveSetLocator::candidates(const double* x, const FlatLocator& flat,
   // within kContainment as well (measured: a steep multiplier row puts its 5e-10 violation
   // at 5e-6, above the strong threshold), and the tie rule must see it: the exact scan decides.
   // Deeper inside, another region could only reach x through its own facets, which the law's
-  // regions (disjoint interiors) keep at least kRouteMargin away up to their conditioning.
+  // regions (disjoint interiors) keep at least tol::kRouteMargin away up to their conditioning.
   // The parameter box's own facets do not count: no region lies beyond them (the law's regions
   // are in its box), so no neighbour can be missed there. This keeps the route for states on the
   // box boundary, where the safe answer (pwa/locate.h) locates every clipped state.
-  if (-found_violation < kRouteMargin &&
-      -flat.violation_off_box(out.lowest_containing, x) < kRouteMargin)
+  if (-found_violation < tol::kRouteMargin &&
+      -flat.violation_off_box(out.lowest_containing, x) < tol::kRouteMargin)
     return false;
   // The least-violation rule over the candidates; exact over the whole law when least <= 0,
   // because every other region then has a violation > kContainment >= least + kContainment.

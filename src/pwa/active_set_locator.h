@@ -23,7 +23,7 @@ namespace plcbc {
 ///   - the rows of W are linearly dependent (degenerate point) or W \ S has more than
 ///     kMaxFree rows;
 ///   - no candidate contains x (a hole in the law, or a state just outside the domain);
-///   - x is within kRouteMargin of a facet of the region found (there the tie rule may need a
+///   - x is within tol::kRouteMargin of a facet of the region found (there the tie rule may need a
 ///     region the route did not propose: steep multiplier rows make the KKT residuals of a
 ///     region containing x within kContainment exceed eps);
 ///   - always, if more than max(kMinSuspects, kSuspectShare x regions) regions are suspects
@@ -48,9 +48,6 @@ class ActiveSetLocator {
   int qp_locate(const double* x, const FlatLocator& flat) const;
 
   static constexpr int kMaxFree = 8;  // candidates enumerated: at most 2^kMaxFree
-  // Distance (unit rows) from the found region's facets below which the scan decides: 1000x
-  // kContainment, so only regions with corners sharper than ~1/1000 rad could be missed.
-  static constexpr double kRouteMargin = 1e-6;
   // Suspects allowed before the route is off: each costs one row scan per query.
   static constexpr int kMinSuspects = 64;
   static constexpr double kSuspectShare = 0.01;

@@ -14,9 +14,6 @@ namespace plcbc {
 
 namespace {
 
-// The LP box of a region is widened by this (relative + absolute) so that it is a safe outer
-// bound despite LP round-off.
-constexpr double kBoxSlack = 1e-7;
 // A split that fails to shrink the larger child is retried with the next best hyperplanes.
 constexpr int kSplitRetries = 4;
 
@@ -79,7 +76,7 @@ class Builder {
           ++t_.stats.n_lps;
           if (res.status != lp::LpStatus::Optimal) continue;
           const double v = sign * res.objective;
-          const double slack = kBoxSlack * (1.0 + std::abs(v));
+          const double slack = tol::kBstBoxSlack * (1.0 + std::abs(v));
           if (sign > 0)
             g.box_hi(j) = v + slack;
           else
