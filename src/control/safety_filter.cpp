@@ -45,6 +45,18 @@ SafetyFilter::SafetyFilter(const MpcProblem& problem, FilterBounds bounds, Filte
                         ? std::max(0.5 * (hi - lo), tol::kPrimalFeas)
                         : std::max(1.0, std::fabs(o.kind == 2 ? hi : lo));
   }
+  if (outside_ != FilterOutside::LeastViolation) return;
+  // The least-violation QP's constant parts, built once: variables (U, t), rows
+  // G U - row_scale t <= rhs and -t <= 0.
+  const int nc = qp_.n_constraints();
+  relax_H_ = Eigen::MatrixXd::Identity(nv + 1, nv + 1) * tol::kFilterTailWeight;
+  relax_H_(nv, nv) = 1.0;
+  relax_f_ = Eigen::VectorXd::Zero(nv + 1);
+  relax_f_[nv] = 1.0;
+  relax_A_ = Eigen::MatrixXd::Zero(nc + 1, nv + 1);
+  relax_A_.topLeftCorner(nc, nv) = qp_.G;
+  relax_A_.col(nv).head(nc) = -row_scale_;
+  relax_A_(nc, nv) = -1.0;
 }
 
 FilterResult SafetyFilter::filter(const Eigen::VectorXd& x, const Eigen::VectorXd& u) const {
@@ -92,22 +104,15 @@ std::optional<Eigen::VectorXd> SafetyFilter::least_violation_input(
   // G U - row_scale t <= rhs, t >= 0. t + t^2/2 increases for t >= 0, so t is the least
   // uniform relaxation up to the rho term.
   const int nv = qp_.n_vars(), nc = qp_.n_constraints();
-  Eigen::MatrixXd H1 = Eigen::MatrixXd::Identity(nv + 1, nv + 1) * tol::kFilterTailWeight;
-  H1(nv, nv) = 1.0;
-  Eigen::VectorXd f1 = Eigen::VectorXd::Zero(nv + 1);
-  f1[nv] = 1.0;
-  Eigen::MatrixXd A1 = Eigen::MatrixXd::Zero(nc + 1, nv + 1);
-  A1.topLeftCorner(nc, nv) = qp_.G;
-  A1.col(nv).head(nc) = -row_scale_;
-  A1(nc, nv) = -1.0;
   Eigen::VectorXd b1(nc + 1);
   b1 << rhs, 0.0;
-  const QpSolution relax = solve_qp(H1, f1, A1, b1);
+  const QpSolution relax = solve_qp(relax_H_, relax_f_, relax_A_, b1);
   if (relax.status != QpStatus::Optimal) return std::nullopt;
   // Stage 2: the input nearest the proposal with the bounds relaxed by stage 1's t (which
   // stage 1's own U satisfies, so this is feasible up to round-off: kPrimalFeas covers it).
   const Eigen::VectorXd relaxed =
-      rhs + row_scale_ * relax.z[nv] + (row_scale_.array() > 0).cast<double>().matrix() * tol::kPrimalFeas;
+      rhs + (row_scale_.array() * relax.z[nv] +
+             (row_scale_.array() > 0).cast<double>() * tol::kPrimalFeas).matrix();
   const QpSolution s = solve_qp(H_, lin, qp_.G, relaxed);
   const Eigen::VectorXd u0 =
       s.status == QpStatus::Optimal ? s.z.head(qp_.nu) : relax.z.head(qp_.nu);

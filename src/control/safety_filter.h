@@ -64,7 +64,13 @@ class SafetyFilter {
   /// feasible set). InputError as filter().
   bool in_feasible_set(const Eigen::VectorXd& x) const;
 
-  FilterOutside outside_rule() const { return outside_; }
+  /// True if an input with this outcome replaced the proposal (the caller must store what was
+  /// applied): a projection, or an Outside step under FilterOutside::LeastViolation. Under Pass
+  /// an Outside step applies the proposal itself.
+  bool replaces(FilterOutcome o) const {
+    return o == FilterOutcome::Projected ||
+           (o == FilterOutcome::Outside && outside_ == FilterOutside::LeastViolation);
+  }
   int n_inputs() const { return qp_.nu; }
   int n_states() const { return qp_.nx; }
 
@@ -82,6 +88,8 @@ class SafetyFilter {
   Eigen::MatrixXd H_;      // the filter's Hessian (constant)
   FilterOutside outside_ = FilterOutside::Pass;
   Eigen::VectorXd row_scale_;  // per row of G: half range of its state bound, 0 for input rows
+  Eigen::MatrixXd relax_H_, relax_A_;  // the least-violation QP (LeastViolation only)
+  Eigen::VectorXd relax_f_;
 };
 
 }  // namespace plcbc

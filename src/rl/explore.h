@@ -20,11 +20,8 @@ StepResult explore_step(Learner& l, Env& env, Observation& o, const SafetyFilter
   if (filter) {
     FilterOutcome what = FilterOutcome::Accepted;
     a = filtered_action(*filter, env, a, &what);
-    // The buffer stores the action applied. (An Outside step with FilterOutside::Pass applies
-    // the proposal: u is kept as it was, bit for bit.)
-    if (what == FilterOutcome::Projected ||
-        (what == FilterOutcome::Outside && filter->outside_rule() == FilterOutside::LeastViolation))
-      u = from_env_action(l, env, a);
+    // The buffer stores the action applied (a proposal passed through is kept bit for bit).
+    if (filter->replaces(what)) u = from_env_action(l, env, a);
     if (outcome) *outcome = what;
   }
   StepResult res = env.step(a);
