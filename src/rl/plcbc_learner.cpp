@@ -12,11 +12,16 @@ namespace plcbc::rl {
 
 namespace {
 
-/// lin + h(s, lin) with h's parameters `which` (online, target or reference), or lin alone.
-torch::Tensor plus_residual(const std::optional<Residual>& r, const FlatMlp* which,
-                            const torch::Tensor& s, const torch::Tensor& lin) {
-  if (!r) return lin;
-  return lin + residual_forward(r->net, which->flat, s, lin);
+/// The policy's mean before the final clip: lin alone without h; with h, lin + h(s, lin)
+/// (ResidualBase::Affine) or a + h(s, a) with a = lin clipped into the box (Applied), h with the
+/// parameters `which` (online, target or reference). `clip` is the box rule of the caller's
+/// gradient (clip_box, or clip_box_inward in the actor loss).
+template <class Clip>
+torch::Tensor policy_mean(const PlcbcLearner& l, const FlatMlp* which, const torch::Tensor& s,
+                          const torch::Tensor& lin, Clip clip) {
+  if (!l.residual) return lin;
+  const auto base = l.core.cfg.residual_base == ResidualBase::Applied ? clip(lin) : lin;
+  return base + residual_forward(l.residual->net, which->flat, s, base);
 }
 
 /// The critic's state for an observation and an MPC parameter (cfg.critic_input): one rule,
@@ -88,7 +93,8 @@ Eigen::VectorXd actor_action(PlcbcLearner& l, const Observation& o) {
   const auto lin = l.actor.net->action_for_region(to_row(o.x),
                                                   torch::full({1}, o.region, torch::kLong));
   const FlatMlp* h = l.residual ? &l.residual->net : nullptr;
-  return to_eigen(clip_box(l.core.box, plus_residual(l.residual, h, to_row(o.obs), lin)));
+  const auto clip = [&](const torch::Tensor& v) { return clip_box(l.core.box, v); };
+  return to_eigen(clip(policy_mean(l, h, to_row(o.obs), lin, clip)));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -108,7 +114,8 @@ UpdateInfo update(PlcbcLearner& l) {
     torch::NoGradGuard no_grad;
     const auto lin2 = target_action(l.actor, b.next_x, b.next_region, cfg.tau);
     const FlatMlp* h = l.residual ? &l.residual->target : nullptr;
-    u2 = clip_box(c.box, plus_residual(l.residual, h, b.next_state, lin2));
+    const auto clip = [&](const torch::Tensor& v) { return clip_box(c.box, v); };
+    u2 = clip(policy_mean(l, h, b.next_state, lin2, clip));
   }
   info.critic_loss = critic_step(c, b, critic_target(c, b, u2));
   if (!actor_due(c)) return info;
@@ -119,16 +126,20 @@ UpdateInfo update(PlcbcLearner& l) {
   auto& a = l.actor;
   const RegionSubset sub = gather_regions(a, b.region);
   const FlatMlp* h = l.residual ? &l.residual->net : nullptr;
-  const auto mu = plus_residual(l.residual, h, b.state, subset_action(sub, b.x));
-  const auto u = cfg.clip_gradient == ClipGradient::Inward ? clip_box_inward(c.box, mu)
-                                                            : clip_box(c.box, mu);
+  const auto clip = [&](const torch::Tensor& v) {
+    return cfg.clip_gradient == ClipGradient::Inward ? clip_box_inward(c.box, v)
+                                                     : clip_box(c.box, v);
+  };
+  const auto mu = policy_mean(l, h, b.state, subset_action(sub, b.x), clip);
+  const auto u = clip(mu);
   auto loss = actor_q_loss(c, b, u);
   if (cfg.kl_lambda > 0) {
     torch::Tensor mu_old;
     {
       torch::NoGradGuard no_grad;
       const FlatMlp* h_ref = l.residual ? &l.residual->reference : nullptr;
-      mu_old = plus_residual(l.residual, h_ref, b.state, reference_action(a, sub, b.x));
+      mu_old = policy_mean(l, h_ref, b.state, reference_action(a, sub, b.x),
+                           [&](const torch::Tensor& v) { return clip_box(c.box, v); });
     }
     // KL(N(mu_old, S) || N(mu, S)) = sum_j (mu_j - mu_old_j)^2 / (2 sigma_j^2), exactly.
     const auto kl = ((mu - mu_old).square() * l.kl_inv_two_sigma2).sum(1).mean();

@@ -42,6 +42,11 @@ struct EnumNames<ClipGradient> {
 };
 
 template <>
+struct EnumNames<ResidualBase> {
+  static constexpr const char* names[] = {"affine", "applied"};
+};
+
+template <>
 struct EnumNames<FilterOutside> {
   static constexpr const char* names[] = {"pass", "least_violation"};
 };
@@ -67,7 +72,7 @@ struct Field {
   const char* section;
   const char* key;
   std::variant<int*, double*, std::uint64_t*, bool*, KlReference*, CriticInput*, ClipGradient*,
-               FilterOutside*>
+               ResidualBase*, FilterOutside*>
       target;
 };
 
@@ -107,6 +112,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"off_policy", "region_lr_warmup", &o.region_lr_warmup},
       {"off_policy", "residual_hidden", &o.residual_hidden},
       {"off_policy", "residual_lr", &o.residual_lr},
+      {"off_policy", "residual_base", &o.residual_base},
       {"supervised", "rollout_episodes", &s.rollout_episodes},
       {"supervised", "sampled_states", &s.sampled_states},
       {"supervised", "epochs", &s.epochs},
@@ -154,6 +160,7 @@ void require(bool ok, const std::string& key, const std::string& why) {
 const char* to_string(KlReference r) { return enum_name(r); }
 const char* to_string(CriticInput c) { return enum_name(c); }
 const char* to_string(ClipGradient g) { return enum_name(g); }
+const char* to_string(ResidualBase b) { return enum_name(b); }
 
 Algo parse_algo(const std::string& name) {
   for (const auto& a : kAlgoNames)

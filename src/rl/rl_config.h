@@ -32,7 +32,16 @@ enum class ClipGradient {
   Inward,  // where saturated, the gradient passes when its step would move the action back
            // into the box (off_policy_core.h, clip_box_inward); the forward value is the clip
 };
+/// What PLCBC's residual h corrects (off_policy.residual_base).
+enum class ResidualBase {
+  Affine,   // pi = clip(lin + h(s, lin)), lin = F_r x + g_r unclipped: the paper's remark as
+            // written. Outside the MPC's domain lin is extrapolated far beyond the input box, so
+            // h there sees huge inputs and lin + h stays saturated (no gradient reaches h)
+  Applied,  // pi = clip(a + h(s, a)), a = clip(lin): h corrects the action the MPC applies,
+            // within the box, so it can learn wherever the affine law saturates
+};
 const char* to_string(ClipGradient g);
+const char* to_string(ResidualBase b);
 const char* to_string(KlReference r);
 const char* to_string(CriticInput c);
 
@@ -66,6 +75,7 @@ struct OffPolicyConfig {
                                // (per-region Adam warm-up); 0 = off
   int residual_hidden = 0;     // width of the residual network h's two hidden layers; 0 = off
   double residual_lr = 1e-3;   // Adam step size of h
+  ResidualBase residual_base = ResidualBase::Affine;  // what h corrects (see the enum)
 };
 OffPolicyConfig ddpg_defaults();
 OffPolicyConfig td3_defaults();

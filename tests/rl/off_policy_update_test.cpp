@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <functional>
+
 #include "clone/build_clone.h"
 #include "envs/make_env.h"
 #include "pwa/pwa_law.h"
@@ -29,9 +31,11 @@ struct TinyCase {
   Eigen::Vector2d x{0.05, 0.0}, x2{0.06, 0.2};  // MPC parameters near the upright
   int64_t r = 0, r2 = 0;
 
-  TinyCase(double a, double kl_lambda, double policy_offset) {
+  TinyCase(double a, double kl_lambda, double policy_offset,
+           const std::function<void(OffPolicyConfig&)>& tweak = {}) {
     torch::set_num_threads(1);
     OffPolicyConfig cfg = plcbc_defaults();
+    if (tweak) tweak(cfg);
     cfg.hidden = 1;
     cfg.batch_size = 4;
     cfg.learning_starts = 1;
@@ -141,6 +145,36 @@ TEST(OffPolicyUpdate, ResidualStartsAtZeroSoTheActorIsTheMpcAndThenLearns) {
   EXPECT_GT((with.residual->net.flat.detach() - h0).abs().max().item<double>(), 0.0);
 }
 
+// Where region r's affine law saturates (b = 5 > the box's 2), the residual around the unclipped
+// law (Affine) gets no gradient: 5 + h(s, 5) stays above the box, so the clip passes nothing.
+// Around the applied action (Applied) it does: 2 + h(s, 2) sits on the box's face, and the
+// critic's Q = -(u + b1) asks for a lower u, a step back into the box. Untrained, both act as
+// the MPC (u = 2).
+TEST(OffPolicyUpdate, AppliedResidualLearnsWhereTheAffineLawSaturates) {
+  for (const ResidualBase base : {ResidualBase::Affine, ResidualBase::Applied}) {
+    SCOPED_TRACE(to_string(base));
+    TinyCase c(/*a=*/1.0, /*kl_lambda=*/0.0, /*policy_offset=*/4.5, [&](OffPolicyConfig& cfg) {
+      cfg.residual_hidden = 8;
+      cfg.residual_base = base;
+    });
+    ASSERT_TRUE(c.l.residual);
+    Observation o;
+    o.x = c.x;
+    o.obs = Eigen::Vector3d(std::cos(c.x[0]), std::sin(c.x[0]), c.x[1]);
+    o.region = c.r;
+    EXPECT_EQ(actor_action(c.l, o)[0], 2.0);  // clip(5): the MPC's saturated action
+    const auto& h = c.l.residual->net.flat;
+    const int64_t last = 1 * (8 + 1);  // h's output layer (m = 1): 8 weights and a bias
+    const auto out0 = h.detach().narrow(0, h.numel() - last, last).clone();
+    update(c.l);
+    const double moved =
+        (h.detach().narrow(0, h.numel() - last, last) - out0).abs().max().item<double>();
+    if (base == ResidualBase::Affine)
+      EXPECT_EQ(moved, 0.0);
+    else
+      EXPECT_GT(moved, 1e-5);  // Adam's first step moves each entry with a gradient by ~lr
+  }
+}
 
 // clip_box_inward: the clip's value; the gradient of an inside component as is; a saturated
 // component's gradient only when a descent step (-grad) moves it back into the box.

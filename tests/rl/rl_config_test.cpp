@@ -37,6 +37,10 @@ TEST(RlConfig, YamlOverridesKnownKeys) {
   apply_yaml(c, "train: {filter_outside: least_violation}\n", "t.yaml");
   EXPECT_EQ(c.filter_outside, FilterOutside::LeastViolation);
   EXPECT_THROW(apply_yaml(c, "train: {filter_outside: brake}\n", "k.yaml"), InputError);
+  EXPECT_EQ(c.off_policy.residual_base, ResidualBase::Affine);
+  apply_yaml(c, "off_policy: {residual_base: applied}\n", "t.yaml");
+  EXPECT_EQ(c.off_policy.residual_base, ResidualBase::Applied);
+  EXPECT_THROW(apply_yaml(c, "off_policy: {residual_base: clipped}\n", "k.yaml"), InputError);
 }
 
 TEST(RlConfig, EnumKeysRejectUnknownNamesListingTheValidOnes) {
