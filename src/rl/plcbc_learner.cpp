@@ -146,13 +146,14 @@ UpdateInfo update(PlcbcLearner& l) {
     loss = loss + cfg.kl_lambda * kl.to(torch::kFloat);
   }
   std::vector<torch::Tensor> params = {sub.weight, sub.bias};
-  if (l.residual) params.push_back(l.residual->net.flat);
+  const bool h_learns = l.residual && a.clock >= cfg.residual_start;  // clock: actor updates
+  if (h_learns) params.push_back(l.residual->net.flat);
   const auto grads = torch::autograd::grad({loss}, params);
   AdamHyper hyper;
   hyper.lr = cfg.actor_lr;
   hyper.warmup_steps = cfg.region_lr_warmup;
   apply_actor_step(a, sub, grads[0], grads[1], hyper, cfg.tau);
-  if (l.residual) {
+  if (h_learns) {
     adam_step(l.residual->opt, {l.residual->net.flat}, {grads[2]});
     soft_update(l.residual->target.flat, l.residual->net.flat, cfg.tau);
   }

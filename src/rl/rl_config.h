@@ -76,6 +76,8 @@ struct OffPolicyConfig {
   int residual_hidden = 0;     // width of the residual network h's two hidden layers; 0 = off
   double residual_lr = 1e-3;   // Adam step size of h
   ResidualBase residual_base = ResidualBase::Affine;  // what h corrects (see the enum)
+  int residual_start = 0;      // h stays zero (frozen) for the first this many actor updates,
+                               // while the critic learns the MPC's values; 0 = from the first
 };
 OffPolicyConfig ddpg_defaults();
 OffPolicyConfig td3_defaults();

@@ -175,6 +175,23 @@ TEST(OffPolicyUpdate, AppliedResidualLearnsWhereTheAffineLawSaturates) {
       EXPECT_GT(moved, 1e-5);  // Adam's first step moves each entry with a gradient by ~lr
   }
 }
+// off_policy.residual_start: h is frozen for the first `residual_start` actor updates, then
+// learns (the same saturated case as above, where an applied residual has a gradient).
+TEST(OffPolicyUpdate, ResidualStaysFrozenUntilItsStartUpdate) {
+  TinyCase c(/*a=*/1.0, /*kl_lambda=*/0.0, /*policy_offset=*/4.5, [](OffPolicyConfig& cfg) {
+    cfg.residual_hidden = 8;
+    cfg.residual_base = ResidualBase::Applied;
+    cfg.residual_start = 2;
+  });
+  const auto h0 = c.l.residual->net.flat.detach().clone();
+  const auto moved = [&] { return (c.l.residual->net.flat.detach() - h0).abs().max().item<double>(); };
+  update(c.l);
+  update(c.l);
+  EXPECT_EQ(moved(), 0.0);  // actor updates 0 and 1: h untouched
+  EXPECT_EQ(c.l.actor.clock, 2);
+  update(c.l);
+  EXPECT_GT(moved(), 1e-5);  // update 2: h's first Adam step
+}
 
 // clip_box_inward: the clip's value; the gradient of an inside component as is; a saturated
 // component's gradient only when a descent step (-grad) moves it back into the box.
