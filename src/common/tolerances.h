@@ -64,6 +64,18 @@ inline constexpr double kSameDirection = 1e-9;
 inline constexpr double kUniqueHit = 1e-6;
 /// A Chebyshev LP that ends infeasible or below this radius is re-solved by every CLP algorithm.
 inline constexpr double kRecheckRadius = 1e-5;
+/// Dense Chebyshev LP (mpqp/dense_lp.h; CLP stays the fallback): the working set is stationary
+/// when the projection of the objective onto its null space is below kDenseLpDirection times
+/// |c| (round-off of a QR of <= 16 unit-scale columns is ~1e-15; 1000x that).
+inline constexpr double kDenseLpDirection = 1e-12;
+/// Dense LP ratio test: a row blocks the move d only when cos(row, d) > kDenseLpCosine; a row
+/// closer to parallel would make the working set ill-conditioned, and lets the point drift by
+/// at most kDenseLpCosine |row| per unit of step (checked at the end against kPrimalFeas).
+inline constexpr double kDenseLpCosine = 1e-10;
+/// Dense LP optimality: multipliers >= -kDenseLpDual |c|. Chebyshev multipliers sum to
+/// 1 / |row|, so O(0.1); round-off is ~1e-15, and a looser value would only stop at a
+/// vertex whose radius is below the optimum by < kDenseLpDual x (a step of O(1)).
+inline constexpr double kDenseLpDual = 1e-10;
 /// CLP's primal and dual stopping tolerances (CLP's defaults, 1e-7, are too loose for facets
 /// decided at kRedundancy).
 inline constexpr double kLpTolerance = 1e-10;

@@ -128,12 +128,15 @@ CriticalRegion to_user(const ScaledMpqp& sp, const MpQp& qp, const ThetaRegion& 
   }
   std::sort(r.active_set.begin(), r.active_set.end());
   const Eigen::VectorXd unbounded = Eigen::VectorXd::Constant(n, kInf);
-  const lp::ChebyshevBall ball = lp::chebyshev_ball(r.H, r.k, -unbounded, unbounded, n_lps);
+  // The dense LP starts from the theta ball's centre, an interior point of the same region.
+  const Eigen::VectorXd theta_center_in_x = sp.center + sp.scale.cwiseProduct(t.center);
+  const lp::ChebyshevBall ball =
+      lp::chebyshev_ball(r.H, r.k, -unbounded, unbounded, n_lps, &theta_center_in_x);
   if (ball.feasible && std::isfinite(ball.radius)) {
     r.chebyshev_center = ball.center;
     r.chebyshev_radius = ball.radius;
   } else {  // cannot happen for a region found full-dimensional; keep a valid interior point
-    r.chebyshev_center = sp.center + sp.scale.cwiseProduct(t.center);
+    r.chebyshev_center = theta_center_in_x;
     r.chebyshev_radius = t.radius * sp.scale.minCoeff();
   }
   (void)qp;

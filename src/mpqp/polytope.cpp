@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "common/tolerances.h"
+#include "mpqp/dense_lp.h"
 #include "mpqp/ldp.h"
 #include "mpqp/lp.h"
 
@@ -38,11 +39,36 @@ int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double 
   return j1;
 }
 
+// The Chebyshev LP max r s.t. A [x; r] <= b (r's column holds the row norms) by the dense LP,
+// from x = start (or 0) with the largest r that fits there. Returns false, leaving CLP to decide,
+// on any failure, an unbounded or empty set, or a ball below tol::kRecheckRadius (thin or empty
+// sets are where CLP's algorithms are cross-checked; they are rare).
+bool dense_chebyshev_ball(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                          const Eigen::VectorXd* start, ChebyshevBall& ball) {
+  const Eigen::Index m = A.rows(), n = A.cols() - 1;
+  if (m == 0 || n + 1 > dense_lp::kMaxVariables || !(A.col(n).minCoeff() > tol::kZero)) {
+    return false;
+  }
+  Eigen::VectorXd y0(n + 1);
+  if (start != nullptr) {
+    y0.head(n) = *start;
+  } else {
+    y0.head(n).setZero();
+  }
+  y0[n] = ((b - A.leftCols(n) * y0.head(n)).array() / A.col(n).array()).minCoeff();
+  const dense_lp::Result r = dense_lp::maximise(A, b, Eigen::VectorXd::Unit(n + 1, n), y0);
+  if (r.status != dense_lp::Status::Optimal || !(r.y[n] >= tol::kRecheckRadius)) return false;
+  ball.feasible = true;
+  ball.center = r.y.head(n);
+  ball.radius = r.y[n];
+  return true;
+}
+
 }  // namespace
 
 ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
                              const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
-                             std::size_t& n_lps) {
+                             std::size_t& n_lps, const Eigen::VectorXd* start) {
   const Eigen::Index n = H.cols(), m = H.rows();
   int n_box = 0;
   for (Eigen::Index j = 0; j < n; ++j) n_box += std::isfinite(lo[j]) + std::isfinite(hi[j]);
@@ -64,6 +90,11 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
       A(row, n) = 1.0;
       b[row++] = -lo[j];
     }
+  }
+  ChebyshevBall ball;
+  if (dense_chebyshev_ball(A, b, start, ball)) {
+    ++n_lps;
+    return ball;
   }
   Eigen::VectorXd c = Eigen::VectorXd::Zero(n + 1), lb(n + 1), ub(n + 1);
   c[n] = -1.0;
@@ -97,7 +128,6 @@ ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
       if (r.status != LpStatus::Optimal || other.x[n] > r.x[n]) r = other;
     }
   }
-  ChebyshevBall ball;
   if (r.status == LpStatus::Optimal) {
     ball.feasible = true;
     ball.center = r.x.head(n);

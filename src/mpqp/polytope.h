@@ -11,6 +11,9 @@ namespace plcbc::lp {
 
 /// Largest ball inside {x : H x <= k, lo <= x <= hi} (lo/hi entries may be +-inf; rows of H need
 /// not be normalised). feasible = false if the set is empty; radius may be +inf if unbounded.
+/// Solved by the dense LP (mpqp/dense_lp.h) from `start` (a point near the centre, or 0 if
+/// null); CLP on any failure and for balls below tol::kRecheckRadius. Where the centre is not
+/// unique (a slab) the two pick different centres.
 struct ChebyshevBall {
   bool feasible = false;
   Eigen::VectorXd center;
@@ -18,7 +21,7 @@ struct ChebyshevBall {
 };
 ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
                              const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
-                             std::size_t& n_lps);
+                             std::size_t& n_lps, const Eigen::VectorXd* start = nullptr);
 
 /// The one lower-dimensionality rule (tol::kRadiusRoundOff) for {x : A x <= b}, rows of unit
 /// norm, given its Chebyshev ball from chebyshev_ball (lo/hi infinite): re-measures the radius
