@@ -11,12 +11,15 @@ namespace plcbc::ldp {
 namespace {
 
 // Per-thread storage reused by every LDP: the solver runs hundreds of thousands of them with at
-// most n + 1 working rows, and allocating its vectors and QR objects per call and per step was
-// a sizeable part of the time. The arithmetic is exactly that of the allocating version
-// (HouseholderQR of the working columns, its solve, the same products), with the same column
-// strides (n + 1), so every result is bit-for-bit the same.
+// most n + 1 working rows; allocating its vectors per call and per step was a sizeable part of
+// the time.
 struct Workspace {
-  Eigen::MatrixXd E, EP;
+  Eigen::MatrixXd E;
+  // Householder QR of the working columns E_P ((n+1) x p, reflectors below the diagonal, R on
+  // and above it, as Eigen's HouseholderQR stores it) and qte.col(k) = H_{k-1} ... H_0 e, the
+  // right-hand side after the first k reflectors: a prefix of the working set keeps its
+  // factorisation when columns are appended or later columns leave.
+  Eigen::MatrixXd EP, qte;
   Eigen::VectorXd y, w, hcoeffs, temp, c;
   std::vector<char> in_set, blocked;
   std::vector<Eigen::Index> working, kept;
@@ -24,14 +27,17 @@ struct Workspace {
 
 Workspace& workspace(Eigen::Index m, Eigen::Index n) {
   thread_local Workspace ws;
-  // E keeps exactly n + 1 rows (the column stride of the allocating version); its columns grow
-  // geometrically for one n and restart at m when n changes.
+  // E keeps exactly n + 1 rows; its columns grow geometrically for one n and restart at m when
+  // n changes.
   if (ws.E.rows() != n + 1) {
     ws.E.resize(n + 1, m);
   } else if (ws.E.cols() < m) {
     ws.E.resize(n + 1, std::max(m, 2 * ws.E.cols()));
   }
-  if (ws.EP.rows() != n + 1) ws.EP.resize(n + 1, n + 1);
+  if (ws.EP.rows() != n + 1) {
+    ws.EP.resize(n + 1, n + 1);
+    ws.qte.resize(n + 1, n + 2);
+  }
   if (ws.y.size() < m) {
     ws.y.resize(std::max(m, 2 * ws.y.size()));
     ws.w.resize(ws.y.size());
@@ -42,6 +48,27 @@ Workspace& workspace(Eigen::Index m, Eigen::Index n) {
     ws.c.resize(n + 1);
   }
   return ws;
+}
+
+// Appends column E_j as column k of the factorisation of the first k working columns: the k
+// reflectors so far are applied to it, and its own reflector (the step of Eigen's unblocked
+// Householder QR for column k) is applied to the right-hand side. O((n+1) k), against
+// O((n+1) k^2) for the QR from scratch.
+void append_column(Workspace& ws, const Eigen::Ref<const Eigen::MatrixXd>& E, Eigen::Index j,
+                   Eigen::Index k) {
+  const Eigen::Index rows = E.rows();
+  auto col = ws.EP.col(k);
+  col = E.col(j);
+  for (Eigen::Index h = 0; h < k; ++h) {
+    col.tail(rows - h).applyHouseholderOnTheLeft(ws.EP.col(h).tail(rows - h - 1), ws.hcoeffs[h],
+                                                 ws.temp.data());
+  }
+  double beta = 0.0;
+  col.tail(rows - k).makeHouseholderInPlace(ws.hcoeffs[k], beta);
+  ws.EP(k, k) = beta;
+  ws.qte.col(k + 1) = ws.qte.col(k);
+  ws.qte.col(k + 1).tail(rows - k).applyHouseholderOnTheLeft(
+      ws.EP.col(k).tail(rows - k - 1), ws.hcoeffs[k], ws.temp.data());
 }
 
 }  // namespace
@@ -75,6 +102,8 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
   const double scale = std::max(1.0, E.cwiseAbs().maxCoeff());
   const double gradient_tol = tol::kLdpGradient * scale;
   Eigen::VectorXd residual = e;  // e - E y
+  ws.qte.col(0) = e;
+  Eigen::Index factored = 0;  // working[0 .. factored) are factorised in ws.EP
   auto w = ws.w.head(m);
   const int max_iterations = static_cast<int>(3 * m + 3 * n + 10);
   while (out.iterations++ < max_iterations) {
@@ -95,26 +124,20 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
     bool first = true;
     for (;;) {  // least squares on the working set; step back while a weight would go negative
       const Eigen::Index p = static_cast<Eigen::Index>(working.size());
-      // s = argmin |EP s - e| by Householder QR of EP (independent columns: NNLS keeps them
-      // so); written out as Eigen's HouseholderQR::compute and solve do it (p <= n + 1 rows:
-      // one unblocked panel), on storage kept between calls.
-      Eigen::Block<Eigen::MatrixXd> EP = ws.EP.block(0, 0, n + 1, p);
-      for (Eigen::Index k = 0; k < p; ++k) EP.col(k) = E.col(working[static_cast<std::size_t>(k)]);
-      Eigen::Block<Eigen::VectorXd, Eigen::Dynamic, 1> hcoeffs = ws.hcoeffs.segment(0, p);
-      Eigen::internal::householder_qr_inplace_unblocked(EP, hcoeffs, ws.temp.data());
+      // s = argmin |E_P s - e|: the factorisation of the valid prefix is extended column by
+      // column (NNLS keeps the working columns independent), then R s = (Q'e)_{1..p}.
+      for (; factored < p; ++factored) {
+        append_column(ws, E, working[static_cast<std::size_t>(factored)], factored);
+      }
       Eigen::VectorXd& c = ws.c;
-      c = e;
-      c.applyOnTheLeft(
-          Eigen::HouseholderSequence<Eigen::Block<Eigen::MatrixXd>,
-                                     Eigen::Block<Eigen::VectorXd, Eigen::Dynamic, 1>>(EP, hcoeffs)
-              .setLength(p)
-              .adjoint());
-      EP.topLeftCorner(p, p).triangularView<Eigen::Upper>().solveInPlace(c.topRows(p));
+      c.head(p) = ws.qte.col(p).head(p);
+      ws.EP.topLeftCorner(p, p).triangularView<Eigen::Upper>().solveInPlace(c.head(p));
       const auto s = c.head(p);
       if (first && !(s[p - 1] > 0.0)) {  // the entering row cannot take a positive weight
         working.pop_back();
         in_set[static_cast<std::size_t>(t)] = 0;
         blocked[static_cast<std::size_t>(t)] = 1;
+        factored = p - 1;  // the prefix without it is still factorised
         break;
       }
       if (first) std::fill(blocked.begin(), blocked.end(), 0);
@@ -139,7 +162,8 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
         const Eigen::Index j = working[static_cast<std::size_t>(k)];
         y[j] += alpha * (s[k] - y[j]);
       }
-      // Leave the working set: the row that reached zero (and any other at zero).
+      // Leave the working set: the row that reached zero (and any other at zero). The columns
+      // before the first one that leaves keep their factorisation.
       std::vector<Eigen::Index>& kept = ws.kept;
       kept.clear();
       for (Eigen::Index k = 0; k < p; ++k) {
@@ -147,6 +171,7 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
         if (k == drop || y[j] <= 0.0) {
           y[j] = 0.0;
           in_set[static_cast<std::size_t>(j)] = 0;
+          factored = std::min(factored, k);
         } else {
           kept.push_back(j);
         }
