@@ -17,31 +17,80 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // J'N = Q [R; 0]: primal direction z = J Q [0; d2], dual direction r = R^{-1} d1, d = Q'J'np.
 // The factorisation is recomputed each iteration (the active set is small), which is simpler
 // than the Givens updates of the original paper and just as exact.
-struct Directions {
-  Eigen::VectorXd z, r;
+// Per-thread buffers of directions(): the QPs of the mpQP solver are many and small, and
+// allocating the factorisation per iteration was a sizeable part of their time. The column
+// stride of the factorised J'N is n, as in an n x q HouseholderQR, and the operations are those
+// of Eigen's HouseholderQR compute, householderQ() products and solve, so the arithmetic is the
+// same as with freshly allocated objects.
+struct Workspace {
+  Eigen::MatrixXd N, JtN;
+  Eigen::VectorXd v, d, d1, z, r, hcoeffs, temp;
+  void reserve(Eigen::Index n, Eigen::Index q) {
+    if (N.rows() == n && N.cols() >= q) return;
+    const Eigen::Index cols = std::max(q, n);
+    N.resize(n, cols);
+    JtN.resize(n, cols);
+    d1.resize(cols);
+    r.resize(cols);
+    hcoeffs.resize(cols);
+    temp.resize(cols);
+    v.resize(n);
+    d.resize(n);
+    z.resize(n);
+  }
 };
 
-Directions directions(const Eigen::MatrixXd& J, const Eigen::MatrixXd& N,
-                      const Eigen::VectorXd& np) {
-  const Eigen::Index n = J.rows(), q = N.cols();
-  Directions out;
-  const Eigen::VectorXd v = J.transpose() * np;
+// The primal direction into ws.z, the dual one into ws.r.head(q), for the q normals in
+// ws.N.leftCols(q).
+void directions(const Eigen::MatrixXd& J, Eigen::Index q, const Eigen::Ref<const Eigen::VectorXd>& np,
+                Workspace& ws) {
+  ws.v.noalias() = J.transpose() * np;
   if (q == 0) {
-    out.z = J * v;
-    out.r.resize(0);
-    return out;
+    ws.z.noalias() = J * ws.v;
+    return;
   }
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(J.transpose() * N);
-  Eigen::VectorXd d = qr.householderQ().transpose() * v;
-  Eigen::VectorXd d1 = d.head(q);
-  d.head(q).setZero();
-  out.z = J * (qr.householderQ() * d);
-  out.r = qr.matrixQR().topLeftCorner(q, q).triangularView<Eigen::Upper>().solve(d1);
-  (void)n;
-  return out;
+  const Eigen::Index n = J.rows();
+  Eigen::Block<Eigen::MatrixXd> JtN = ws.JtN.block(0, 0, n, q);
+  JtN.noalias() = J.transpose() * ws.N.leftCols(q);
+  Eigen::Block<Eigen::VectorXd, Eigen::Dynamic, 1> hcoeffs = ws.hcoeffs.segment(0, q);
+  Eigen::internal::householder_qr_inplace_unblocked(JtN, hcoeffs, ws.temp.data());
+  const Eigen::HouseholderSequence<Eigen::Block<Eigen::MatrixXd>,
+                                   Eigen::Block<Eigen::VectorXd, Eigen::Dynamic, 1>>
+      Q(JtN, hcoeffs);
+  ws.d = ws.v;
+  ws.d.applyOnTheLeft(Q.adjoint());
+  ws.d1.head(q) = ws.d.head(q);
+  ws.d.head(q).setZero();
+  ws.d.applyOnTheLeft(Q);
+  ws.z.noalias() = J * ws.d;
+  ws.r.head(q) = ws.d1.head(q);
+  JtN.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(ws.r.head(q));
 }
 
 }  // namespace
+
+DenseQp::DenseQp(const Eigen::MatrixXd& H, const Eigen::MatrixXd& A)
+    : H_(H), llt_(H) {
+  const Eigen::Index n = H.rows(), nc = A.rows();
+  if (H.cols() != n || A.cols() != n) throw InputError("solve_qp: inconsistent sizes");
+  if (llt_.info() != Eigen::Success) throw NumericalError("solve_qp: H is not positive definite");
+  // J = L^{-T}.
+  J_ = llt_.matrixU().solve(Eigen::MatrixXd::Identity(n, n));  // U = L', U^{-1} = L^{-T}
+  // Constraints as n_i'z >= b_i with unit normals: n_i = -A_i/|A_i|, b_i = -b_i/|A_i|.
+  Nall_.resize(n, nc);
+  scale_.resize(nc);
+  usable_.assign(static_cast<std::size_t>(nc), 1);
+  for (Eigen::Index i = 0; i < nc; ++i) {
+    const double s = A.row(i).norm();
+    scale_[i] = s;
+    if (s < tol::kZero) {  // 0'z <= b_i: either always true or the problem is infeasible
+      usable_[static_cast<std::size_t>(i)] = 0;
+      Nall_.col(i).setZero();
+      continue;
+    }
+    Nall_.col(i) = -A.row(i).transpose() / s;
+  }
+}
 
 QpSolution solve_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& f, const Eigen::MatrixXd& A,
                     const Eigen::VectorXd& b, int max_iterations) {
@@ -50,44 +99,45 @@ QpSolution solve_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& f, const Ei
     throw InputError("solve_qp: inconsistent sizes");
   }
   if (!f.allFinite() || !b.allFinite()) throw InputError("solve_qp: NaN or infinite data");
+  return DenseQp(H, A).solve(f, b, max_iterations);
+}
+
+QpSolution DenseQp::solve(const Eigen::VectorXd& f, const Eigen::VectorXd& b,
+                          int max_iterations) const {
+  const Eigen::MatrixXd& H = H_;
+  const Eigen::LLT<Eigen::MatrixXd>& llt = llt_;
+  const Eigen::MatrixXd& J = J_;
+  const Eigen::MatrixXd& Nall = Nall_;
+  const Eigen::VectorXd& scale = scale_;
+  const std::vector<char>& usable = usable_;
+  const Eigen::Index n = H.rows(), nc = Nall.cols();
+  if (f.size() != n || b.size() != nc) throw InputError("solve_qp: inconsistent sizes");
+  if (!f.allFinite() || !b.allFinite()) throw InputError("solve_qp: NaN or infinite data");
   QpSolution sol;
   sol.lambda = Eigen::VectorXd::Zero(nc);
-
-  const Eigen::LLT<Eigen::MatrixXd> llt(H);
-  if (llt.info() != Eigen::Success) throw NumericalError("solve_qp: H is not positive definite");
-  // J = L^{-T}.
-  const Eigen::MatrixXd J =
-      llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));  // U = L', U^{-1} = L^{-T}
-
-  // Constraints as n_i'z >= b_i with unit normals: n_i = -A_i/|A_i|, b_i = -b_i/|A_i|.
-  Eigen::MatrixXd Nall(n, nc);
-  Eigen::VectorXd bn(nc), scale(nc);
-  std::vector<char> usable(static_cast<std::size_t>(nc), 1);
+  Eigen::VectorXd bn(nc);
   for (Eigen::Index i = 0; i < nc; ++i) {
-    const double s = A.row(i).norm();
-    scale[i] = s;
-    if (s < tol::kZero) {  // 0'z <= b_i: either always true or the problem is infeasible
-      usable[static_cast<std::size_t>(i)] = 0;
+    if (!usable[static_cast<std::size_t>(i)]) {
       if (b[i] < -tol::kPrimalFeas) {
         sol.status = QpStatus::Infeasible;
         return sol;
       }
-      Nall.col(i).setZero();
       bn[i] = 0.0;
       continue;
     }
-    Nall.col(i) = -A.row(i).transpose() / s;
-    bn[i] = -b[i] / s;
+    bn[i] = -b[i] / scale[i];
   }
 
   Eigen::VectorXd z = -llt.solve(f);
   std::vector<int> active;  // indices into the constraints
   Eigen::VectorXd u(0);     // multipliers of `active`
+  thread_local Workspace ws;
   auto active_normals = [&]() {
-    Eigen::MatrixXd N(n, static_cast<Eigen::Index>(active.size()));
+    const Eigen::Index q = static_cast<Eigen::Index>(active.size());
+    ws.reserve(n, q);
     for (std::size_t j = 0; j < active.size(); ++j)
-      N.col(static_cast<Eigen::Index>(j)) = Nall.col(active[j]);
-    return N;
+      ws.N.col(static_cast<Eigen::Index>(j)) = Nall.col(active[j]);
+    return q;
   };
   auto drop = [&](std::size_t j) {
     active.erase(active.begin() + static_cast<std::ptrdiff_t>(j));
@@ -122,23 +172,25 @@ QpSolution solve_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& f, const Ei
         sol.iterations = it;
         return sol;
       }
-      const Eigen::MatrixXd N = active_normals();
-      const Directions dir = directions(J, N, Nall.col(p));
+      const Eigen::Index q = active_normals();
+      directions(J, q, Nall.col(p), ws);
+      const Eigen::VectorXd& dir_z = ws.z;
+      const auto dir_r = ws.r.head(q);
       // Dual step length: the first active multiplier to reach zero.
       double t1 = kInf;
       std::size_t k_drop = 0;
-      for (Eigen::Index j = 0; j < dir.r.size(); ++j) {
-        if (dir.r[j] > tol::kZero) {
-          const double t = u[j] / dir.r[j];
+      for (Eigen::Index j = 0; j < dir_r.size(); ++j) {
+        if (dir_r[j] > tol::kZero) {
+          const double t = u[j] / dir_r[j];
           if (t < t1) {
             t1 = t;
             k_drop = static_cast<std::size_t>(j);
           }
         }
       }
-      const double zn = dir.z.dot(Nall.col(p));
+      const double zn = dir_z.dot(Nall.col(p));
       const double slack = Nall.col(p).dot(z) - bn[p];
-      const double t2 = dir.z.norm() > tol::kZero && zn > tol::kZero ? -slack / zn : kInf;
+      const double t2 = dir_z.norm() > tol::kZero && zn > tol::kZero ? -slack / zn : kInf;
       const double t = std::min(t1, t2);
       if (t == kInf) {  // no step can satisfy p: primal infeasible
         sol.status = QpStatus::Infeasible;
@@ -147,13 +199,13 @@ QpSolution solve_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& f, const Ei
         return sol;
       }
       if (t2 == kInf) {  // partial step in the dual space only
-        if (dir.r.size() > 0) u -= t * dir.r;
+        if (dir_r.size() > 0) u -= t * dir_r;
         up += t;
         drop(k_drop);
         continue;
       }
-      z += t * dir.z;
-      if (dir.r.size() > 0) u -= t * dir.r;
+      z += t * dir_z;
+      if (dir_r.size() > 0) u -= t * dir_r;
       up += t;
       if (t == t2) {  // full step: p joins the active set
         active.push_back(static_cast<int>(p));

@@ -23,4 +23,23 @@ struct QpSolution {
 QpSolution solve_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& f, const Eigen::MatrixXd& A,
                     const Eigen::VectorXd& b, int max_iterations = 1000);
 
+/// solve_qp for many QPs over the same H and A (different f, b): the Cholesky factor and the
+/// unit constraint normals are computed once (the mpQP solver's QPs at step-out points). The
+/// same arithmetic as solve_qp, which is DenseQp(H, A).solve(f, b). solve is const and
+/// thread-safe.
+class DenseQp {
+ public:
+  DenseQp(const Eigen::MatrixXd& H, const Eigen::MatrixXd& A);
+  QpSolution solve(const Eigen::VectorXd& f, const Eigen::VectorXd& b,
+                   int max_iterations = 1000) const;
+
+ private:
+  Eigen::MatrixXd H_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::MatrixXd J_;           // L^{-T}
+  Eigen::MatrixXd Nall_;        // column i: -A_i / |A_i| (zero for a zero row)
+  Eigen::VectorXd scale_;       // |A_i|
+  std::vector<char> usable_;    // |A_i| >= tol::kZero
+};
+
 }  // namespace plcbc

@@ -8,7 +8,8 @@ namespace plcbc {
 
 QpAt active_set_at(const ScaledMpqp& sp, const Eigen::VectorXd& theta, std::vector<int>& active) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(sp.n_vars());
-  const QpSolution sol = solve_qp(sp.H, zero, sp.G, sp.w + sp.S * theta);
+  const Eigen::VectorXd rhs = sp.w + sp.S * theta;
+  const QpSolution sol = sp.qp ? sp.qp->solve(zero, rhs) : solve_qp(sp.H, zero, sp.G, rhs);
   if (sol.status == QpStatus::Infeasible) return QpAt::Infeasible;
   if (sol.status != QpStatus::Optimal) return QpAt::Failure;
   active = sol.active;

@@ -99,6 +99,7 @@ ScaledMpqp scale_mpqp(const MpQp& qp, const MpqpTolerances& tolerances) {
     s.w[r] = w[keep[static_cast<std::size_t>(r)]];
   }
   s.Ghat = s.G * s.L_inv_t;
+  s.qp = std::make_shared<const DenseQp>(s.H, s.G);
   return s;
 }
 

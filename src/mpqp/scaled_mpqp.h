@@ -1,7 +1,9 @@
 #pragma once
 #include <Eigen/Dense>
+#include <memory>
 #include <vector>
 
+#include "control/active_set_qp.h"
 #include "control/condense.h"
 #include "mpqp/solver_tolerances.h"
 
@@ -25,6 +27,9 @@ struct ScaledMpqp {
   /// Row r stands for these rows of the MpQp's G (ascending; the first is the representative).
   std::vector<std::vector<int>> original_rows;
   MpqpTolerances tol;  // the solver's tolerances (MpqpSettings::tolerances)
+  /// solve_qp's factors of (H, G), built once by scale_mpqp for the QPs at step-out points
+  /// (active_set_at); null in a ScaledMpqp built by hand (then solve_qp is called).
+  std::shared_ptr<const DenseQp> qp;
 
   int n_params() const { return static_cast<int>(S.cols()); }
   int n_vars() const { return static_cast<int>(H.rows()); }
