@@ -54,21 +54,35 @@ Workspace& workspace(Eigen::Index m, Eigen::Index n) {
 // reflectors so far are applied to it, and its own reflector (the step of Eigen's unblocked
 // Householder QR for column k) is applied to the right-hand side. O((n+1) k), against
 // O((n+1) k^2) for the QR from scratch.
+// x <- (I - tau v v') x for v = [1; essential] (length len), as Eigen's
+// applyHouseholderOnTheLeft computes it, written out: for vectors of a dozen entries its
+// general (matrix) path cost more than the arithmetic.
+void reflect(double* x, const double* essential, Eigen::Index len, double tau) {
+  if (len == 1) {
+    x[0] *= 1.0 - tau;
+    return;
+  }
+  if (tau == 0.0) return;
+  Eigen::Map<Eigen::VectorXd> tail(x + 1, len - 1);
+  const Eigen::Map<const Eigen::VectorXd> v(essential, len - 1);
+  const double s = tau * (x[0] + v.dot(tail));
+  x[0] -= s;
+  tail -= s * v;
+}
+
 void append_column(Workspace& ws, const Eigen::Ref<const Eigen::MatrixXd>& E, Eigen::Index j,
                    Eigen::Index k) {
   const Eigen::Index rows = E.rows();
   auto col = ws.EP.col(k);
   col = E.col(j);
   for (Eigen::Index h = 0; h < k; ++h) {
-    col.tail(rows - h).applyHouseholderOnTheLeft(ws.EP.col(h).tail(rows - h - 1), ws.hcoeffs[h],
-                                                 ws.temp.data());
+    reflect(col.data() + h, ws.EP.col(h).data() + h + 1, rows - h, ws.hcoeffs[h]);
   }
   double beta = 0.0;
   col.tail(rows - k).makeHouseholderInPlace(ws.hcoeffs[k], beta);
   ws.EP(k, k) = beta;
   ws.qte.col(k + 1) = ws.qte.col(k);
-  ws.qte.col(k + 1).tail(rows - k).applyHouseholderOnTheLeft(
-      ws.EP.col(k).tail(rows - k - 1), ws.hcoeffs[k], ws.temp.data());
+  reflect(ws.qte.col(k + 1).data() + k, ws.EP.col(k).data() + k + 1, rows - k, ws.hcoeffs[k]);
 }
 
 }  // namespace
@@ -189,7 +203,8 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
   // That formula loses digits to cancellation (seen: 6e-10 on a region 5e-8 thin). The rows of
   // the final working set hold with equality at the solution: its least-norm point
   // u = M_P' (M_P M_P')^{-1} d_P, computed directly, is kept when it is more feasible.
-  if (!working.empty() && (M * out.u - d).maxCoeff() > feasibility) {
+  double excess = (M * out.u - d).maxCoeff();
+  if (!working.empty() && excess > feasibility) {
     const Eigen::Index p = static_cast<Eigen::Index>(working.size());
     Eigen::MatrixXd MP(p, n);
     Eigen::VectorXd dP(p);
@@ -198,11 +213,13 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
       dP[k] = d[working[static_cast<std::size_t>(k)]];
     }
     const Eigen::VectorXd polished = MP.completeOrthogonalDecomposition().solve(dP);
-    if (polished.allFinite() && (M * polished - d).maxCoeff() < (M * out.u - d).maxCoeff()) {
+    const double polished_excess = (M * polished - d).maxCoeff();
+    if (polished.allFinite() && polished_excess < excess) {
       out.u = polished;
+      excess = polished_excess;
     }
   }
-  if (!out.u.allFinite() || (M * out.u - d).maxCoeff() > feasibility) return out;
+  if (!out.u.allFinite() || excess > feasibility) return out;
   out.status = LdpStatus::Optimal;
   return out;
 }
