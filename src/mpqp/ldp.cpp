@@ -20,7 +20,7 @@ struct Workspace {
   // right-hand side after the first k reflectors: a prefix of the working set keeps its
   // factorisation when columns are appended or later columns leave.
   Eigen::MatrixXd EP, qte;
-  Eigen::VectorXd y, w, hcoeffs, temp, c;
+  Eigen::VectorXd y, hcoeffs, temp, c;
   std::vector<char> in_set, blocked;
   std::vector<Eigen::Index> working, kept;
 };
@@ -40,7 +40,6 @@ Workspace& workspace(Eigen::Index m, Eigen::Index n) {
   }
   if (ws.y.size() < m) {
     ws.y.resize(std::max(m, 2 * ws.y.size()));
-    ws.w.resize(ws.y.size());
   }
   if (ws.c.size() != n + 1) {
     ws.hcoeffs.resize(n + 1);
@@ -118,17 +117,18 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
   Eigen::VectorXd residual = e;  // e - E y
   ws.qte.col(0) = e;
   Eigen::Index factored = 0;  // working[0 .. factored) are factorised in ws.EP
-  auto w = ws.w.head(m);
   const int max_iterations = static_cast<int>(3 * m + 3 * n + 10);
   while (out.iterations++ < max_iterations) {
     // The most violated dual condition among the rows outside the working set.
-    w.noalias() = E.transpose() * residual;
+    // (Column by column, only where needed: these are a few dozen columns of n + 1 entries,
+    // where a matrix-vector product kernel cost more than the arithmetic.)
     Eigen::Index t = -1;
     double best = gradient_tol;
     for (Eigen::Index j = 0; j < m; ++j) {
-      if (!in_set[static_cast<std::size_t>(j)] && !blocked[static_cast<std::size_t>(j)] &&
-          w[j] > best) {
-        best = w[j];
+      if (in_set[static_cast<std::size_t>(j)] || blocked[static_cast<std::size_t>(j)]) continue;
+      const double gradient = E.col(j).dot(residual);
+      if (gradient > best) {
+        best = gradient;
         t = j;
       }
     }
@@ -193,7 +193,8 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
       working.swap(kept);
       if (working.empty()) break;
     }
-    residual = e - E * y;
+    residual = e;  // e - E y, over the working set (y is zero elsewhere)
+    for (Eigen::Index j : working) residual -= y[j] * E.col(j);
   }
   // r = E y - e; the LDP solution is u_j = -r_j / r_{n+1} when r_{n+1} < 0 (Lawson & Hanson,
   // Theorem 23.27). In G-coordinates x = u solves min |x| s.t. Gx >= h, i.e. M x <= d.
