@@ -11,30 +11,35 @@ namespace plcbc::ldp {
 namespace {
 
 // Per-thread storage reused by every LDP: the solver runs hundreds of thousands of them with at
-// most n + 1 working rows, and allocating its vectors and QR objects per call and per step was
-// a sizeable part of the time. The arithmetic is exactly that of the allocating version
-// (HouseholderQR of the working columns, its solve, the same products), with the same column
-// strides (n + 1), so every result is bit-for-bit the same.
+// most n + 1 working rows; allocating its vectors per call and per step was a sizeable part of
+// the time.
 struct Workspace {
-  Eigen::MatrixXd E, EP;
-  Eigen::VectorXd y, w, hcoeffs, temp, c;
+  Eigen::MatrixXd E;
+  // Householder QR of the working columns E_P ((n+1) x p, reflectors below the diagonal, R on
+  // and above it, as Eigen's HouseholderQR stores it) and qte.col(k) = H_{k-1} ... H_0 e, the
+  // right-hand side after the first k reflectors: a prefix of the working set keeps its
+  // factorisation when columns are appended or later columns leave.
+  Eigen::MatrixXd EP, qte;
+  Eigen::VectorXd y, hcoeffs, temp, c;
   std::vector<char> in_set, blocked;
   std::vector<Eigen::Index> working, kept;
 };
 
 Workspace& workspace(Eigen::Index m, Eigen::Index n) {
   thread_local Workspace ws;
-  // E keeps exactly n + 1 rows (the column stride of the allocating version); its columns grow
-  // geometrically for one n and restart at m when n changes.
+  // E keeps exactly n + 1 rows; its columns grow geometrically for one n and restart at m when
+  // n changes.
   if (ws.E.rows() != n + 1) {
     ws.E.resize(n + 1, m);
   } else if (ws.E.cols() < m) {
     ws.E.resize(n + 1, std::max(m, 2 * ws.E.cols()));
   }
-  if (ws.EP.rows() != n + 1) ws.EP.resize(n + 1, n + 1);
+  if (ws.EP.rows() != n + 1) {
+    ws.EP.resize(n + 1, n + 1);
+    ws.qte.resize(n + 1, n + 2);
+  }
   if (ws.y.size() < m) {
     ws.y.resize(std::max(m, 2 * ws.y.size()));
-    ws.w.resize(ws.y.size());
   }
   if (ws.c.size() != n + 1) {
     ws.hcoeffs.resize(n + 1);
@@ -42,6 +47,41 @@ Workspace& workspace(Eigen::Index m, Eigen::Index n) {
     ws.c.resize(n + 1);
   }
   return ws;
+}
+
+// Appends column E_j as column k of the factorisation of the first k working columns: the k
+// reflectors so far are applied to it, and its own reflector (the step of Eigen's unblocked
+// Householder QR for column k) is applied to the right-hand side. O((n+1) k), against
+// O((n+1) k^2) for the QR from scratch.
+// x <- (I - tau v v') x for v = [1; essential] (length len), as Eigen's
+// applyHouseholderOnTheLeft computes it, written out: for vectors of a dozen entries its
+// general (matrix) path cost more than the arithmetic.
+void reflect(double* x, const double* essential, Eigen::Index len, double tau) {
+  if (len == 1) {
+    x[0] *= 1.0 - tau;
+    return;
+  }
+  if (tau == 0.0) return;
+  Eigen::Map<Eigen::VectorXd> tail(x + 1, len - 1);
+  const Eigen::Map<const Eigen::VectorXd> v(essential, len - 1);
+  const double s = tau * (x[0] + v.dot(tail));
+  x[0] -= s;
+  tail -= s * v;
+}
+
+void append_column(Workspace& ws, const Eigen::Ref<const Eigen::MatrixXd>& E, Eigen::Index j,
+                   Eigen::Index k) {
+  const Eigen::Index rows = E.rows();
+  auto col = ws.EP.col(k);
+  col = E.col(j);
+  for (Eigen::Index h = 0; h < k; ++h) {
+    reflect(col.data() + h, ws.EP.col(h).data() + h + 1, rows - h, ws.hcoeffs[h]);
+  }
+  double beta = 0.0;
+  col.tail(rows - k).makeHouseholderInPlace(ws.hcoeffs[k], beta);
+  ws.EP(k, k) = beta;
+  ws.qte.col(k + 1) = ws.qte.col(k);
+  reflect(ws.qte.col(k + 1).data() + k, ws.EP.col(k).data() + k + 1, rows - k, ws.hcoeffs[k]);
 }
 
 }  // namespace
@@ -75,17 +115,20 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
   const double scale = std::max(1.0, E.cwiseAbs().maxCoeff());
   const double gradient_tol = tol::kLdpGradient * scale;
   Eigen::VectorXd residual = e;  // e - E y
-  auto w = ws.w.head(m);
+  ws.qte.col(0) = e;
+  Eigen::Index factored = 0;  // working[0 .. factored) are factorised in ws.EP
   const int max_iterations = static_cast<int>(3 * m + 3 * n + 10);
   while (out.iterations++ < max_iterations) {
     // The most violated dual condition among the rows outside the working set.
-    w.noalias() = E.transpose() * residual;
+    // (Column by column, only where needed: these are a few dozen columns of n + 1 entries,
+    // where a matrix-vector product kernel cost more than the arithmetic.)
     Eigen::Index t = -1;
     double best = gradient_tol;
     for (Eigen::Index j = 0; j < m; ++j) {
-      if (!in_set[static_cast<std::size_t>(j)] && !blocked[static_cast<std::size_t>(j)] &&
-          w[j] > best) {
-        best = w[j];
+      if (in_set[static_cast<std::size_t>(j)] || blocked[static_cast<std::size_t>(j)]) continue;
+      const double gradient = E.col(j).dot(residual);
+      if (gradient > best) {
+        best = gradient;
         t = j;
       }
     }
@@ -95,26 +138,20 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
     bool first = true;
     for (;;) {  // least squares on the working set; step back while a weight would go negative
       const Eigen::Index p = static_cast<Eigen::Index>(working.size());
-      // s = argmin |EP s - e| by Householder QR of EP (independent columns: NNLS keeps them
-      // so); written out as Eigen's HouseholderQR::compute and solve do it (p <= n + 1 rows:
-      // one unblocked panel), on storage kept between calls.
-      Eigen::Block<Eigen::MatrixXd> EP = ws.EP.block(0, 0, n + 1, p);
-      for (Eigen::Index k = 0; k < p; ++k) EP.col(k) = E.col(working[static_cast<std::size_t>(k)]);
-      Eigen::Block<Eigen::VectorXd, Eigen::Dynamic, 1> hcoeffs = ws.hcoeffs.segment(0, p);
-      Eigen::internal::householder_qr_inplace_unblocked(EP, hcoeffs, ws.temp.data());
+      // s = argmin |E_P s - e|: the factorisation of the valid prefix is extended column by
+      // column (NNLS keeps the working columns independent), then R s = (Q'e)_{1..p}.
+      for (; factored < p; ++factored) {
+        append_column(ws, E, working[static_cast<std::size_t>(factored)], factored);
+      }
       Eigen::VectorXd& c = ws.c;
-      c = e;
-      c.applyOnTheLeft(
-          Eigen::HouseholderSequence<Eigen::Block<Eigen::MatrixXd>,
-                                     Eigen::Block<Eigen::VectorXd, Eigen::Dynamic, 1>>(EP, hcoeffs)
-              .setLength(p)
-              .adjoint());
-      EP.topLeftCorner(p, p).triangularView<Eigen::Upper>().solveInPlace(c.topRows(p));
+      c.head(p) = ws.qte.col(p).head(p);
+      ws.EP.topLeftCorner(p, p).triangularView<Eigen::Upper>().solveInPlace(c.head(p));
       const auto s = c.head(p);
       if (first && !(s[p - 1] > 0.0)) {  // the entering row cannot take a positive weight
         working.pop_back();
         in_set[static_cast<std::size_t>(t)] = 0;
         blocked[static_cast<std::size_t>(t)] = 1;
+        factored = p - 1;  // the prefix without it is still factorised
         break;
       }
       if (first) std::fill(blocked.begin(), blocked.end(), 0);
@@ -139,7 +176,8 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
         const Eigen::Index j = working[static_cast<std::size_t>(k)];
         y[j] += alpha * (s[k] - y[j]);
       }
-      // Leave the working set: the row that reached zero (and any other at zero).
+      // Leave the working set: the row that reached zero (and any other at zero). The columns
+      // before the first one that leaves keep their factorisation.
       std::vector<Eigen::Index>& kept = ws.kept;
       kept.clear();
       for (Eigen::Index k = 0; k < p; ++k) {
@@ -147,6 +185,7 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
         if (k == drop || y[j] <= 0.0) {
           y[j] = 0.0;
           in_set[static_cast<std::size_t>(j)] = 0;
+          factored = std::min(factored, k);
         } else {
           kept.push_back(j);
         }
@@ -154,7 +193,8 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
       working.swap(kept);
       if (working.empty()) break;
     }
-    residual = e - E * y;
+    residual = e;  // e - E y, over the working set (y is zero elsewhere)
+    for (Eigen::Index j : working) residual -= y[j] * E.col(j);
   }
   // r = E y - e; the LDP solution is u_j = -r_j / r_{n+1} when r_{n+1} < 0 (Lawson & Hanson,
   // Theorem 23.27). In G-coordinates x = u solves min |x| s.t. Gx >= h, i.e. M x <= d.
@@ -164,7 +204,8 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
   // That formula loses digits to cancellation (seen: 6e-10 on a region 5e-8 thin). The rows of
   // the final working set hold with equality at the solution: its least-norm point
   // u = M_P' (M_P M_P')^{-1} d_P, computed directly, is kept when it is more feasible.
-  if (!working.empty() && (M * out.u - d).maxCoeff() > feasibility) {
+  double excess = (M * out.u - d).maxCoeff();
+  if (!working.empty() && excess > feasibility) {
     const Eigen::Index p = static_cast<Eigen::Index>(working.size());
     Eigen::MatrixXd MP(p, n);
     Eigen::VectorXd dP(p);
@@ -173,11 +214,13 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
       dP[k] = d[working[static_cast<std::size_t>(k)]];
     }
     const Eigen::VectorXd polished = MP.completeOrthogonalDecomposition().solve(dP);
-    if (polished.allFinite() && (M * polished - d).maxCoeff() < (M * out.u - d).maxCoeff()) {
+    const double polished_excess = (M * polished - d).maxCoeff();
+    if (polished.allFinite() && polished_excess < excess) {
       out.u = polished;
+      excess = polished_excess;
     }
   }
-  if (!out.u.allFinite() || (M * out.u - d).maxCoeff() > feasibility) return out;
+  if (!out.u.allFinite() || excess > feasibility) return out;
   out.status = LdpStatus::Optimal;
   return out;
 }
