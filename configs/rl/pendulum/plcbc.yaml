@@ -62,3 +62,22 @@ train:
 # the bottom, and its projections there undo the pumping in some episodes (without the filter
 # four seeds of five have none). Without the filter, violations rise instead. No setting tried
 # gives both; the filter stays (the lower violations and the better last evaluation).
+# Session 7, the residual around the applied action (off_policy.residual_base: applied, h 64x64,
+# seeds 0-4, 200 episodes, law from plcbc solve configs/pendulum_n3.yaml; eval after 10 / 20,
+# last eval, violations per run, the last policy's violations per eval episode; this file
+# reproduced bit for bit: -209 +- 98 / -139 +- 45, -128.7 +- 24.5, 215 +- 66, 1.0 +- 0.2):
+#   applied, lr 1e-3:               -224 +- 76 / -775 +- 536, -149.2 +- 71.3, 408 +- 272, 0.5 +- 1.2
+#   applied, lr 3e-4:               -214 +- 94 / -793 +- 624, -143.1 +- 40.9, 562 +- 485, 0.4 +- 0.3
+#   applied, lr 1e-4:               -208 +- 79 / -751 +- 711, -138.2 +- 32.1, 458 +- 356, 0.2 +- 0.3
+#   applied, h frozen 4,000 updates: -388 +- 423 / -431 +- 472, -127.9 +- 12.6, 355 +- 314, 0.3 +- 0.6
+#   applied, h frozen 10,000:       -388 +- 423 / -431 +- 472, -126.8 +- 14.0, 717 +- 1421, 0.0 +- 0.0
+#   the same without the filter     -372 +- 433 / -436 +- 477, -121.0 +- 2.5, 341 +- 253, 0.3 +- 0.3
+#   (variants/plcbc-residual-applied.yaml):
+# (h's initialisation draws from the seed's stream, so every residual run differs from the
+# base from the first episode, which is why the two frozen-h rows already differ at 10.)
+# The applied residual does what it was built for: the last policies stop overshooting (eval
+# violations 1.0 -> 0.0-0.5 per episode; with affine h, h gets no gradient where the law
+# saturates, OffPolicyUpdate.AppliedResidualLearnsWhereTheAffineLawSaturates). But while it
+# learns, some seeds spin for tens of episodes (15-40 violations per eval episode between
+# episodes 15 and 50), at every step size tried, so the violations during training rise.
+# Not taken.

@@ -26,3 +26,7 @@ off_policy:
 train:
   safety_filter: true
   filter_box: true
+# Session 7 (seeds 0-4, 300 episodes, law from plcbc solve configs/quadcopter_n3.yaml; last eval,
+# crashes; this file in session 4: -541.9 +- 0.2, 0; MPC -542.0): kl_lambda 5: -542.1 +- 0.3, 0
+# crashes, no gain. The KL weight is not what holds the nominal gain back; the box filter is (the
+# filter without the box reached -525 .. -535 with crashes, above).
