@@ -41,8 +41,10 @@ int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double 
 
 // The Chebyshev LP max r s.t. A [x; r] <= b (r's column holds the row norms) by the dense LP,
 // from x = start (or 0) with the largest r that fits there. Returns false, leaving CLP to decide,
-// on any failure, an unbounded or empty set, or a ball below tol::kRecheckRadius (thin or empty
-// sets are where CLP's algorithms are cross-checked; they are rare).
+// on any failure or an unbounded or empty set. Its answer is certified (point feasible,
+// multipliers >= 0: an optimal vertex); a thin ball (below tol::kRecheckRadius, where CLP's
+// answers needed cross-checking) is taken only if the rows themselves, evaluated at its centre,
+// leave a positive radius, and that verified radius (<= the LP's) is reported.
 bool dense_chebyshev_ball(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
                           const Eigen::VectorXd* start, ChebyshevBall& ball) {
   const Eigen::Index m = A.rows(), n = A.cols() - 1;
@@ -57,10 +59,16 @@ bool dense_chebyshev_ball(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
   }
   y0[n] = ((b - A.leftCols(n) * y0.head(n)).array() / A.col(n).array()).minCoeff();
   const dense_lp::Result r = dense_lp::maximise(A, b, Eigen::VectorXd::Unit(n + 1, n), y0);
-  if (r.status != dense_lp::Status::Optimal || !(r.y[n] >= tol::kRecheckRadius)) return false;
+  if (r.status != dense_lp::Status::Optimal || !(r.y[n] > 0.0)) return false;
+  double radius = r.y[n];
+  if (!(radius >= tol::kRecheckRadius)) {
+    const Eigen::VectorXd slack = b - A.leftCols(n) * r.y.head(n);
+    radius = std::min(radius, (slack.array() / A.col(n).array()).minCoeff());
+    if (!(radius > 0.0)) return false;
+  }
   ball.feasible = true;
   ball.center = r.y.head(n);
-  ball.radius = r.y[n];
+  ball.radius = radius;
   return true;
 }
 

@@ -168,8 +168,9 @@ TEST(DenseLp, UnboundedAndEmptyAndThin) {
   const Eigen::VectorXd inf = Eigen::VectorXd::Constant(1, kInf);
   EXPECT_FALSE(lp::chebyshev_ball(E, ke, -inf, inf, n_lps).feasible);
 
-  // Thin: 0 <= x_1 <= 1e-7 in [-1,1]^3: radius 5e-8 (below tol::kRecheckRadius, so
-  // chebyshev_ball hands it to CLP, which must agree).
+  // Thin: 0 <= x_1 <= 1e-7 in [-1,1]^3: radius 5e-8, below tol::kRecheckRadius. The dense
+  // answer is certified (optimal, and the ball verified to fit the rows), so chebyshev_ball
+  // takes it: one LP, no CLP recheck (which would count 3), and CLP agrees.
   Eigen::MatrixXd S(6, 3);
   S << Eigen::Matrix3d::Identity(), -Eigen::Matrix3d::Identity();
   Eigen::VectorXd ks = Eigen::VectorXd::Ones(6);
@@ -181,9 +182,21 @@ TEST(DenseLp, UnboundedAndEmptyAndThin) {
   EXPECT_NEAR(r.y[3], 5e-8, 1e-15);
   EXPECT_NEAR(r.y[0], 5e-8, 1e-15);
   const Eigen::VectorXd inf3 = Eigen::VectorXd::Constant(3, kInf);
+  EXPECT_NEAR(clp_chebyshev(c).x[3], 5e-8, 1e-12);
+  n_lps = 0;
   const lp::ChebyshevBall ball = lp::chebyshev_ball(S, ks, -inf3, inf3, n_lps);
   ASSERT_TRUE(ball.feasible);
-  EXPECT_NEAR(ball.radius, 5e-8, 1e-12);
+  EXPECT_EQ(n_lps, 1u);
+  EXPECT_NEAR(ball.radius, 5e-8, 1e-15);
+  EXPECT_LE((S * ball.center).array().maxCoeff() - 1e-7 + ball.radius, 0.0);
+
+  // A slab of width 0 (x_1 = 0) has no positive radius: it is left to CLP and its recheck
+  // (more than one LP), which reports no ball or a radius at its round-off (2e-12 here).
+  ks[0] = 0.0;
+  n_lps = 0;
+  const lp::ChebyshevBall flat = lp::chebyshev_ball(S, ks, -inf3, inf3, n_lps);
+  EXPECT_GT(n_lps, 1u);
+  EXPECT_TRUE(!flat.feasible || flat.radius <= 1e-9);
 }
 
 TEST(DenseLp, TooManyVariablesIsLeftToTheCaller) {
