@@ -62,15 +62,20 @@ ActiveMaps active_maps(const ScaledMpqp& sp, const std::vector<int>& active) {
     Bw(r, 0) = sp.w[i];
     Bw.row(r).tail(n) = sp.S.row(i);
   }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> rank_qr(GAt);
-  rank_qr.setThreshold(sp.tol.rank_relative);
-  if (rank_qr.rank() < a) return m;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(GAt);
+  // One factorisation, Ghat_A' P = Q R (column pivoting), decides the rank and gives the maps:
+  // Ghat_A = P R' Q1', so y = Q1 R^{-T} P' b_A and lambda = -P R^{-1} R^{-T} P' b_A.
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(GAt);
+  qr.setThreshold(sp.tol.rank_relative);
+  if (qr.rank() < a) return m;
   const auto R = qr.matrixQR().topLeftCorner(a, a).triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd X = R.transpose().solve(Bw);
-  m.Y = qr.householderQ() *
-        (Eigen::MatrixXd(nv, 1 + n) << X, Eigen::MatrixXd::Zero(nv - a, 1 + n)).finished();
-  m.Lam = -R.solve(X);
+  Eigen::MatrixXd X = qr.colsPermutation().transpose() * Bw;
+  R.transpose().solveInPlace(X);
+  m.Y.resize(nv, 1 + n);
+  m.Y.topRows(a) = X;
+  m.Y.bottomRows(nv - a).setZero();
+  m.Y.applyOnTheLeft(qr.householderQ());
+  R.solveInPlace(X);
+  m.Lam = -(qr.colsPermutation() * X);
   m.independent = true;
   return m;
 }

@@ -33,7 +33,8 @@ struct ThetaRegion {
 
 /// The affine KKT maps of an active set, as functions of [1; theta]:
 ///   y(theta) = Y [1; theta]  (z = L^{-T} y),   lambda_A(theta) = Lam [1; theta].
-/// With Ghat_A' = Q1 R: lambda = -(R'R)^{-1} b_A(theta) and y = Q1 R^{-T} b_A(theta).
+/// From one column-pivoted QR Ghat_A' P = Q1 R (its rank decides independence):
+///   lambda = -P (R'R)^{-1} P' b_A(theta),   y = Q1 R^{-T} P' b_A(theta).
 /// independent is false if the rows are more than nv or dependent (tolerances.rank_relative).
 struct ActiveMaps {
   bool independent = false;
