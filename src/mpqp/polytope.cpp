@@ -17,9 +17,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Row j is hit first, alone, by the ray c + t d (t > 0): returns j, or -1 if the first hit is
 // shared by several rows (a lower-dimensional face) or no row is hit. `slack` = k - H c,
-// `rate` = H d.
+// `rate` = H d. `first` (if given) is set to a row hit first, unique or not (-1: none).
 int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double redundancy,
-              double& t_hit) {
+              double& t_hit, Eigen::Index* first = nullptr) {
   double t1 = kInf, t2 = kInf;
   int j1 = -1;
   for (Eigen::Index j = 0; j < rate.size(); ++j) {
@@ -33,6 +33,7 @@ int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double 
       t2 = t;
     }
   }
+  if (first != nullptr) *first = j1;
   // Unique first hit with a margin, so that the hit point is strictly inside the other rows.
   if (j1 < 0 || !(t2 > t1 * (1.0 + tol::kUniqueHit) + redundancy)) return -1;
   t_hit = t1;
@@ -271,12 +272,32 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   std::vector<Eigen::VectorXd> point(static_cast<std::size_t>(m));
 
   // Free certificates: the ray along each row's outward normal.
+  std::vector<Eigen::Index> blocker(static_cast<std::size_t>(m), -1);  // hit first by ray i
   for (Eigen::Index i = 0; i < m; ++i) {
     double t = 0.0;
-    const int j = first_hit(slack, rates.col(i), redundancy, t);
+    const int j =
+        first_hit(slack, rates.col(i), redundancy, t, &blocker[static_cast<std::size_t>(i)]);
     if (j >= 0 && state[static_cast<std::size_t>(j)] == kUnknown) {
       state[static_cast<std::size_t>(j)] = kFacet;
       point[static_cast<std::size_t>(j)] = center + t * H.row(i).transpose();
+    }
+  }
+  // A second free ray for each row still unknown: its normal with the component along the row
+  // j that blocked the first ray removed, so the ray slides past j (H d is a combination of two
+  // columns of `rates`: O(m)). A unique first hit certifies a facet as above.
+  Eigen::VectorXd slide_rate(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    if (state[static_cast<std::size_t>(i)] != kUnknown) continue;
+    const Eigen::Index j = blocker[static_cast<std::size_t>(i)];
+    if (j < 0 || j == i || !(rates(j, j) > tol::kZero)) continue;
+    const double along_j = rates(j, i) / rates(j, j);
+    slide_rate = rates.col(i) - along_j * rates.col(j);
+    double t = 0.0;
+    const int hit = first_hit(slack, slide_rate, redundancy, t);
+    if (hit >= 0 && state[static_cast<std::size_t>(hit)] == kUnknown) {
+      state[static_cast<std::size_t>(hit)] = kFacet;
+      point[static_cast<std::size_t>(hit)] =
+          center + t * (H.row(i) - along_j * H.row(j)).transpose();
     }
   }
   // The rest: one LP each over the rows not yet found redundant, row i relaxed by 1 so the LP

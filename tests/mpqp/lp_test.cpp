@@ -117,5 +117,28 @@ TEST(Polytope, FacetPointsLieOnTheirFacets) {
   }
 }
 
+TEST(Polytope, SlidingRayCertifiesAFacetShadowedAlongItsNormal) {
+  // Row 4 (normal (1, 0.5)) cuts the corner at x = 1 for y > 0.683 and makes row 3 (normal
+  // (-0.3, 1)) redundant. From the origin the ray along row 4's normal meets x <= 1 first, and
+  // no other row's normal ray meets row 4 first; the ray along its normal without the x
+  // component (straight up) does: a facet certified with no LDP, its point on row 4 and
+  // strictly inside the others. Only the redundant row 3 takes an LDP (without the sliding
+  // ray, row 4 took two more).
+  Eigen::MatrixXd H(5, 2);
+  H << 1, 0, -1, 0, 0, -1, -0.3, 1, 1, 0.5;
+  H.row(3).normalize();
+  H.row(4).normalize();
+  Eigen::VectorXd k(5);
+  k << 1, 1, 1, 5, 1.2;
+  std::size_t n_lps = 0;
+  const Facets f =
+      find_facets(H, k, Eigen::Vector2d::Zero(), n_lps, tol::kRedundancy, RedundancyTest::Ldp);
+  ASSERT_EQ(f.rows, (std::vector<int>{0, 1, 2, 4}));
+  EXPECT_EQ(f.n_ldps, 1u);
+  const Eigen::VectorXd slack = k - H * f.points[3];
+  EXPECT_NEAR(slack[4], 0.0, 1e-12);
+  EXPECT_GT(slack.head(3).minCoeff(), 1e-3);
+}
+
 }  // namespace
 }  // namespace plcbc::lp
