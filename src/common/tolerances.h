@@ -62,7 +62,8 @@ inline constexpr double kSameDirection = 1e-9;
 /// Ray shooting certifies a facet only if the first hit t1 is unique with a margin:
 /// t2 > t1 (1 + kUniqueHit) + kRedundancy.
 inline constexpr double kUniqueHit = 1e-6;
-/// A Chebyshev LP that ends infeasible or below this radius is re-solved by every CLP algorithm.
+/// A Chebyshev LP that ends infeasible or below this radius is re-solved by every CLP algorithm
+/// (CLP's path only: a certified dense-LP ball below it is taken if its re-measured radius > 0).
 inline constexpr double kRecheckRadius = 1e-5;
 /// Dense Chebyshev LP (mpqp/dense_lp.h; CLP stays the fallback): the working set is stationary
 /// when the projection of the objective onto its null space is below kDenseLpDirection times

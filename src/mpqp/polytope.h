@@ -12,8 +12,9 @@ namespace plcbc::lp {
 /// Largest ball inside {x : H x <= k, lo <= x <= hi} (lo/hi entries may be +-inf; rows of H need
 /// not be normalised). feasible = false if the set is empty; radius may be +inf if unbounded.
 /// Solved by the dense LP (mpqp/dense_lp.h) from `start` (a point near the centre, or 0 if
-/// null); CLP on any failure and for balls below tol::kRecheckRadius. Where the centre is not
-/// unique (a slab) the two pick different centres.
+/// null); CLP on any failure, for unbounded or empty sets, and for a ball below
+/// tol::kRecheckRadius whose radius re-measured from the rows at its centre is not positive.
+/// Where the centre is not unique (a slab) the two pick different centres.
 struct ChebyshevBall {
   bool feasible = false;
   Eigen::VectorXd center;
