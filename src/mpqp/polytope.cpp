@@ -17,9 +17,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Row j is hit first, alone, by the ray c + t d (t > 0): returns j, or -1 if the first hit is
 // shared by several rows (a lower-dimensional face) or no row is hit. `slack` = k - H c,
-// `rate` = H d.
+// `rate` = H d. `first` (if given) is set to a row hit first, unique or not (-1: none).
 int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double redundancy,
-              double& t_hit) {
+              double& t_hit, Eigen::Index* first = nullptr) {
   double t1 = kInf, t2 = kInf;
   int j1 = -1;
   for (Eigen::Index j = 0; j < rate.size(); ++j) {
@@ -33,6 +33,7 @@ int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double 
       t2 = t;
     }
   }
+  if (first != nullptr) *first = j1;
   // Unique first hit with a margin, so that the hit point is strictly inside the other rows.
   if (j1 < 0 || !(t2 > t1 * (1.0 + tol::kUniqueHit) + redundancy)) return -1;
   t_hit = t1;
@@ -41,8 +42,10 @@ int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double 
 
 // The Chebyshev LP max r s.t. A [x; r] <= b (r's column holds the row norms) by the dense LP,
 // from x = start (or 0) with the largest r that fits there. Returns false, leaving CLP to decide,
-// on any failure, an unbounded or empty set, or a ball below tol::kRecheckRadius (thin or empty
-// sets are where CLP's algorithms are cross-checked; they are rare).
+// on any failure or an unbounded or empty set. Its answer is certified (point feasible,
+// multipliers >= 0: an optimal vertex); a thin ball (below tol::kRecheckRadius, where CLP's
+// answers needed cross-checking) is taken only if the rows themselves, evaluated at its centre,
+// leave a positive radius, and that verified radius (<= the LP's) is reported.
 bool dense_chebyshev_ball(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
                           const Eigen::VectorXd* start, ChebyshevBall& ball) {
   const Eigen::Index m = A.rows(), n = A.cols() - 1;
@@ -57,10 +60,16 @@ bool dense_chebyshev_ball(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
   }
   y0[n] = ((b - A.leftCols(n) * y0.head(n)).array() / A.col(n).array()).minCoeff();
   const dense_lp::Result r = dense_lp::maximise(A, b, Eigen::VectorXd::Unit(n + 1, n), y0);
-  if (r.status != dense_lp::Status::Optimal || !(r.y[n] >= tol::kRecheckRadius)) return false;
+  if (r.status != dense_lp::Status::Optimal || !(r.y[n] > 0.0)) return false;
+  double radius = r.y[n];
+  if (!(radius >= tol::kRecheckRadius)) {
+    const Eigen::VectorXd slack = b - A.leftCols(n) * r.y.head(n);
+    radius = std::min(radius, (slack.array() / A.col(n).array()).minCoeff());
+    if (!(radius > 0.0)) return false;
+  }
   ball.feasible = true;
   ball.center = r.y.head(n);
-  ball.radius = r.y[n];
+  ball.radius = radius;
   return true;
 }
 
@@ -263,12 +272,32 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   std::vector<Eigen::VectorXd> point(static_cast<std::size_t>(m));
 
   // Free certificates: the ray along each row's outward normal.
+  std::vector<Eigen::Index> blocker(static_cast<std::size_t>(m), -1);  // hit first by ray i
   for (Eigen::Index i = 0; i < m; ++i) {
     double t = 0.0;
-    const int j = first_hit(slack, rates.col(i), redundancy, t);
+    const int j =
+        first_hit(slack, rates.col(i), redundancy, t, &blocker[static_cast<std::size_t>(i)]);
     if (j >= 0 && state[static_cast<std::size_t>(j)] == kUnknown) {
       state[static_cast<std::size_t>(j)] = kFacet;
       point[static_cast<std::size_t>(j)] = center + t * H.row(i).transpose();
+    }
+  }
+  // A second free ray for each row still unknown: its normal with the component along the row
+  // j that blocked the first ray removed, so the ray slides past j (H d is a combination of two
+  // columns of `rates`: O(m)). A unique first hit certifies a facet as above.
+  Eigen::VectorXd slide_rate(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    if (state[static_cast<std::size_t>(i)] != kUnknown) continue;
+    const Eigen::Index j = blocker[static_cast<std::size_t>(i)];
+    if (j < 0 || j == i || !(rates(j, j) > tol::kZero)) continue;
+    const double along_j = rates(j, i) / rates(j, j);
+    slide_rate = rates.col(i) - along_j * rates.col(j);
+    double t = 0.0;
+    const int hit = first_hit(slack, slide_rate, redundancy, t);
+    if (hit >= 0 && state[static_cast<std::size_t>(hit)] == kUnknown) {
+      state[static_cast<std::size_t>(hit)] = kFacet;
+      point[static_cast<std::size_t>(hit)] =
+          center + t * (H.row(i) - along_j * H.row(j)).transpose();
     }
   }
   // The rest: one LP each over the rows not yet found redundant, row i relaxed by 1 so the LP
