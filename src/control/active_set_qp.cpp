@@ -104,8 +104,32 @@ QpSolution solve_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& f, const Ei
 
 QpSolution DenseQp::solve(const Eigen::VectorXd& f, const Eigen::VectorXd& b,
                           int max_iterations) const {
+  if (f.size() != H_.rows()) throw InputError("solve_qp: inconsistent sizes");
+  return run(f, b, -llt_.solve(f), {}, Eigen::VectorXd(0), max_iterations);
+}
+
+QpSolution DenseQp::solve_from(const Eigen::VectorXd& f, const Eigen::VectorXd& b,
+                               const std::vector<int>& active, const Eigen::VectorXd& z,
+                               const Eigen::VectorXd& lambda, int max_iterations) const {
+  const Eigen::Index q = static_cast<Eigen::Index>(active.size());
+  if (f.size() != H_.rows() || z.size() != H_.rows() || lambda.size() != q) {
+    throw InputError("solve_qp: inconsistent sizes");
+  }
+  Eigen::VectorXd u(q);  // multipliers of the unit-normal rows n_i'z >= b_i / |A_i|
+  for (Eigen::Index j = 0; j < q; ++j) {
+    const int i = active[static_cast<std::size_t>(j)];
+    const bool usable = i >= 0 && i < Nall_.cols() && usable_[static_cast<std::size_t>(i)];
+    if (!usable || !(lambda[j] >= 0.0)) {
+      return solve(f, b, max_iterations);
+    }
+    u[j] = lambda[j] * scale_[i];
+  }
+  return run(f, b, z, active, u, max_iterations);
+}
+
+QpSolution DenseQp::run(const Eigen::VectorXd& f, const Eigen::VectorXd& b, Eigen::VectorXd z,
+                        std::vector<int> active, Eigen::VectorXd u, int max_iterations) const {
   const Eigen::MatrixXd& H = H_;
-  const Eigen::LLT<Eigen::MatrixXd>& llt = llt_;
   const Eigen::MatrixXd& J = J_;
   const Eigen::MatrixXd& Nall = Nall_;
   const Eigen::VectorXd& scale = scale_;
@@ -128,9 +152,8 @@ QpSolution DenseQp::solve(const Eigen::VectorXd& f, const Eigen::VectorXd& b,
     bn[i] = -b[i] / scale[i];
   }
 
-  Eigen::VectorXd z = -llt.solve(f);
-  std::vector<int> active;  // indices into the constraints
-  Eigen::VectorXd u(0);     // multipliers of `active`
+  // z: the minimiser with the rows `active` (indices into the constraints) held as
+  // equalities; u: their multipliers.
   thread_local Workspace ws;
   auto active_normals = [&]() {
     const Eigen::Index q = static_cast<Eigen::Index>(active.size());

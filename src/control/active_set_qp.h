@@ -32,8 +32,18 @@ class DenseQp {
   DenseQp(const Eigen::MatrixXd& H, const Eigen::MatrixXd& A);
   QpSolution solve(const Eigen::VectorXd& f, const Eigen::VectorXd& b,
                    int max_iterations = 1000) const;
+  /// solve started from the rows `active` instead of none: z must minimise the objective with
+  /// those rows held as equalities and `lambda` (one per row of `active`, all >= 0) be their
+  /// multipliers, the pair Goldfarb-Idnani keeps at every step. Falls back to solve otherwise
+  /// (a negative multiplier, a zero row).
+  QpSolution solve_from(const Eigen::VectorXd& f, const Eigen::VectorXd& b,
+                        const std::vector<int>& active, const Eigen::VectorXd& z,
+                        const Eigen::VectorXd& lambda, int max_iterations = 1000) const;
 
  private:
+  QpSolution run(const Eigen::VectorXd& f, const Eigen::VectorXd& b, Eigen::VectorXd z,
+                 std::vector<int> active, Eigen::VectorXd u, int max_iterations) const;
+
   Eigen::MatrixXd H_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::MatrixXd J_;           // L^{-T}

@@ -6,15 +6,38 @@
 
 namespace plcbc {
 
-QpAt active_set_at(const ScaledMpqp& sp, const Eigen::VectorXd& theta, std::vector<int>& active) {
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(sp.n_vars());
-  const Eigen::VectorXd rhs = sp.w + sp.S * theta;
-  const QpSolution sol = sp.qp ? sp.qp->solve(zero, rhs) : solve_qp(sp.H, zero, sp.G, rhs);
+namespace {
+
+QpAt take_active_set(const QpSolution& sol, std::vector<int>& active) {
   if (sol.status == QpStatus::Infeasible) return QpAt::Infeasible;
   if (sol.status != QpStatus::Optimal) return QpAt::Failure;
   active = sol.active;
   std::sort(active.begin(), active.end());
   return QpAt::Optimal;
+}
+
+// The QP at a step-out point p of `reg`, started from the region's own active set: p is just
+// past one facet, so the region's minimiser there, with its multipliers (still >= 0 beyond a
+// primal facet), is an iterate of Goldfarb-Idnani, which then only adds the rows it violates
+// and drops what they displace, instead of rebuilding the active set from the unconstrained
+// minimiser (mass_spring_2m_n4: 45,584 -> 8,892 iterations). Beyond a dual facet a multiplier
+// is negative and solve_from starts cold.
+QpAt active_set_near(const ScaledMpqp& sp, const ThetaRegion& reg, const Eigen::VectorXd& p,
+                     std::vector<int>& active) {
+  if (!sp.qp) return active_set_at(sp, p, active);
+  const KktPoint own = kkt_at(sp, reg.active, p);
+  if (!own.independent) return active_set_at(sp, p, active);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(sp.n_vars());
+  return take_active_set(sp.qp->solve_from(zero, sp.w + sp.S * p, reg.active, own.z, own.lambda),
+                         active);
+}
+
+}  // namespace
+
+QpAt active_set_at(const ScaledMpqp& sp, const Eigen::VectorXd& theta, std::vector<int>& active) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(sp.n_vars());
+  const Eigen::VectorXd rhs = sp.w + sp.S * theta;
+  return take_active_set(sp.qp ? sp.qp->solve(zero, rhs) : solve_qp(sp.H, zero, sp.G, rhs), active);
 }
 
 Eigen::VectorXd step_out_point(const ThetaRegion& reg, int f, const MpqpTolerances& t) {
@@ -51,7 +74,7 @@ std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion&
       c.active = std::move(guess);
       continue;
     }
-    switch (active_set_at(sp, p, c.active)) {
+    switch (active_set_near(sp, reg, p, c.active)) {
       case QpAt::Optimal:
         c.kind = CrossingKind::Neighbour;
         break;
