@@ -131,14 +131,22 @@ TEST(OffPolicyUpdate, ResidualStartsAtZeroSoTheActorIsTheMpcAndThenLearns) {
     EXPECT_EQ(a, actor_action(without, observe(without, *e, obs)));
     obs = e->step(a).observation;
   }
-  // After updates, the residual's parameters have moved (it learns).
-  for (int t = 0; t < 100; ++t) {
-    Observation o = observe(with, *e, obs);
-    const StepResult res = e->step(actor_action(with, o));
-    Observation o2 = observe(with, *e, res.observation);
-    add(with.core.buffer, {o.obs, actor_action(with, o), res.reward, o2.obs, false, o.region,
-                           o2.region, o.x, o2.x});
-    obs = res.observation;
+  // After updates, the residual's parameters have moved (it learns). The transitions are near
+  // the upright, where the affine law is inside the input box: with the default (affine) base h
+  // has no gradient where the law saturates (the test below), and a trajectory of the MPC from
+  // a random start hangs in a saturated region, so a test on it would hinge on round-off.
+  for (int k = 0; k < 100; ++k) {
+    const Eigen::Vector2d x(0.002 * (k - 50), 0.01 * (k % 7 - 3));
+    const Eigen::Vector2d x2 = 0.9 * x;
+    Observation o;
+    o.x = x;
+    o.obs = Eigen::Vector3d(std::cos(x[0]), std::sin(x[0]), x[1]);
+    o.region = plcbc_region(with.actor, x);
+    const Eigen::VectorXd u = actor_action(with, o);
+    ASSERT_LT(std::abs(u[0]), 2.0);  // inside the box: the law is not saturated here
+    const Eigen::Vector3d s2(std::cos(x2[0]), std::sin(x2[0]), x2[1]);
+    add(with.core.buffer, {o.obs, u, -x.squaredNorm(), s2, false, o.region,
+                           plcbc_region(with.actor, x2), x, x2});
   }
   const auto h0 = with.residual->net.flat.detach().clone();
   for (int k = 0; k < 20; ++k) update(with);
