@@ -12,13 +12,21 @@ namespace plcbc::rl {
 
 namespace {
 
+/// The box rule of one use: the plain clip (acting, targets, the KL reference) or, in the actor
+/// loss with ClipGradient::Inward, the clip whose gradient also brings saturated actions back.
+struct BoxClip {
+  const ActionBox& box;
+  bool inward = false;
+  torch::Tensor operator()(const torch::Tensor& v) const {
+    return inward ? clip_box_inward(box, v) : clip_box(box, v);
+  }
+};
+
 /// The policy's mean before the final clip: lin alone without h; with h, lin + h(s, lin)
-/// (ResidualBase::Affine) or a + h(s, a) with a = lin clipped into the box (Applied), h with the
-/// parameters `which` (online, target or reference). `clip` is the box rule of the caller's
-/// gradient (clip_box, or clip_box_inward in the actor loss).
-template <class Clip>
+/// (ResidualBase::Affine) or a + h(s, a) with a = clip(lin) (Applied), h with the parameters
+/// `which` (online, target or reference).
 torch::Tensor policy_mean(const PlcbcLearner& l, const FlatMlp* which, const torch::Tensor& s,
-                          const torch::Tensor& lin, Clip clip) {
+                          const torch::Tensor& lin, const BoxClip& clip) {
   if (!l.residual) return lin;
   const auto base = l.core.cfg.residual_base == ResidualBase::Applied ? clip(lin) : lin;
   return base + residual_forward(l.residual->net, which->flat, s, base);
@@ -93,7 +101,7 @@ Eigen::VectorXd actor_action(PlcbcLearner& l, const Observation& o) {
   const auto lin = l.actor.net->action_for_region(to_row(o.x),
                                                   torch::full({1}, o.region, torch::kLong));
   const FlatMlp* h = l.residual ? &l.residual->net : nullptr;
-  const auto clip = [&](const torch::Tensor& v) { return clip_box(l.core.box, v); };
+  const BoxClip clip{l.core.box};
   return to_eigen(clip(policy_mean(l, h, to_row(o.obs), lin, clip)));
 }
 
@@ -114,7 +122,7 @@ UpdateInfo update(PlcbcLearner& l) {
     torch::NoGradGuard no_grad;
     const auto lin2 = target_action(l.actor, b.next_x, b.next_region, cfg.tau);
     const FlatMlp* h = l.residual ? &l.residual->target : nullptr;
-    const auto clip = [&](const torch::Tensor& v) { return clip_box(c.box, v); };
+    const BoxClip clip{c.box};
     u2 = clip(policy_mean(l, h, b.next_state, lin2, clip));
   }
   info.critic_loss = critic_step(c, b, critic_target(c, b, u2));
@@ -126,10 +134,7 @@ UpdateInfo update(PlcbcLearner& l) {
   auto& a = l.actor;
   const RegionSubset sub = gather_regions(a, b.region);
   const FlatMlp* h = l.residual ? &l.residual->net : nullptr;
-  const auto clip = [&](const torch::Tensor& v) {
-    return cfg.clip_gradient == ClipGradient::Inward ? clip_box_inward(c.box, v)
-                                                     : clip_box(c.box, v);
-  };
+  const BoxClip clip{c.box, cfg.clip_gradient == ClipGradient::Inward};
   const auto mu = policy_mean(l, h, b.state, subset_action(sub, b.x), clip);
   const auto u = clip(mu);
   auto loss = actor_q_loss(c, b, u);
@@ -138,8 +143,7 @@ UpdateInfo update(PlcbcLearner& l) {
     {
       torch::NoGradGuard no_grad;
       const FlatMlp* h_ref = l.residual ? &l.residual->reference : nullptr;
-      mu_old = policy_mean(l, h_ref, b.state, reference_action(a, sub, b.x),
-                           [&](const torch::Tensor& v) { return clip_box(c.box, v); });
+      mu_old = policy_mean(l, h_ref, b.state, reference_action(a, sub, b.x), BoxClip{c.box});
     }
     // KL(N(mu_old, S) || N(mu, S)) = sum_j (mu_j - mu_old_j)^2 / (2 sigma_j^2), exactly.
     const auto kl = ((mu - mu_old).square() * l.kl_inv_two_sigma2).sum(1).mean();
