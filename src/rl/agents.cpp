@@ -22,6 +22,7 @@ bool needs_law(Algo algo) {
   return algo == Algo::Plcbc || algo == Algo::SpDdpg || algo == Algo::Mpc;
 }
 
+
 Eigen::VectorXd mpc_u0(const PwaLaw& law, const PointLocator& locator, const Eigen::VectorXd& x) {
   return safe_action(law, locator, x, Clip::Always);
 }
@@ -183,7 +184,7 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
     agent->set_safety_filter(
         cfg.filter_box || cfg.filter_outside != FilterOutside::Pass
             ? std::make_shared<const SafetyFilter>(
-                  env.mpc_problem(),
+                  with_scaled_parameter_box(env.mpc_problem(), cfg.filter_box_scale),
                   cfg.filter_box ? FilterBounds::AndBox : FilterBounds::Constraints,
                   cfg.filter_outside)
             : monitor);

@@ -87,6 +87,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"train", "checkpoint_every", &c.checkpoint_every},
       {"train", "safety_filter", &c.safety_filter},
       {"train", "filter_box", &c.filter_box},
+      {"train", "filter_box_scale", &c.filter_box_scale},
       {"train", "filter_outside", &c.filter_outside},
       {"train", "violation_cost", &c.violation_cost},
       {"off_policy", "hidden", &o.hidden},
@@ -245,6 +246,8 @@ void validate(const TrainConfig& c) {
   require(c.eval_every >= 1, "train.eval_every", "must be >= 1");
   require(c.eval_episodes >= 1, "train.eval_episodes", "must be >= 1");
   require(c.checkpoint_every >= 1, "train.checkpoint_every", "must be >= 1");
+  require(std::isfinite(c.filter_box_scale) && c.filter_box_scale > 0, "train.filter_box_scale",
+          "must be finite and > 0");
   require(std::isfinite(c.violation_cost) && c.violation_cost >= 0, "train.violation_cost",
           "must be finite and >= 0");
   require(o.hidden >= 1, "off_policy.hidden", "must be >= 1");

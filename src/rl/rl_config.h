@@ -119,6 +119,9 @@ struct TrainConfig {
   bool safety_filter = false;         // act through the MPC safety filter (control/safety_filter.h)
   bool filter_box = false;            // the filter also keeps the predicted states in the law's
                                       // parameter box (FilterBounds::AndBox)
+  double filter_box_scale = 1.0;      // that box's half-widths times this, about its centre
+                                      // (> 1: the states may leave the law's box by that much;
+                                      // the law is extended affinely there, pwa/locate.h)
   FilterOutside filter_outside = FilterOutside::Pass;  // what the filter applies outside the
                                       // MPC's feasible set: pass | least_violation
   double violation_cost = 0.0;        // learners see r - this * (MPC constraint violations of the

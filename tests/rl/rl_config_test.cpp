@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "common/errors.h"
 
 namespace plcbc::rl {
@@ -86,6 +88,11 @@ TEST(RlConfig, ValidateRejectsOutOfRange) {
   c = TrainConfig{};
   c.off_policy.residual_hidden = -1;
   EXPECT_THROW(validate(c), InputError);
+  for (const double bad : {0.0, -2.0, std::nan("")}) {
+    c = TrainConfig{};
+    c.filter_box_scale = bad;
+    EXPECT_THROW(validate(c), InputError) << bad;
+  }
 }
 
 TEST(RlConfig, ResolvedYamlRoundTrips) {

@@ -30,3 +30,9 @@ train:
 # crashes; this file in session 4: -541.9 +- 0.2, 0; MPC -542.0): kl_lambda 5: -542.1 +- 0.3, 0
 # crashes, no gain. The KL weight is not what holds the nominal gain back; the box filter is (the
 # filter without the box reached -525 .. -535 with crashes, above).
+# Session 8: the filter's box doubled (train.filter_box_scale 2; seeds 0 and 1, stopped after
+# 150 episodes, law from plcbc solve configs/quadcopter_n3.yaml): the filter never intervened
+# (0 interventions, 0 violations, 0 crashes) and the evaluations stayed at -541.4 .. -542.9, as
+# with the law's own box. So neither the box nor the KL weight (session 7) is what holds the gain
+# back. The per-region policies learn from few samples each: 60,000 training steps over 69,776
+# regions. Not taken (the key stays for such measurements).
