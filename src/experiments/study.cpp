@@ -80,11 +80,14 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
   }
   if (want("pendulum-ablation")) {
     // What each part contributes: PLCBC as recommended against its variants (each differs from
-    // configs/rl/pendulum/plcbc.yaml in one setting), and the baselines with the safety filter.
+    // configs/rl/pendulum/plcbc.yaml in one setting), and the baselines with the safety filter
+    // and with PLCBC's price on violations.
     out.push_back(study("pendulum-ablation", "pendulum", m(200),
-                        {"plcbc", {"plcbc", "plcbc-residual"}, {"plcbc", "plcbc-no-filter"},
-                         {"plcbc", "plcbc-observation-critic"}, "ddpg", {"ddpg", "ddpg-filter"},
-                         "td3", {"td3", "td3-filter"}},
+                        {"plcbc", {"plcbc", "plcbc-no-residual"},
+                         {"plcbc", "plcbc-no-violation-cost"}, {"plcbc", "plcbc-affine-residual"},
+                         {"plcbc", "plcbc-no-filter"}, {"plcbc", "plcbc-observation-critic"},
+                         "ddpg", {"ddpg", "ddpg-filter"}, {"ddpg", "ddpg-violation-cost"}, "td3",
+                         {"td3", "td3-filter"}},
                         {0.0}, seeds));
     out.back().figure = "ablation_pendulum.png";
     out.back().title = "Pendulum ablation: the parts of PLCBC and the safety filter";

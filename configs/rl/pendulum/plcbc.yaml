@@ -45,8 +45,12 @@ off_policy:
   kl_lambda: 1.0
   kl_reference: previous
   critic_input: mpc_parameter
+  residual_hidden: 64        # session 8, below
+  residual_base: applied
+  residual_start: 10000
 train:
   safety_filter: true
+  violation_cost: 30         # session 8, below
 # Session 6 (seeds 0-4, 200 episodes, law out/pendulum5/laws; final training return, eval
 # after 10 / 20, last eval, violations per run, training episodes after 20 that hang at the
 # bottom all episode (return < -1,500); this file: -230 +- 155, -209 +- 98 / -139 +- 45,
@@ -72,7 +76,7 @@ train:
 #   applied, h frozen 4,000 updates: -388 +- 423 / -431 +- 472, -127.9 +- 12.6, 355 +- 314, 0.3 +- 0.6
 #   applied, h frozen 10,000:       -388 +- 423 / -431 +- 472, -126.8 +- 14.0, 717 +- 1421, 0.0 +- 0.0
 #   the same without the filter     -372 +- 433 / -436 +- 477, -121.0 +- 2.5, 341 +- 253, 0.3 +- 0.3
-#   (variants/plcbc-residual-applied.yaml):
+#   (then variants/plcbc-residual-applied.yaml, removed in session 8):
 # (h's initialisation draws from the seed's stream, so every residual run differs from the
 # base from the first episode, which is why the two frozen-h rows already differ at 10.)
 # The applied residual does what it was built for: the last policies stop overshooting (eval
@@ -81,3 +85,27 @@ train:
 # learns, some seeds spin for tens of episodes (15-40 violations per eval episode between
 # episodes 15 and 50), at every step size tried, so the violations during training rise.
 # Not taken.
+# Session 8: the applied residual AND a price on violations (train.violation_cost), taken.
+# Seeds 0-4 (2 where noted), 200 episodes, law out/pendulum/laws/pendulum.bin; eval after
+# 10 / 20, last eval, violations per run, the last policy's violations per eval episode, training
+# episodes after 20 that hang at the bottom; the session-7 form of this file (no residual, no
+# price): -254 +- 137 / -122.4 +- 0.6, -120.8 +- 1.3, 258 +- 80, 0.9 +- 0.4, 12.6 +- 8.2:
+#   applied, start 10000, price 30 (chosen): -333 +- 351 / -207 +- 234, -121.1 +- 0.9,
+#                                  125 +- 60 (87 / 87 / 204 / 110 / 136), 0.0, 6.8 +- 7.0
+#   the same, start 0:             -256 +- 170 / -506 +- 649, -123.3 +- 2.1,
+#                                  134 +- 169 (52 / 48 / 17 / 223 / 329), 0.0, 2.8 +- 3.0
+#                                  (seeds 3 and 4 spin in their first 20 episodes while h learns
+#                                  from an untrained critic)
+#   start 0, residual_lr 3e-4:     253 / 371 / 396 / 213 violations (seeds 0, 1, 3, 4): worse
+#   start 0, residual_lr 3e-3 (seeds 3, 4): 421 / 267
+#   start 3000 (seeds 0, 1):       89 / 105;   price 10, start 10000 (seeds 0, 1): 100 / 161
+#   price 100, start 0 (seeds 0, 1): 91 / 81, one last eval collapses (-261.8 +- 1764)
+#   no residual, price 10 and clip_gradient inward (seeds 0, 1): 228 / 170
+# What the price does: the last policies no longer touch |thetadot| = 8 (0.0 per eval episode,
+# from 0.9), because h, acting on the applied action, can brake where every region's affine law
+# is saturated; without h the price has nothing to move (the session-4 price 10 alone: 239 /
+# 269). What it does not: the violations of episodes 20-80, before h acts and while it starts,
+# so the total stays above DDPG's 102 +- 40 (not separated).
+# DDPG with the same price (variants/ddpg-violation-cost.yaml, seeds 0-4): 33.8 +- 20.6
+# violations (52 / 50 / 22 / 15 / 30), last eval -127.6 +- 3.9: with the price for both, DDPG is
+# the safer learner (README).
