@@ -36,3 +36,8 @@ train:
 # with the law's own box. So neither the box nor the KL weight (session 7) is what holds the gain
 # back. The per-region policies learn from few samples each: 60,000 training steps over 69,776
 # regions. Not taken (the key stays for such measurements).
+# Session 8, the shared residual h around the applied action (off_policy.residual_hidden 64,
+# residual_base applied; seeds 0 and 1, law as above): with this file's lambda 10 the last
+# evaluations are -542.2 / -542.2 (0 violations; h is held at zero by the KL term like the
+# regions); with kl_lambda 1 (stopped at 160 episodes) they wander between -539 and -556 and
+# stand at -545.6 / -544.9, below the MPC. Not taken.
