@@ -266,6 +266,7 @@ class Explorer {
       });
       std::vector<int> next;
       const std::size_t first_new = regions_.size();
+      std::vector<ActiveMaps> own_maps;  // per new region, from its build (for cross_facets)
       for (std::size_t i = 0; i < level.size(); ++i) {  // merge in level order: deterministic
         BuildResult& b = built[i];
         const std::size_t id = static_cast<std::size_t>(level[i]);
@@ -275,6 +276,7 @@ class Explorer {
         if (b.status == BuildStatus::Ok) {
           outcomes_[id].region = static_cast<int>(regions_.size());
           regions_.push_back(std::move(b.region));
+          own_maps.push_back(std::move(b.maps));
         }
         if (b.status == BuildStatus::Redirect) {
           const int target = intern(b.redirect, next);  // may grow outcomes_
@@ -289,7 +291,7 @@ class Explorer {
       std::vector<std::vector<FacetCrossing>> crossings(regions_.size() - first_new);
       arena_.execute([&] {
         tbb::parallel_for(std::size_t{0}, crossings.size(), [&](std::size_t i) {
-          crossings[i] = cross_facets(sp_, regions_[first_new + i]);
+          crossings[i] = cross_facets(sp_, regions_[first_new + i], &own_maps[i]);
         });
       });
       for (const auto& list : crossings) {  // in region order: deterministic ids

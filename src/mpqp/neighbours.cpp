@@ -22,10 +22,10 @@ QpAt take_active_set(const QpSolution& sol, std::vector<int>& active) {
 // and drops what they displace, instead of rebuilding the active set from the unconstrained
 // minimiser (mass_spring_2m_n4: 45,584 -> 8,892 iterations). Beyond a dual facet a multiplier
 // is negative and solve_from starts cold.
-QpAt active_set_near(const ScaledMpqp& sp, const ThetaRegion& reg, const Eigen::VectorXd& p,
-                     std::vector<int>& active) {
+QpAt active_set_near(const ScaledMpqp& sp, const ThetaRegion& reg, const ActiveMaps* maps,
+                     const Eigen::VectorXd& p, std::vector<int>& active) {
   if (!sp.qp) return active_set_at(sp, p, active);
-  const KktPoint own = kkt_at(sp, reg.active, p);
+  const KktPoint own = maps != nullptr ? kkt_at(sp, *maps, p) : kkt_at(sp, reg.active, p);
   if (!own.independent) return active_set_at(sp, p, active);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(sp.n_vars());
   return take_active_set(sp.qp->solve_from(zero, sp.w + sp.S * p, reg.active, own.z, own.lambda),
@@ -51,7 +51,8 @@ Eigen::VectorXd step_out_point(const ThetaRegion& reg, int f, const MpqpToleranc
   return q + eps * reg.A.row(f).transpose();
 }
 
-std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion& reg) {
+std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion& reg,
+                                        const ActiveMaps* own) {
   const Eigen::Index nf = reg.A.rows();
   std::vector<FacetCrossing> out(static_cast<std::size_t>(nf));
   for (Eigen::Index f = 0; f < nf; ++f) {
@@ -74,7 +75,7 @@ std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion&
       c.active = std::move(guess);
       continue;
     }
-    switch (active_set_near(sp, reg, p, c.active)) {
+    switch (active_set_near(sp, reg, own, p, c.active)) {
       case QpAt::Optimal:
         c.kind = CrossingKind::Neighbour;
         break;

@@ -32,7 +32,10 @@ Eigen::VectorXd step_out_point(const ThetaRegion& region, int facet, const MpqpT
 /// One crossing per row of region.A. For a non-box facet the neighbour is the optimal active
 /// set at p: the textbook guess if its KKT conditions hold there, otherwise the QP's (solve_qp)
 /// active set at p (LICQ failure, degenerate facet, or a region thinner than the step between).
-std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion& region);
+/// `own` (optional): the region's own maps, active_maps(sp, region.active), kept from
+/// build_region so the QPs' warm starts do not factorise them again.
+std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion& region,
+                                        const ActiveMaps* own = nullptr);
 
 enum class QpAt { Optimal, Infeasible, Failure };
 /// Optimal active set of the QP at theta (solve_qp).

@@ -85,7 +85,7 @@ double dual_zero_scale(const ScaledMpqp& sp) { return std::max(1.0, sp.H.cwiseAb
 BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active,
                          lp::RedundancyTest test) {
   BuildResult out;
-  const ActiveMaps maps = active_maps(sp, active);
+  ActiveMaps maps = active_maps(sp, active);
   if (!maps.independent) {
     out.status = BuildStatus::Dependent;
     return out;
@@ -169,14 +169,18 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active,
   reg.z0 = sp.L_inv_t * maps.Y.col(0);
   reg.center = ball.center;
   reg.radius = ball.radius;
+  out.maps = std::move(maps);
   out.status = BuildStatus::Ok;
   return out;
 }
 
 KktPoint kkt_at(const ScaledMpqp& sp, const std::vector<int>& active,
                 const Eigen::VectorXd& theta) {
+  return kkt_at(sp, active_maps(sp, active), theta);
+}
+
+KktPoint kkt_at(const ScaledMpqp& sp, const ActiveMaps& maps, const Eigen::VectorXd& theta) {
   KktPoint out;
-  const ActiveMaps maps = active_maps(sp, active);
   if (!maps.independent) return out;
   out.independent = true;
   Eigen::VectorXd one_theta(theta.size() + 1);

@@ -54,6 +54,7 @@ enum class BuildStatus { Ok, Dependent, Empty, LowerDimensional, Redirect };
 struct BuildResult {
   BuildStatus status = BuildStatus::Empty;
   ThetaRegion region;         // Ok only
+  ActiveMaps maps;            // Ok only: the region's own KKT maps (for kkt_at while crossing)
   std::vector<int> redirect;  // Redirect only
   std::size_t n_lps = 0;
   std::size_t n_ldps = 0;
@@ -71,5 +72,7 @@ struct KktPoint {
   Eigen::VectorXd z, lambda;
 };
 KktPoint kkt_at(const ScaledMpqp& sp, const std::vector<int>& active, const Eigen::VectorXd& theta);
+/// The same from the maps of the active set (active_maps(sp, active)), already computed.
+KktPoint kkt_at(const ScaledMpqp& sp, const ActiveMaps& maps, const Eigen::VectorXd& theta);
 
 }  // namespace plcbc

@@ -3,8 +3,14 @@
 // have very different norms so that the column-pivoted QR does reorder them.
 #include <gtest/gtest.h>
 
+#include <deque>
 #include <random>
+#include <set>
+#include <string>
 
+#include "control/condense.h"
+#include "control/problem_yaml.h"
+#include "mpqp/neighbours.h"
 #include "mpqp/region_builder.h"
 #include "mpqp/scaled_mpqp.h"
 
@@ -59,6 +65,55 @@ TEST(ActiveMaps, PivotedFactorisationMatchesTheClosedForms) {
   MpQp dup = qp;
   dup.G.row(1) = 2.0 * qp.G.row(0);
   EXPECT_FALSE(active_maps(scale_mpqp(dup), {0, 1}).independent);
+}
+
+// build_region keeps the region's maps for cross_facets (the QPs' warm starts): they must be
+// the maps active_maps computes afresh, bit for bit, and the crossings made with them the
+// crossings made without. Checked on the first 400 regions met across facets from the
+// unconstrained one of mass_spring_2m_n4.
+TEST(ActiveMaps, KeptByBuildRegionEqualTheRecomputedOnes) {
+  const MpcProblem p =
+      load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/mass_spring_2m_n4.yaml");
+  const ScaledMpqp sp = scale_mpqp(condense(p));
+  std::deque<std::vector<int>> queue = {{}};
+  std::set<std::vector<int>> seen = {{}};
+  int regions = 0, warm_started = 0;
+  while (!queue.empty() && regions < 400) {
+    const std::vector<int> active = queue.front();
+    queue.pop_front();
+    const BuildResult b = build_region(sp, active, lp::RedundancyTest::Ldp);
+    if (b.status != BuildStatus::Ok) continue;
+    ++regions;
+    const ActiveMaps fresh = active_maps(sp, active);
+    ASSERT_TRUE(b.maps.independent);
+    ASSERT_TRUE(fresh.independent);
+    ASSERT_EQ(b.maps.Y.rows(), fresh.Y.rows());
+    ASSERT_EQ(b.maps.Y.cols(), fresh.Y.cols());
+    ASSERT_EQ(b.maps.Lam.rows(), fresh.Lam.rows());
+    ASSERT_EQ(b.maps.Lam.cols(), fresh.Lam.cols());
+    EXPECT_TRUE((b.maps.Y.array() == fresh.Y.array()).all());
+    EXPECT_TRUE((b.maps.Lam.array() == fresh.Lam.array()).all());
+    const KktPoint kept = kkt_at(sp, b.maps, b.region.center);
+    const KktPoint again = kkt_at(sp, active, b.region.center);
+    EXPECT_TRUE(kept.optimal);
+    EXPECT_EQ(kept.optimal, again.optimal);
+    EXPECT_TRUE((kept.z.array() == again.z.array()).all());
+    EXPECT_TRUE((kept.lambda.array() == again.lambda.array()).all());
+    const std::vector<FacetCrossing> with = cross_facets(sp, b.region, &b.maps);
+    const std::vector<FacetCrossing> without = cross_facets(sp, b.region);
+    ASSERT_EQ(with.size(), without.size());
+    for (std::size_t f = 0; f < with.size(); ++f) {
+      EXPECT_EQ(with[f].kind, without[f].kind);
+      EXPECT_EQ(with[f].active, without[f].active);
+      EXPECT_EQ(with[f].has_thin_guess, without[f].has_thin_guess);
+      warm_started += with[f].has_thin_guess;
+      if (with[f].kind == CrossingKind::Neighbour && seen.insert(with[f].active).second) {
+        queue.push_back(with[f].active);
+      }
+    }
+  }
+  EXPECT_EQ(regions, 400);
+  EXPECT_GT(warm_started, 10);  // crossings that took the QP path, with the kept maps
 }
 
 }  // namespace
