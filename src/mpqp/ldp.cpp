@@ -84,6 +84,20 @@ void append_column(Workspace& ws, const Eigen::Ref<const Eigen::MatrixXd>& E, Ei
   reflect(ws.qte.col(k + 1).data() + k, ws.EP.col(k).data() + k + 1, rows - k, ws.hcoeffs[k]);
 }
 
+// c <- R^{-1} c for R the upper triangle of R's top-left p x p corner, column by column as
+// Eigen's triangular solve does it within one panel (8 columns), without its set-up: for the
+// dozen-column systems here that set-up cost more than the arithmetic. (Beyond 8 columns Eigen
+// sums the off-panel part by a matrix-vector kernel, so the last bits can differ from it.)
+void back_substitute(const Eigen::MatrixXd& R, Eigen::Index p, double* c) {
+  const double* r = R.data();
+  const Eigen::Index stride = R.outerStride();
+  for (Eigen::Index i = p - 1; i >= 0; --i) {
+    const double* col = r + i * stride;
+    const double ci = (c[i] /= col[i]);
+    for (Eigen::Index s = 0; s < i; ++s) c[s] -= ci * col[s];
+  }
+}
+
 }  // namespace
 
 LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
@@ -145,7 +159,7 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
       }
       Eigen::VectorXd& c = ws.c;
       c.head(p) = ws.qte.col(p).head(p);
-      ws.EP.topLeftCorner(p, p).triangularView<Eigen::Upper>().solveInPlace(c.head(p));
+      back_substitute(ws.EP, p, c.data());
       const auto s = c.head(p);
       if (first && !(s[p - 1] > 0.0)) {  // the entering row cannot take a positive weight
         working.pop_back();
