@@ -1,5 +1,6 @@
 #include "mpqp/dense_lp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -31,6 +32,21 @@ Workspace& workspace(Eigen::Index m) {
   return ws;
 }
 
+// x <- (I - tau v v') x for v = [1; essential] (length len), as Eigen's
+// applyHouseholderOnTheLeft computes it for a vector.
+void reflect(double* x, const double* essential, Eigen::Index len, double tau) {
+  if (len == 1) {
+    x[0] *= 1.0 - tau;
+    return;
+  }
+  if (tau == 0.0) return;
+  Eigen::Map<Eigen::VectorXd> tail(x + 1, len - 1);
+  const Eigen::Map<const Eigen::VectorXd> v(essential, len - 1);
+  const double s = tau * (x[0] + v.dot(tail));
+  x[0] -= s;
+  tail -= s * v;
+}
+
 }  // namespace
 
 Result maximise(const Eigen::Ref<const Eigen::MatrixXd>& A,
@@ -52,28 +68,49 @@ Result maximise(const Eigen::Ref<const Eigen::MatrixXd>& A,
 
   Eigen::Index working[kMaxVariables];
   Eigen::Index w = 0;
-  SmallMatrix AWt(p, p);
-  Eigen::HouseholderQR<SmallMatrix> qr(p, p);
-  SmallVector qtc(p), d(p), lambda(p);
+  // Householder QR of the working rows as columns, A_W' = Q R (reflectors below the diagonal of
+  // F, R on and above it, as Eigen's HouseholderQR stores them), kept across iterations: a row
+  // entering appends one column (the earlier reflectors applied to it), a row leaving keeps
+  // the columns before it factorised. qtc.col(k) = H_{k-1} ... H_0 c (the prefix of k columns).
+  SmallMatrix F(p, p);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxVariables,
+                kMaxVariables + 1>
+      qtc(p, p + 1);
+  SmallVector tau(p), d(p), lambda(p);
+  qtc.col(0) = c;
+  Eigen::Index factored = 0;
   // Dantzig's rule (most negative multiplier) first; Bland's (smallest row index) once the
   // iterations suggest a cycle at a degenerate vertex.
   const int bland_after = static_cast<int>(2 * (m + p));
   const int max_iterations = static_cast<int>(6 * (m + p) + 20);
   while (out.iterations++ < max_iterations) {
     // Projection d of c onto the null space of A_W, and the multipliers of c = A_W' lambda.
+    for (; factored < w; ++factored) {
+      const Eigen::Index k = factored;
+      auto col = F.col(k);
+      col = A.row(working[k]).transpose();
+      for (Eigen::Index h = 0; h < k; ++h) {
+        reflect(col.data() + h, F.col(h).data() + h + 1, p - h, tau[h]);
+      }
+      double beta = 0.0;
+      col.tail(p - k).makeHouseholderInPlace(tau[k], beta);
+      F(k, k) = beta;
+      qtc.col(k + 1) = qtc.col(k);
+      reflect(qtc.col(k + 1).data() + k, F.col(k).data() + k + 1, p - k, tau[k]);
+    }
     if (w == 0) {
       d = c;
     } else {
-      AWt.resize(p, w);
-      for (Eigen::Index k = 0; k < w; ++k) AWt.col(k) = A.row(working[k]).transpose();
-      qr.compute(AWt);
-      qtc = c;
-      qtc.applyOnTheLeft(qr.householderQ().adjoint());
-      lambda = qtc.head(w);
-      qr.matrixQR().topLeftCorner(w, w).triangularView<Eigen::Upper>().solveInPlace(lambda);
-      d = qtc;
+      lambda.head(w) = qtc.col(w).head(w);
+      for (Eigen::Index i = w - 1; i >= 0; --i) {  // R lambda = (Q'c)_{1..w}
+        lambda[i] /= F(i, i);
+        for (Eigen::Index r = 0; r < i; ++r) lambda[r] -= lambda[i] * F(r, i);
+      }
+      d = qtc.col(w);
       d.head(w).setZero();
-      d.applyOnTheLeft(qr.householderQ());
+      for (Eigen::Index h = w - 1; h >= 0; --h) {
+        reflect(d.data() + h, F.col(h).data() + h + 1, p - h, tau[h]);
+      }
     }
     const double d_norm = d.norm();
     if (w < p && d_norm > tol::kDenseLpDirection * c_norm) {
@@ -125,6 +162,7 @@ Result maximise(const Eigen::Ref<const Eigen::MatrixXd>& A,
     ws.in_working_set[static_cast<std::size_t>(working[leave])] = 0;
     for (Eigen::Index k = leave; k + 1 < w; ++k) working[k] = working[k + 1];
     --w;
+    factored = std::min(factored, leave);
   }
   return out;  // iteration limit: Failed
 }
