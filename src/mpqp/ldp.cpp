@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "common/tolerances.h"
@@ -98,22 +99,13 @@ void back_substitute(const Eigen::MatrixXd& R, Eigen::Index p, double* c) {
   }
 }
 
-}  // namespace
-
-LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
-                    const Eigen::Ref<const Eigen::VectorXd>& d, double feasibility) {
+// The NNLS on E ((n + 1) x m, E = [G'; h'] for Gx >= h, G = -M, h = -d), in ws (whose E it
+// may be).
+LdpResult solve_nnls(Workspace& ws, const Eigen::Ref<const Eigen::MatrixXd>& E,
+                     double feasibility) {
   LdpResult out;
-  const Eigen::Index m = M.rows(), n = M.cols();
-  if (m == 0) {
-    out.status = LdpStatus::Optimal;
-    out.u = Eigen::VectorXd::Zero(n);
-    return out;
-  }
-  Workspace& ws = workspace(m, n);
-  // Gx >= h with G = -M, h = -d:  E = [G'; h'] ((n+1) x m), e = [0; 1]. NNLS min |E y - e|.
-  auto E = ws.E.leftCols(m);
-  E.topRows(n) = -M.transpose();
-  E.row(n) = -d.transpose();
+  const Eigen::Index m = E.cols(), n = E.rows() - 1;
+  // NNLS min |E y - e|, e = [0; 1].
   Eigen::VectorXd e = Eigen::VectorXd::Zero(n + 1);
   e[n] = 1.0;
   auto y = ws.y.head(m);
@@ -218,17 +210,25 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
   // That formula loses digits to cancellation (seen: 6e-10 on a region 5e-8 thin). The rows of
   // the final working set hold with equality at the solution: its least-norm point
   // u = M_P' (M_P M_P')^{-1} d_P, computed directly, is kept when it is more feasible.
-  double excess = (M * out.u - d).maxCoeff();
+  // (M u - d)_j = E_{n+1,j} - E_j' [u; 0].
+  const auto excess_at = [&](const Eigen::VectorXd& u) {
+    double worst = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < m; ++j) {
+      worst = std::max(worst, E(n, j) - E.col(j).head(n).dot(u));
+    }
+    return worst;
+  };
+  double excess = excess_at(out.u);
   if (!working.empty() && excess > feasibility) {
     const Eigen::Index p = static_cast<Eigen::Index>(working.size());
     Eigen::MatrixXd MP(p, n);
     Eigen::VectorXd dP(p);
     for (Eigen::Index k = 0; k < p; ++k) {
-      MP.row(k) = M.row(working[static_cast<std::size_t>(k)]);
-      dP[k] = d[working[static_cast<std::size_t>(k)]];
+      MP.row(k) = -E.col(working[static_cast<std::size_t>(k)]).head(n).transpose();
+      dP[k] = -E(n, working[static_cast<std::size_t>(k)]);
     }
     const Eigen::VectorXd polished = MP.completeOrthogonalDecomposition().solve(dP);
-    const double polished_excess = (M * polished - d).maxCoeff();
+    const double polished_excess = excess_at(polished);
     if (polished.allFinite() && polished_excess < excess) {
       out.u = polished;
       excess = polished_excess;
@@ -237,6 +237,35 @@ LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
   if (!out.u.allFinite() || excess > feasibility) return out;
   out.status = LdpStatus::Optimal;
   return out;
+}
+
+}  // namespace
+
+LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
+                    const Eigen::Ref<const Eigen::VectorXd>& d, double feasibility) {
+  const Eigen::Index m = M.rows(), n = M.cols();
+  if (m == 0) {
+    LdpResult out;
+    out.status = LdpStatus::Optimal;
+    out.u = Eigen::VectorXd::Zero(n);
+    return out;
+  }
+  Workspace& ws = workspace(m, n);
+  auto E = ws.E.leftCols(m);
+  E.topRows(n) = -M.transpose();
+  E.row(n) = -d.transpose();
+  return solve_nnls(ws, E, feasibility);
+}
+
+LdpResult solve_ldp_columns(const Eigen::Ref<const Eigen::MatrixXd>& E, double feasibility) {
+  const Eigen::Index m = E.cols(), n = E.rows() - 1;
+  if (m == 0) {
+    LdpResult out;
+    out.status = LdpStatus::Optimal;
+    out.u = Eigen::VectorXd::Zero(n);
+    return out;
+  }
+  return solve_nnls(workspace(m, n), E, feasibility);
 }
 
 }  // namespace plcbc::ldp

@@ -23,4 +23,9 @@ struct LdpResult {
 LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
                     const Eigen::Ref<const Eigen::VectorXd>& d, double feasibility);
 
+/// The same LDP given by the NNLS's own columns, E = [-M'; -d'] ((n + 1) x m, column j:
+/// [-M_j'; -d_j]), for callers that hold the rows transposed already (no copy of M): the same
+/// NNLS on the same numbers as solve_ldp(M, d, feasibility).
+LdpResult solve_ldp_columns(const Eigen::Ref<const Eigen::MatrixXd>& E, double feasibility);
+
 }  // namespace plcbc::ldp

@@ -173,42 +173,42 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
 // centre, or nothing if there is none. The LDP is first posed over the rows known to be facets
 // only (P lies inside them, so "empty" is final), and a row its point violates is added until
 // the point satisfies every row.
-static std::optional<Eigen::VectorXd> point_beyond(const Eigen::MatrixXd& H,
+static std::optional<Eigen::VectorXd> point_beyond(const Eigen::MatrixXd& Ht,
                                                    const Eigen::VectorXd& center,
                                                    const Eigen::VectorXd& slack, Eigen::Index i,
                                                    double redundancy, double margin,
                                                    const std::vector<char>& state, char facet,
                                                    char redundant, std::size_t& n_ldps) {
-  const Eigen::Index m = H.rows();
-  // In y = x - centre: H y <= k - H centre = slack. The LDP's rows are written into storage
-  // kept per thread (a polytope's rows are posed several times each, for the same m).
-  thread_local Eigen::MatrixXd M;
-  thread_local Eigen::VectorXd d;
+  const Eigen::Index n = Ht.rows(), m = Ht.cols();
+  // In y = x - centre: H y <= k - H centre = slack. The LDP M y <= d is posed as the NNLS's
+  // columns E_j = [-M_j'; -d_j] (ldp::solve_ldp_columns), written from Ht = H' (contiguous
+  // columns) into storage kept per thread (a polytope's rows are posed several times each).
+  thread_local Eigen::MatrixXd E;
   thread_local std::vector<char> posed;
-  if (M.rows() != m || M.cols() != H.cols()) M.resize(m, H.cols());
-  d.resize(m);
+  if (E.rows() != n + 1 || E.cols() != m) E.resize(n + 1, m);
   posed.assign(static_cast<std::size_t>(m), 0);
   Eigen::Index rows = 0;
-  M.row(rows) = -H.row(i);
-  d[rows++] = -(slack[i] + redundancy);
+  E.col(rows).head(n) = Ht.col(i);  // -H_i y <= -(slack_i + redundancy)
+  E(n, rows++) = slack[i] + redundancy;
   auto rhs = [&](Eigen::Index j) { return slack[j] - std::min(margin, 0.5 * slack[j]); };
+  auto pose = [&](Eigen::Index j) {  // H_j y <= rhs(j)
+    E.col(rows).head(n) = -Ht.col(j);
+    E(n, rows++) = -rhs(j);
+  };
   for (Eigen::Index j = 0; j < m; ++j) {
     posed[static_cast<std::size_t>(j)] = j != i && state[static_cast<std::size_t>(j)] == facet;
-    if (!posed[static_cast<std::size_t>(j)]) continue;
-    M.row(rows) = H.row(j);
-    d[rows++] = rhs(j);
+    if (posed[static_cast<std::size_t>(j)]) pose(j);
   }
   for (;;) {
     ++n_ldps;
-    const ldp::LdpResult r =
-        ldp::solve_ldp(M.topRows(rows), d.head(rows), tol::kLdpFacetFeasibility);
+    const ldp::LdpResult r = ldp::solve_ldp_columns(E.leftCols(rows), tol::kLdpFacetFeasibility);
     if (r.status != ldp::LdpStatus::Optimal) return std::nullopt;
     Eigen::Index worst = -1;
     double worst_violation = tol::kLdpFacetFeasibility;
     for (Eigen::Index j = 0; j < m; ++j) {
       const std::size_t sj = static_cast<std::size_t>(j);
       if (j == i || posed[sj] || state[sj] == redundant) continue;
-      const double v = H.row(j).dot(r.u) - rhs(j);
+      const double v = Ht.col(j).dot(r.u) - rhs(j);
       if (v > worst_violation) {
         worst_violation = v;
         worst = j;
@@ -216,8 +216,7 @@ static std::optional<Eigen::VectorXd> point_beyond(const Eigen::MatrixXd& H,
     }
     if (worst < 0) return Eigen::VectorXd(center + r.u);
     posed[static_cast<std::size_t>(worst)] = 1;
-    M.row(rows) = H.row(worst);
-    d[rows++] = rhs(worst);
+    pose(worst);
   }
 }
 
@@ -233,11 +232,12 @@ static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
                           std::size_t& n_ldps, char unknown, char facet, char redundant) {
   const Eigen::Index m = H.rows();
   const Eigen::VectorXd slack = k - H * center;
+  const Eigen::MatrixXd Ht = H.transpose();  // the LDPs' rows as contiguous columns
   for (Eigen::Index i = 0; i < m; ++i) {
     const std::size_t si = static_cast<std::size_t>(i);
     if (state[si] != unknown) continue;
     std::optional<Eigen::VectorXd> x =
-        point_beyond(H, center, slack, i, redundancy, 0.0, state, facet, redundant, n_ldps);
+        point_beyond(Ht, center, slack, i, redundancy, 0.0, state, facet, redundant, n_ldps);
     if (!x) {
       state[si] = redundant;
       continue;
@@ -249,7 +249,7 @@ static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
     // at half the margin, still above tol::kMinFacetStep).
     const double deep = std::max(tol::kLdpFacetPointMargin, 0.5 * slack.minCoeff());
     for (double margin : {deep, tol::kLdpFacetPointMargin, 1e-2 * tol::kLdpFacetPointMargin}) {
-      if (auto inner = point_beyond(H, center, slack, i, redundancy, margin, state, facet,
+      if (auto inner = point_beyond(Ht, center, slack, i, redundancy, margin, state, facet,
                                     redundant, n_ldps)) {
         x = inner;
         break;
