@@ -176,7 +176,46 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active,
 
 KktPoint kkt_at(const ScaledMpqp& sp, const std::vector<int>& active,
                 const Eigen::VectorXd& theta) {
-  return kkt_at(sp, active_maps(sp, active), theta);
+  // active_maps' factorisation applied to the one right-hand side b_A(theta) instead of its
+  // 1 + n columns (then evaluated at [1; theta]): the same decisions, vectors instead of the
+  // nv x (1 + n) maps. The QR's storage is kept per thread.
+  const Eigen::Index nv = sp.n_vars(), a = static_cast<Eigen::Index>(active.size());
+  if (a == 0) {
+    ActiveMaps none;
+    none.independent = true;
+    none.Y = Eigen::MatrixXd::Zero(nv, 1 + sp.n_params());
+    none.Lam.resize(0, 1 + sp.n_params());
+    return kkt_at(sp, none, theta);
+  }
+  KktPoint out;
+  if (a > nv) return out;
+  thread_local Eigen::MatrixXd GAt;
+  thread_local Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+  GAt.resize(nv, a);
+  Eigen::VectorXd bA(a);
+  for (Eigen::Index r = 0; r < a; ++r) {
+    const int i = active[static_cast<std::size_t>(r)];
+    GAt.col(r) = sp.Ghat.row(i).transpose();
+    bA[r] = sp.w[i] + sp.S.row(i).dot(theta);
+  }
+  qr.setThreshold(sp.tol.rank_relative);
+  qr.compute(GAt);
+  if (qr.rank() < a) return out;
+  out.independent = true;
+  const auto R = qr.matrixQR().topLeftCorner(a, a).triangularView<Eigen::Upper>();
+  Eigen::VectorXd X = qr.colsPermutation().transpose() * bA;
+  R.transpose().solveInPlace(X);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(nv);
+  y.head(a) = X;
+  y.applyOnTheLeft(qr.householderQ());
+  R.solveInPlace(X);
+  out.lambda = -(qr.colsPermutation() * X);
+  out.z = sp.L_inv_t * y;
+  const double dual_scale = dual_zero_scale(sp);
+  const bool dual_ok = out.lambda.minCoeff() >= -sp.tol.dual * dual_scale;
+  const Eigen::VectorXd viol = sp.G * out.z - sp.w - sp.S * theta;
+  out.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= sp.tol.primal_feasibility);
+  return out;
 }
 
 KktPoint kkt_at(const ScaledMpqp& sp, const ActiveMaps& maps, const Eigen::VectorXd& theta) {

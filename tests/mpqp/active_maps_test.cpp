@@ -61,10 +61,25 @@ TEST(ActiveMaps, PivotedFactorisationMatchesTheClosedForms) {
   EXPECT_LT((maps.Lam + mu).cwiseAbs().maxCoeff(), 1e-10 * mu.cwiseAbs().maxCoeff());
   EXPECT_LT((GA * maps.Y - BA).cwiseAbs().maxCoeff(), 1e-10 * scale);
 
+  // kkt_at solves for b_A(theta) alone: the maps' values at theta, up to round-off.
+  std::uniform_real_distribution<double> box(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd theta(n);
+    for (int j = 0; j < n; ++j) theta[j] = box(rng);
+    const KktPoint direct = kkt_at(sp, active, theta);
+    const KktPoint from_maps = kkt_at(sp, maps, theta);
+    ASSERT_TRUE(direct.independent);
+    EXPECT_EQ(direct.optimal, from_maps.optimal);
+    EXPECT_LT((direct.z - from_maps.z).cwiseAbs().maxCoeff(), 1e-10 * scale);
+    EXPECT_LT((direct.lambda - from_maps.lambda).cwiseAbs().maxCoeff(),
+              1e-10 * mu.cwiseAbs().maxCoeff());
+  }
+
   // A dependent set (a row twice) is reported, not solved.
   MpQp dup = qp;
   dup.G.row(1) = 2.0 * qp.G.row(0);
   EXPECT_FALSE(active_maps(scale_mpqp(dup), {0, 1}).independent);
+  EXPECT_FALSE(kkt_at(scale_mpqp(dup), {0, 1}, Eigen::VectorXd::Zero(n)).independent);
 }
 
 // build_region keeps the region's maps for cross_facets (the QPs' warm starts): they must be
@@ -97,8 +112,15 @@ TEST(ActiveMaps, KeptByBuildRegionEqualTheRecomputedOnes) {
     const KktPoint again = kkt_at(sp, active, b.region.center);
     EXPECT_TRUE(kept.optimal);
     EXPECT_EQ(kept.optimal, again.optimal);
-    EXPECT_TRUE((kept.z.array() == again.z.array()).all());
-    EXPECT_TRUE((kept.lambda.array() == again.lambda.array()).all());
+    // kkt_at(sp, active, theta) factorises afresh and solves for b_A(theta) alone: equal up to
+    // round-off.
+    ASSERT_EQ(kept.z.size(), again.z.size());
+    ASSERT_EQ(kept.lambda.size(), again.lambda.size());
+    EXPECT_LT((kept.z - again.z).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + again.z.cwiseAbs().maxCoeff()));
+    if (again.lambda.size() > 0) {
+      EXPECT_LT((kept.lambda - again.lambda).cwiseAbs().maxCoeff(),
+                1e-12 * (1.0 + again.lambda.cwiseAbs().maxCoeff()));
+    }
     const std::vector<FacetCrossing> with = cross_facets(sp, b.region, &b.maps);
     const std::vector<FacetCrossing> without = cross_facets(sp, b.region);
     ASSERT_EQ(with.size(), without.size());
