@@ -18,7 +18,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Row j is hit first, alone, by the ray c + t d (t > 0): returns j, or -1 if the first hit is
 // shared by several rows (a lower-dimensional face) or no row is hit. `slack` = k - H c,
 // `rate` = H d. `first` (if given) is set to a row hit first, unique or not (-1: none).
-int first_hit(const Eigen::VectorXd& slack, const Eigen::VectorXd& rate, double redundancy,
+int first_hit(const Eigen::VectorXd& slack, const Eigen::Ref<const Eigen::VectorXd>& rate,
+              double redundancy,
               double& t_hit, Eigen::Index* first = nullptr) {
   double t1 = kInf, t2 = kInf;
   int j1 = -1;
@@ -173,7 +174,7 @@ bool has_interior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, ChebyshevB
 // centre, or nothing if there is none. The LDP is first posed over the rows known to be facets
 // only (P lies inside them, so "empty" is final), and a row its point violates is added until
 // the point satisfies every row.
-static std::optional<Eigen::VectorXd> point_beyond(const Eigen::MatrixXd& Ht,
+static std::optional<Eigen::VectorXd> point_beyond(const Eigen::Ref<const Eigen::MatrixXd>& Ht,
                                                    const Eigen::VectorXd& center,
                                                    const Eigen::VectorXd& slack, Eigen::Index i,
                                                    double redundancy, double margin,
@@ -232,7 +233,11 @@ static void facets_by_ldp(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
                           std::size_t& n_ldps, char unknown, char facet, char redundant) {
   const Eigen::Index m = H.rows();
   const Eigen::VectorXd slack = k - H * center;
-  const Eigen::MatrixXd Ht = H.transpose();  // the LDPs' rows as contiguous columns
+  // The LDPs' rows as contiguous columns, in storage kept per thread (grown, never shrunk).
+  thread_local Eigen::MatrixXd Ht_storage;
+  if (Ht_storage.rows() != H.cols() || Ht_storage.cols() < m) Ht_storage.resize(H.cols(), m);
+  auto Ht = Ht_storage.leftCols(m);
+  Ht = H.transpose();
   for (Eigen::Index i = 0; i < m; ++i) {
     const std::size_t si = static_cast<std::size_t>(i);
     if (state[si] != unknown) continue;
@@ -266,7 +271,13 @@ Facets find_facets(const Eigen::MatrixXd& H, const Eigen::VectorXd& k,
   const Eigen::Index m = H.rows();
   Facets out;
   const Eigen::VectorXd slack = k - H * center;
-  const Eigen::MatrixXd rates = H * H.transpose();  // column i: H d for the ray d = H_i'
+  // Column i: H d for the ray d = H_i'. In storage kept per thread (grown, never shrunk), and
+  // its columns passed to first_hit by reference: it was a fresh m x m matrix per polytope and
+  // a copied column per ray.
+  thread_local Eigen::MatrixXd rates_storage;
+  if (rates_storage.rows() < m) rates_storage.resize(m, m);
+  auto rates = rates_storage.topLeftCorner(m, m);
+  rates.noalias() = H * H.transpose();
   enum : char { kUnknown, kFacet, kRedundant };
   std::vector<char> state(static_cast<std::size_t>(m), kUnknown);
   std::vector<Eigen::VectorXd> point(static_cast<std::size_t>(m));
