@@ -6,9 +6,12 @@
 #include <vector>
 
 #include "common/tolerances.h"
+#include "mpqp/householder.h"
 
 namespace plcbc::dense_lp {
 namespace {
+
+using mpqp_detail::reflect;
 
 using SmallMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxVariables,
@@ -30,21 +33,6 @@ Workspace& workspace(Eigen::Index m) {
   }
   ws.in_working_set.assign(static_cast<std::size_t>(m), 0);
   return ws;
-}
-
-// x <- (I - tau v v') x for v = [1; essential] (length len), as Eigen's
-// applyHouseholderOnTheLeft computes it for a vector.
-void reflect(double* x, const double* essential, Eigen::Index len, double tau) {
-  if (len == 1) {
-    x[0] *= 1.0 - tau;
-    return;
-  }
-  if (tau == 0.0) return;
-  Eigen::Map<Eigen::VectorXd> tail(x + 1, len - 1);
-  const Eigen::Map<const Eigen::VectorXd> v(essential, len - 1);
-  const double s = tau * (x[0] + v.dot(tail));
-  x[0] -= s;
-  tail -= s * v;
 }
 
 }  // namespace

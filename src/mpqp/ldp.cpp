@@ -6,10 +6,13 @@
 #include <vector>
 
 #include "common/tolerances.h"
+#include "mpqp/householder.h"
 
 namespace plcbc::ldp {
 
 namespace {
+
+using mpqp_detail::reflect;
 
 // Per-thread storage reused by every LDP: the solver runs hundreds of thousands of them with at
 // most n + 1 working rows; allocating its vectors per call and per step was a sizeable part of
@@ -54,22 +57,6 @@ Workspace& workspace(Eigen::Index m, Eigen::Index n) {
 // reflectors so far are applied to it, and its own reflector (the step of Eigen's unblocked
 // Householder QR for column k) is applied to the right-hand side. O((n+1) k), against
 // O((n+1) k^2) for the QR from scratch.
-// x <- (I - tau v v') x for v = [1; essential] (length len), as Eigen's
-// applyHouseholderOnTheLeft computes it, written out: for vectors of a dozen entries its
-// general (matrix) path cost more than the arithmetic.
-void reflect(double* x, const double* essential, Eigen::Index len, double tau) {
-  if (len == 1) {
-    x[0] *= 1.0 - tau;
-    return;
-  }
-  if (tau == 0.0) return;
-  Eigen::Map<Eigen::VectorXd> tail(x + 1, len - 1);
-  const Eigen::Map<const Eigen::VectorXd> v(essential, len - 1);
-  const double s = tau * (x[0] + v.dot(tail));
-  x[0] -= s;
-  tail -= s * v;
-}
-
 void append_column(Workspace& ws, const Eigen::Ref<const Eigen::MatrixXd>& E, Eigen::Index j,
                    Eigen::Index k) {
   const Eigen::Index rows = E.rows();

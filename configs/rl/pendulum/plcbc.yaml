@@ -109,3 +109,6 @@ train:
 # DDPG with the same price (variants/ddpg-violation-cost.yaml, seeds 0-4): 33.8 +- 20.6
 # violations (52 / 50 / 22 / 15 / 30), last eval -127.6 +- 3.9: with the price for both, DDPG is
 # the safer learner (README).
+# The same without the filter (variants/plcbc-no-filter.yaml): 87 / 52 (seeds 0, 1; the
+# ablation), 301 (seed 2, stopped at 164 episodes: more than with the filter), 57 (seed 3, at
+# 170): the filter stays.
