@@ -24,7 +24,7 @@ struct BoxClip {
 
 /// The policy's mean before the final clip: lin alone without h; with h, lin + h(s, lin)
 /// (ResidualBase::Affine) or a + h(s, a) with a = clip(lin) (Applied), h with the parameters
-/// `which` (online, target or reference).
+/// `which` (online, target or reference); s in float (the batch's float copy), as h computes.
 torch::Tensor policy_mean(const PlcbcLearner& l, const FlatMlp* which, const torch::Tensor& s,
                           const torch::Tensor& lin, const BoxClip& clip) {
   if (!l.residual) return lin;
@@ -123,7 +123,7 @@ UpdateInfo update(PlcbcLearner& l) {
     const auto lin2 = target_action(l.actor, b.next_x, b.next_region, cfg.tau);
     const FlatMlp* h = l.residual ? &l.residual->target : nullptr;
     const BoxClip clip{c.box};
-    u2 = clip(policy_mean(l, h, b.next_state, lin2, clip));
+    u2 = clip(policy_mean(l, h, b.next_state_f, lin2, clip));
   }
   info.critic_loss = critic_step(c, b, critic_target(c, b, u2));
   if (!actor_due(c)) return info;
@@ -135,7 +135,7 @@ UpdateInfo update(PlcbcLearner& l) {
   const RegionSubset sub = gather_regions(a, b.region);
   const FlatMlp* h = l.residual ? &l.residual->net : nullptr;
   const BoxClip clip{c.box, cfg.clip_gradient == ClipGradient::Inward};
-  const auto mu = policy_mean(l, h, b.state, subset_action(sub, b.x), clip);
+  const auto mu = policy_mean(l, h, b.state_f, subset_action(sub, b.x), clip);
   const auto u = clip(mu);
   auto loss = actor_q_loss(c, b, u);
   if (cfg.kl_lambda > 0) {
@@ -143,7 +143,7 @@ UpdateInfo update(PlcbcLearner& l) {
     {
       torch::NoGradGuard no_grad;
       const FlatMlp* h_ref = l.residual ? &l.residual->reference : nullptr;
-      mu_old = policy_mean(l, h_ref, b.state, reference_action(a, sub, b.x), BoxClip{c.box});
+      mu_old = policy_mean(l, h_ref, b.state_f, reference_action(a, sub, b.x), BoxClip{c.box});
     }
     // KL(N(mu_old, S) || N(mu, S)) = sum_j (mu_j - mu_old_j)^2 / (2 sigma_j^2), exactly.
     const auto kl = ((mu - mu_old).square() * l.kl_inv_two_sigma2).sum(1).mean();
