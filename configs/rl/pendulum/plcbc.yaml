@@ -109,6 +109,9 @@ train:
 # DDPG with the same price (variants/ddpg-violation-cost.yaml, seeds 0-4): 33.8 +- 20.6
 # violations (52 / 50 / 22 / 15 / 30), last eval -127.6 +- 3.9: with the price for both, DDPG is
 # the safer learner (README).
+# Seeds 5-9 (out of sample, the same commands): this file 104.0 +- 114.3 violations (53 / 51 /
+# 50 / 264 / 102), last eval -123.7 +- 3.3, 0.0 per eval episode; session 7's form 219.4 +- 97.7,
+# -133.7 +- 37.1, 0.9 +- 0.5; DDPG 143.4 +- 88.2, -124.5 +- 2.6, 0.0.
 # The same without the filter (variants/plcbc-no-filter.yaml): 87 / 52 (seeds 0, 1; the
 # ablation), 301 (seed 2, stopped at 164 episodes: more than with the filter), 57 (seed 3, at
 # 170): the filter stays.
