@@ -19,8 +19,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // shared by several rows (a lower-dimensional face) or no row is hit. `slack` = k - H c,
 // `rate` = H d. `first` (if given) is set to a row hit first, unique or not (-1: none).
 int first_hit(const Eigen::VectorXd& slack, const Eigen::Ref<const Eigen::VectorXd>& rate,
-              double redundancy,
-              double& t_hit, Eigen::Index* first = nullptr) {
+              double redundancy, double& t_hit, Eigen::Index* first = nullptr) {
   double t1 = kInf, t2 = kInf;
   int j1 = -1;
   for (Eigen::Index j = 0; j < rate.size(); ++j) {

@@ -44,39 +44,63 @@ bool add_row(RawRows& rows, const Eigen::VectorXd& h, double k, RowTag tag, doub
 
 }  // namespace
 
-ActiveMaps active_maps(const ScaledMpqp& sp, const std::vector<int>& active) {
-  const Eigen::Index nv = sp.n_vars(), n = sp.n_params(),
-                     a = static_cast<Eigen::Index>(active.size());
-  ActiveMaps m;
+namespace {
+
+/// The equality-constrained KKT system of `active` for the right-hand sides B (a x k: one column
+/// per b_A, Eigen::MatrixXd for the maps' 1 + n columns, Eigen::VectorXd for one b_A(theta)):
+/// Y (nv x k) the scaled minimisers, Lam (a x k) the multipliers; false if Ghat_A has rank < a.
+/// One factorisation, Ghat_A' P = Q R (column pivoting), decides the rank and gives both:
+/// Ghat_A = P R' Q1', so y = Q1 R^{-T} P' b_A and lambda = -P R^{-1} R^{-T} P' b_A. Its storage
+/// is kept per thread.
+template <class Rhs>
+bool solve_active(const ScaledMpqp& sp, const std::vector<int>& active, const Rhs& B, Rhs& Y,
+                  Rhs& Lam) {
+  const Eigen::Index nv = sp.n_vars(), a = static_cast<Eigen::Index>(active.size());
   if (a == 0) {
-    m.independent = true;
-    m.Y = Eigen::MatrixXd::Zero(nv, 1 + n);
-    m.Lam.resize(0, 1 + n);
-    return m;
+    Y = Rhs::Zero(nv, B.cols());
+    Lam.resize(0, B.cols());
+    return true;
   }
-  if (a > nv) return m;
-  Eigen::MatrixXd GAt(nv, a), Bw(a, 1 + n);
+  if (a > nv) return false;
+  thread_local Eigen::MatrixXd GAt;
+  thread_local Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+  GAt.resize(nv, a);
+  for (Eigen::Index r = 0; r < a; ++r)
+    GAt.col(r) = sp.Ghat.row(active[static_cast<std::size_t>(r)]).transpose();
+  qr.setThreshold(sp.tol.rank_relative);
+  qr.compute(GAt);
+  if (qr.rank() < a) return false;
+  const auto R = qr.matrixQR().topLeftCorner(a, a).triangularView<Eigen::Upper>();
+  Rhs X = qr.colsPermutation().transpose() * B;
+  R.transpose().solveInPlace(X);
+  Y = Rhs::Zero(nv, B.cols());
+  Y.topRows(a) = X;
+  Y.applyOnTheLeft(qr.householderQ());
+  R.solveInPlace(X);
+  Lam = -(qr.colsPermutation() * X);
+  return true;
+}
+
+/// KKT point at theta from its z and lambda: optimal when the multipliers are >= 0 and z
+/// satisfies every row, within the solver's tolerances.
+void judge_optimal(const ScaledMpqp& sp, const Eigen::VectorXd& theta, KktPoint& p);
+
+}  // namespace
+
+ActiveMaps active_maps(const ScaledMpqp& sp, const std::vector<int>& active) {
+  const Eigen::Index n = sp.n_params(), a = static_cast<Eigen::Index>(active.size());
+  Eigen::MatrixXd Bw(a, 1 + n);
   for (Eigen::Index r = 0; r < a; ++r) {
     const int i = active[static_cast<std::size_t>(r)];
-    GAt.col(r) = sp.Ghat.row(i).transpose();
     Bw(r, 0) = sp.w[i];
     Bw.row(r).tail(n) = sp.S.row(i);
   }
-  // One factorisation, Ghat_A' P = Q R (column pivoting), decides the rank and gives the maps:
-  // Ghat_A = P R' Q1', so y = Q1 R^{-T} P' b_A and lambda = -P R^{-1} R^{-T} P' b_A.
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(GAt);
-  qr.setThreshold(sp.tol.rank_relative);
-  if (qr.rank() < a) return m;
-  const auto R = qr.matrixQR().topLeftCorner(a, a).triangularView<Eigen::Upper>();
-  Eigen::MatrixXd X = qr.colsPermutation().transpose() * Bw;
-  R.transpose().solveInPlace(X);
-  m.Y.resize(nv, 1 + n);
-  m.Y.topRows(a) = X;
-  m.Y.bottomRows(nv - a).setZero();
-  m.Y.applyOnTheLeft(qr.householderQ());
-  R.solveInPlace(X);
-  m.Lam = -(qr.colsPermutation() * X);
-  m.independent = true;
+  ActiveMaps m;
+  m.independent = solve_active(sp, active, Bw, m.Y, m.Lam);
+  if (!m.independent) {
+    m.Y.resize(0, 0);
+    m.Lam.resize(0, 0);
+  }
   return m;
 }
 
@@ -176,45 +200,20 @@ BuildResult build_region(const ScaledMpqp& sp, const std::vector<int>& active,
 
 KktPoint kkt_at(const ScaledMpqp& sp, const std::vector<int>& active,
                 const Eigen::VectorXd& theta) {
-  // active_maps' factorisation applied to the one right-hand side b_A(theta) instead of its
-  // 1 + n columns (then evaluated at [1; theta]): the same decisions, vectors instead of the
-  // nv x (1 + n) maps. The QR's storage is kept per thread.
-  const Eigen::Index nv = sp.n_vars(), a = static_cast<Eigen::Index>(active.size());
-  if (a == 0) {
-    ActiveMaps none;
-    none.independent = true;
-    none.Y = Eigen::MatrixXd::Zero(nv, 1 + sp.n_params());
-    none.Lam.resize(0, 1 + sp.n_params());
-    return kkt_at(sp, none, theta);
-  }
-  KktPoint out;
-  if (a > nv) return out;
-  thread_local Eigen::MatrixXd GAt;
-  thread_local Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
-  GAt.resize(nv, a);
+  // active_maps' solve for the one right-hand side b_A(theta) instead of its 1 + n columns
+  // (then evaluated at [1; theta]): the same decisions, vectors instead of the nv x (1 + n) maps.
+  const Eigen::Index a = static_cast<Eigen::Index>(active.size());
   Eigen::VectorXd bA(a);
   for (Eigen::Index r = 0; r < a; ++r) {
     const int i = active[static_cast<std::size_t>(r)];
-    GAt.col(r) = sp.Ghat.row(i).transpose();
     bA[r] = sp.w[i] + sp.S.row(i).dot(theta);
   }
-  qr.setThreshold(sp.tol.rank_relative);
-  qr.compute(GAt);
-  if (qr.rank() < a) return out;
+  KktPoint out;
+  Eigen::VectorXd y;
+  if (!solve_active(sp, active, bA, y, out.lambda)) return KktPoint{};
   out.independent = true;
-  const auto R = qr.matrixQR().topLeftCorner(a, a).triangularView<Eigen::Upper>();
-  Eigen::VectorXd X = qr.colsPermutation().transpose() * bA;
-  R.transpose().solveInPlace(X);
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(nv);
-  y.head(a) = X;
-  y.applyOnTheLeft(qr.householderQ());
-  R.solveInPlace(X);
-  out.lambda = -(qr.colsPermutation() * X);
   out.z = sp.L_inv_t * y;
-  const double dual_scale = dual_zero_scale(sp);
-  const bool dual_ok = out.lambda.minCoeff() >= -sp.tol.dual * dual_scale;
-  const Eigen::VectorXd viol = sp.G * out.z - sp.w - sp.S * theta;
-  out.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= sp.tol.primal_feasibility);
+  judge_optimal(sp, theta, out);
   return out;
 }
 
@@ -226,11 +225,17 @@ KktPoint kkt_at(const ScaledMpqp& sp, const ActiveMaps& maps, const Eigen::Vecto
   one_theta << 1.0, theta;
   out.z = sp.L_inv_t * (maps.Y * one_theta);
   out.lambda = maps.Lam * one_theta;
-  const double dual_scale = dual_zero_scale(sp);
-  const bool dual_ok = out.lambda.size() == 0 || out.lambda.minCoeff() >= -sp.tol.dual * dual_scale;
-  const Eigen::VectorXd viol = sp.G * out.z - sp.w - sp.S * theta;
-  out.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= sp.tol.primal_feasibility);
+  judge_optimal(sp, theta, out);
   return out;
 }
+
+namespace {
+void judge_optimal(const ScaledMpqp& sp, const Eigen::VectorXd& theta, KktPoint& p) {
+  const bool dual_ok =
+      p.lambda.size() == 0 || p.lambda.minCoeff() >= -sp.tol.dual * dual_zero_scale(sp);
+  const Eigen::VectorXd viol = sp.G * p.z - sp.w - sp.S * theta;
+  p.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= sp.tol.primal_feasibility);
+}
+}  // namespace
 
 }  // namespace plcbc

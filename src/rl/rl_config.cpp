@@ -248,6 +248,8 @@ void validate(const TrainConfig& c) {
   require(c.checkpoint_every >= 1, "train.checkpoint_every", "must be >= 1");
   require(std::isfinite(c.filter_box_scale) && c.filter_box_scale > 0, "train.filter_box_scale",
           "must be finite and > 0");
+  require(c.filter_box_scale == 1.0 || c.filter_box, "train.filter_box_scale",
+          "scales the filter's box: it needs train.filter_box: true");
   require(std::isfinite(c.violation_cost) && c.violation_cost >= 0, "train.violation_cost",
           "must be finite and >= 0");
   require(o.hidden >= 1, "off_policy.hidden", "must be >= 1");

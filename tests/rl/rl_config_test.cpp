@@ -93,6 +93,11 @@ TEST(RlConfig, ValidateRejectsOutOfRange) {
     c.filter_box_scale = bad;
     EXPECT_THROW(validate(c), InputError) << bad;
   }
+  c = TrainConfig{};
+  c.filter_box_scale = 2.0;  // without the box there is nothing to scale
+  EXPECT_THROW(validate(c), InputError);
+  c.filter_box = true;
+  validate(c);
 }
 
 TEST(RlConfig, ResolvedYamlRoundTrips) {
