@@ -35,6 +35,10 @@ torch::Tensor clip_box(const ActionBox& box, const torch::Tensor& u) {
   return torch::max(torch::min(u.to(torch::kDouble), box.high_t), box.low_t);
 }
 
+Eigen::VectorXd clip_box(const ActionBox& box, const Eigen::VectorXd& u) {
+  return u.cwiseMin(box.high).cwiseMax(box.low);
+}
+
 namespace {
 struct InwardClip : torch::autograd::Function<InwardClip> {
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& u,
@@ -82,7 +86,7 @@ Eigen::VectorXd explore(OffPolicyCore& c, const Eigen::VectorXd& u) {
     return e;
   }
   for (int64_t j = 0; j < c.m; ++j) e[j] = u[j] + b.noise_scale[j] * gaussian(c.rng);
-  return e.cwiseMax(b.low).cwiseMin(b.high);
+  return clip_box(b, e);
 }
 
 torch::Tensor critic_target(OffPolicyCore& c, const Batch& b, const torch::Tensor& u2_in) {

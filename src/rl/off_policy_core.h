@@ -25,8 +25,10 @@ struct ActionBox {
 /// InputError naming `who` unless the box is finite and non-empty.
 ActionBox make_action_box(const Eigen::VectorXd& low, const Eigen::VectorXd& high,
                           double noise_std, const std::string& who);
-/// The one clip rule of the learners: componentwise into [low, high].
+/// The one clip rule of the learners: componentwise into [low, high] (batched, and for one
+/// action).
 torch::Tensor clip_box(const ActionBox& box, const torch::Tensor& u);
+Eigen::VectorXd clip_box(const ActionBox& box, const Eigen::VectorXd& u);
 /// The same value as clip_box, with a gradient that also crosses a saturated component when a
 /// descent step would move it back into the box (the gradient pushes it inward); a saturated
 /// component pushed further out gets none, so it does not run away from the box.

@@ -97,12 +97,18 @@ Observation observe(PlcbcLearner& l, const Env& env, const Eigen::VectorXd& obs)
 }
 
 Eigen::VectorXd actor_action(PlcbcLearner& l, const Observation& o) {
-  torch::NoGradGuard no_grad;
-  const auto lin = l.actor.net->action_for_region(to_row(o.x),
-                                                  torch::full({1}, o.region, torch::kLong));
-  const FlatMlp* h = l.residual ? &l.residual->net : nullptr;
-  const BoxClip clip{l.core.box};
-  return to_eigen(clip(policy_mean(l, h, to_row(o.obs), lin, clip)));
+  Eigen::VectorXd lin;
+  {
+    torch::NoGradGuard no_grad;
+    lin = to_eigen(l.actor.net->action_for_region(to_row(o.x),
+                                                  torch::full({1}, o.region, torch::kLong)));
+  }
+  const ActionBox& box = l.core.box;
+  if (!l.residual) return clip_box(box, lin);
+  // policy_mean for one state, h in Eigen (acting calls it every env step).
+  const Eigen::VectorXd base =
+      l.core.cfg.residual_base == ResidualBase::Applied ? clip_box(box, lin) : lin;
+  return clip_box(box, base + residual_act(*l.residual, o.obs, base));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -24,6 +24,12 @@ torch::Tensor residual_forward(const FlatMlp& net, const torch::Tensor& params,
   return mlp_forward(net, params, in).to(torch::kDouble);
 }
 
+Eigen::VectorXd residual_act(const Residual& r, const Eigen::VectorXd& s, const Eigen::VectorXd& mu) {
+  Eigen::VectorXf in(s.size() + mu.size());
+  in << s.cast<float>(), mu.cast<float>();
+  return mlp_forward_one(r.net, in).cast<double>();
+}
+
 void save_residual(torch::serialize::OutputArchive& ar, const Residual& r) {
   save_mlp(ar, "residual", r.net);
   save_mlp(ar, "residual_target", r.target);

@@ -28,6 +28,9 @@ Residual make_residual(int64_t s_size, int64_t m, int hidden, double lr);
 torch::Tensor residual_forward(const FlatMlp& net, const torch::Tensor& params,
                                const torch::Tensor& s, const torch::Tensor& mu);
 
+/// h(s, mu) with the online parameters for ONE state, as acting needs it (mlp_forward_one).
+Eigen::VectorXd residual_act(const Residual& r, const Eigen::VectorXd& s, const Eigen::VectorXd& mu);
+
 void save_residual(torch::serialize::OutputArchive& ar, const Residual& r);
 void load_residual(torch::serialize::InputArchive& ar, Residual& r);
 

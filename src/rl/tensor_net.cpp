@@ -43,6 +43,25 @@ torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& params, const
   return h;
 }
 
+Eigen::VectorXf mlp_forward_one(const FlatMlp& net, const Eigen::VectorXf& x) {
+  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const torch::Tensor flat = net.flat.detach().contiguous();
+  const float* p = flat.data_ptr<float>();
+  Eigen::VectorXf h = x;
+  const std::size_t layers = net.sizes.size() - 1;
+  for (std::size_t l = 0; l < layers; ++l) {
+    const int64_t in = net.sizes[l], out = net.sizes[l + 1];
+    if (h.size() != in) throw InputError("mlp: input size differs from the network's");
+    const Eigen::Map<const RowMajor> w(p, out, in);
+    const Eigen::Map<const Eigen::VectorXf> b(p + out * in, out);
+    p += out * (in + 1);
+    Eigen::VectorXf next = w * h + b;
+    if (l + 1 < layers) next = next.cwiseMax(0.0f);
+    h = std::move(next);
+  }
+  return h;
+}
+
 AdamState make_adam(const std::vector<torch::Tensor>& params, double lr) {
   AdamState o;
   o.lr = lr;

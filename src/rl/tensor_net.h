@@ -2,6 +2,7 @@
 #include <torch/serialize/archive.h>
 #include <torch/types.h>
 
+#include <Eigen/Dense>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,6 +28,10 @@ torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& params, const
 inline torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& x) {
   return mlp_forward(net, net.flat, x);
 }
+/// The same MLP on ONE input, in Eigen on the float parameters in place (no tensors, no
+/// autograd): acting calls a network once per env step, where torch's per-op dispatch costs
+/// more than the arithmetic. Equal to mlp_forward up to float round-off (summation order).
+Eigen::VectorXf mlp_forward_one(const FlatMlp& net, const Eigen::VectorXf& x);
 
 /// Adam (Kingma & Ba; PyTorch's update without weight decay or amsgrad) over a list of tensors.
 struct AdamState {

@@ -201,6 +201,38 @@ TEST(OffPolicyUpdate, ResidualStaysFrozenUntilItsStartUpdate) {
   EXPECT_GT(moved(), 1e-5);  // update 2: h's first Adam step
 }
 
+// Acting evaluates h on one state in Eigen (mlp_forward_one); the update evaluates it batched in
+// torch. Both are the same float32 network, so they agree to float round-off: on a random
+// 16-64-64-4 MLP, and in the action of a learner whose h has a random (nonzero) output layer.
+TEST(OffPolicyUpdate, OneStateForwardEqualsTheBatchedOneToFloatRoundOff) {
+  torch::manual_seed(11);
+  const FlatMlp net = make_mlp({16, 64, 64, 4});
+  const auto x = torch::randn({1, 16}, torch::kFloat);
+  const Eigen::VectorXf xe = Eigen::Map<const Eigen::VectorXf>(x.data_ptr<float>(), 16);
+  const Eigen::VectorXf one = mlp_forward_one(net, xe);
+  const auto batched = mlp_forward(net, x).detach();
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(one[j], batched[0][j].item<float>(), 1e-5f) << j;
+
+  TinyCase c(/*a=*/1.0, /*kl_lambda=*/0.0, /*policy_offset=*/0.0, [](OffPolicyConfig& cfg) {
+    cfg.residual_hidden = 8;
+    cfg.residual_base = ResidualBase::Applied;
+  });
+  auto& h = c.l.residual->net.flat;
+  {
+    torch::NoGradGuard no_grad;
+    h.narrow(0, h.numel() - 9, 9).uniform_(-1.0, 1.0);  // the output layer (8 weights, a bias)
+  }
+  Observation o;
+  o.x = c.x;
+  o.obs = Eigen::Vector3d(std::cos(c.x[0]), std::sin(c.x[0]), c.x[1]);  // h's (the critic's) state
+  o.region = c.r;
+  const auto s = to_row(o.obs), base = torch::full({1, 1}, 0.5, torch::kDouble);  // u = 0.5
+  const double by_torch =
+      clip_box(c.l.core.box, base + residual_forward(c.l.residual->net, h, s, base)).item<double>();
+  EXPECT_NE(by_torch, 0.5);  // h acts
+  EXPECT_NEAR(actor_action(c.l, o)[0], by_torch, 1e-6);
+}
+
 // clip_box_inward: the clip's value; the gradient of an inside component as is; a saturated
 // component's gradient only when a descent step (-grad) moves it back into the box.
 TEST(OffPolicyUpdate, InwardClipPassesOnlyGradientsThatBringASaturatedActionBack) {
