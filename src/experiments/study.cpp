@@ -86,7 +86,7 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
                         {"plcbc", {"plcbc", "plcbc-no-residual"},
                          {"plcbc", "plcbc-no-violation-cost"}, {"plcbc", "plcbc-affine-residual"},
                          {"plcbc", "plcbc-no-filter"}, {"plcbc", "plcbc-observation-critic"},
-                         "ddpg", {"ddpg", "ddpg-filter"}, {"ddpg", "ddpg-violation-cost"}, "td3",
+                         {"plcbc", "plcbc-plain-clip"}, "ddpg", {"ddpg", "ddpg-filter"}, {"ddpg", "ddpg-violation-cost"}, "td3",
                          {"td3", "td3-filter"}},
                         {0.0}, seeds));
     out.back().figure = "ablation_pendulum.png";

@@ -24,14 +24,15 @@ TEST(Study, PaperSettings) {
   EXPECT_EQ(s[1].runs[0].episodes, 300);
   EXPECT_EQ(s[2].runs.size(), 2u * 3 * 2);  // mpc, plcbc x 3 mass errors x 2 seeds
   EXPECT_EQ(s[3].runs.size(), 5u * 2);
-  // The ablation: PLCBC and five variants; DDPG with and without the filter and the price on
+  // The ablation: PLCBC and six variants; DDPG with and without the filter and the price on
   // violations; TD3 with and without the filter.
-  EXPECT_EQ(s[4].runs.size(), 11u * 2);
+  EXPECT_EQ(s[4].runs.size(), 12u * 2);
   EXPECT_EQ(s[4].runs[2].series(false), "plcbc-no-residual");
   EXPECT_EQ(s[4].runs[2].algo, "plcbc");
   EXPECT_EQ(s[4].runs[4].series(false), "plcbc-no-violation-cost");
-  EXPECT_EQ(s[4].runs[16].series(false), "ddpg-violation-cost");
-  EXPECT_EQ(s[4].runs[16].algo, "ddpg");
+  EXPECT_EQ(s[4].runs[12].series(false), "plcbc-plain-clip");
+  EXPECT_EQ(s[4].runs[18].series(false), "ddpg-violation-cost");
+  EXPECT_EQ(s[4].runs[18].algo, "ddpg");
   // The quadcopter ablation: PLCBC and two filter variants, DDPG and TD3 with and without it.
   EXPECT_EQ(s[5].runs.size(), 7u * 2);
   EXPECT_EQ(s[5].runs[0].episodes, 300);

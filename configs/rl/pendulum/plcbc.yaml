@@ -47,10 +47,11 @@ off_policy:
   critic_input: mpc_parameter
   residual_hidden: 64        # session 8, below
   residual_base: applied
-  residual_start: 10000
+  residual_start: 3000       # session 9, at the end (session 8: 10000)
+  clip_gradient: inward      # session 9, at the end
 train:
   safety_filter: true
-  violation_cost: 30         # session 8, below
+  violation_cost: 50         # session 9, at the end (session 8: 30)
 # Session 6 (seeds 0-4, 200 episodes, law out/pendulum5/laws; final training return, eval
 # after 10 / 20, last eval, violations per run, training episodes after 20 that hang at the
 # bottom all episode (return < -1,500); this file: -230 +- 155, -209 +- 98 / -139 +- 45,
@@ -115,3 +116,30 @@ train:
 # The same without the filter (variants/plcbc-no-filter.yaml): 87 / 52 (seeds 0, 1; the
 # ablation), 301 (seed 2, stopped at 164 episodes: more than with the filter), 57 (seed 3, at
 # 170): the filter stays.
+# Session 9 (seeds 0-4, 200 episodes, law out/pendulum/laws/pendulum.bin; eval after 10 / 20,
+# last eval, violations per run, the last policy's violations per eval episode; the session-8
+# form of this file: -333 +- 351 / -207 +- 234, -121.1 +- 0.9, 125 +- 60, 0.0). Its violations
+# come from episodes 10-60: the affine laws' swing-up overshoots (the noise-free policy reaches
+# |thetadot| = 8 about once an episode between episodes 30 and 50) and, when h starts, a few
+# episodes spin. Each row changes the session-8 form as stated:
+#   clip_gradient inward:               -187 +- 61 / -150 +- 75, -120.9 +- 0.5, 109 +- 76, 0.2
+#   inward, h start 0:                  -197 +- 48 / -813 +- 509, -134.8 +- 30.2, 283 +- 218
+#                                       (four seeds spin in episodes 10-30, then none)
+#   inward, h start 2000:               violations 93 +- 28
+#   inward, h start 3000:               -187 +- 61 / -184 +- 135, -129.7 +- 20.5, 62 +- 42
+#   inward, h start 5000:               violations 75 +- 53
+#   inward, start 3000, price 50 (chosen): -187 +- 61 / -174 +- 141, -122.9 +- 1.2,
+#                                       43 +- 17 (62 / 34 / 32 / 34 / 53), 0.0; none after
+#                                       episode 70 in any seed
+#   inward, start 3000, price 100:      violations 56 +- 27, last -124.2 +- 1.8
+#   inward, start 5000, price 50:       violations 78 +- 50
+#   inward, start 3000, kl_lambda 3:    violations 414 +- 350 (the affine laws learn slower and
+#                                       h spins longer)
+#   inward, start 3000, noise_std 0.05: violations 114 +- 88
+#   TD3's core for PLCBC (two critics, policy delay 2, target smoothing; h start 5000 actor
+#     updates, the same episode): -798 +- 173 / -215 +- 142, -126.3 +- 14.5, 122 +- 79
+#   a bounded h (h = b tanh(MLP), b = 0.25 or 0.5 of the half range; inward, start 0 or 10000):
+#     134-169 violations per run: the bound also limits the braking h learns; not kept
+# Seeds 5-9 (out of sample, the same commands) for the chosen form: violations 75 +- 80 (8 / 37 /
+# 97 / 175 / 60), last eval -127.4 +- 13.9, after 20 episodes -122.5 +- 1.1; the session-8 form
+# there: 104 +- 114; DDPG: 143 +- 88.
