@@ -41,3 +41,7 @@ train:
 # evaluations are -542.2 / -542.2 (0 violations; h is held at zero by the KL term like the
 # regions); with kl_lambda 1 (stopped at 160 episodes) they wander between -539 and -556 and
 # stand at -545.6 / -544.9, below the MPC. Not taken.
+# Session 9: h around the applied action with the regions held less (kl_lambda 3), h from actor
+# update 3,000 at residual_lr 3e-4 (seed 0, 300 episodes, law as above): the evaluations fall to
+# -545 in the first 30 episodes and stay below the MPC (-542.1 .. -543.8; last -543.0), no
+# violation. Not taken.
