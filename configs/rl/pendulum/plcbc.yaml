@@ -143,3 +143,10 @@ train:
 # Seeds 5-9 (out of sample, the same commands) for the chosen form: violations 75 +- 80 (8 / 37 /
 # 97 / 175 / 60), last eval -127.4 +- 13.9, after 20 episodes -122.5 +- 1.1; the session-8 form
 # there: 104 +- 114; DDPG: 143 +- 88.
+# The screening above ran partly on the build before acting with h moved to Eigen (float
+# round-off; the runs are chaotic in it). The study's own runs with this file (plcbc reproduce
+# pendulum --seeds 5 --out out/pendulum, README): -187 +- 61 / -174 +- 141, -122.4 +- 1.0,
+# 46.4 +- 9.9 violations (54 / 48 / 35 / 42 / 53), 0.0 per eval episode. Seeds 2-4 of two
+# ablation variants (plcbc train ... --variant V, with the ablation's seeds 0 and 1):
+# plcbc-plain-clip 183.6 +- 262.1 (72 / 11 / 42 / 284 / 509), plcbc-no-filter 79.8 +- 84.2
+# (48 / 49 / 64 / 38 / 200).
