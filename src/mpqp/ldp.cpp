@@ -231,17 +231,12 @@ LdpResult solve_nnls(Workspace& ws, const Eigen::Ref<const Eigen::MatrixXd>& E,
 LdpResult solve_ldp(const Eigen::Ref<const Eigen::MatrixXd>& M,
                     const Eigen::Ref<const Eigen::VectorXd>& d, double feasibility) {
   const Eigen::Index m = M.rows(), n = M.cols();
-  if (m == 0) {
-    LdpResult out;
-    out.status = LdpStatus::Optimal;
-    out.u = Eigen::VectorXd::Zero(n);
-    return out;
-  }
-  Workspace& ws = workspace(m, n);
-  auto E = ws.E.leftCols(m);
+  // E = [-M'; -d'] in the thread's workspace; solve_ldp_columns asks for the same workspace
+  // again, which then keeps it as it is (same n, enough columns).
+  auto E = workspace(m, n).E.leftCols(m);
   E.topRows(n) = -M.transpose();
   E.row(n) = -d.transpose();
-  return solve_nnls(ws, E, feasibility);
+  return solve_ldp_columns(E, feasibility);
 }
 
 LdpResult solve_ldp_columns(const Eigen::Ref<const Eigen::MatrixXd>& E, double feasibility) {

@@ -83,7 +83,12 @@ bool solve_active(const ScaledMpqp& sp, const std::vector<int>& active, const Rh
 
 /// KKT point at theta from its z and lambda: optimal when the multipliers are >= 0 and z
 /// satisfies every row, within the solver's tolerances.
-void judge_optimal(const ScaledMpqp& sp, const Eigen::VectorXd& theta, KktPoint& p);
+void judge_optimal(const ScaledMpqp& sp, const Eigen::VectorXd& theta, KktPoint& p) {
+  const bool dual_ok =
+      p.lambda.size() == 0 || p.lambda.minCoeff() >= -sp.tol.dual * dual_zero_scale(sp);
+  const Eigen::VectorXd viol = sp.G * p.z - sp.w - sp.S * theta;
+  p.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= sp.tol.primal_feasibility);
+}
 
 }  // namespace
 
@@ -228,14 +233,5 @@ KktPoint kkt_at(const ScaledMpqp& sp, const ActiveMaps& maps, const Eigen::Vecto
   judge_optimal(sp, theta, out);
   return out;
 }
-
-namespace {
-void judge_optimal(const ScaledMpqp& sp, const Eigen::VectorXd& theta, KktPoint& p) {
-  const bool dual_ok =
-      p.lambda.size() == 0 || p.lambda.minCoeff() >= -sp.tol.dual * dual_zero_scale(sp);
-  const Eigen::VectorXd viol = sp.G * p.z - sp.w - sp.S * theta;
-  p.optimal = dual_ok && (viol.size() == 0 || viol.maxCoeff() <= sp.tol.primal_feasibility);
-}
-}  // namespace
 
 }  // namespace plcbc
