@@ -86,8 +86,8 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
                         {"plcbc", {"plcbc", "plcbc-no-residual"},
                          {"plcbc", "plcbc-no-violation-cost"}, {"plcbc", "plcbc-affine-residual"},
                          {"plcbc", "plcbc-no-filter"}, {"plcbc", "plcbc-observation-critic"},
-                         {"plcbc", "plcbc-plain-clip"}, "ddpg", {"ddpg", "ddpg-filter"}, {"ddpg", "ddpg-violation-cost"}, "td3",
-                         {"td3", "td3-filter"}},
+                         {"plcbc", "plcbc-plain-clip"}, "ddpg", {"ddpg", "ddpg-filter"},
+                         {"ddpg", "ddpg-violation-cost"}, "td3", {"td3", "td3-filter"}},
                         {0.0}, seeds));
     out.back().figure = "ablation_pendulum.png";
     out.back().title = "Pendulum ablation: the parts of PLCBC and the safety filter";

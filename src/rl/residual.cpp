@@ -24,7 +24,8 @@ torch::Tensor residual_forward(const FlatMlp& net, const torch::Tensor& params,
   return mlp_forward(net, params, in).to(torch::kDouble);
 }
 
-Eigen::VectorXd residual_act(const Residual& r, const Eigen::VectorXd& s, const Eigen::VectorXd& mu) {
+Eigen::VectorXd residual_act(const Residual& r, const Eigen::VectorXd& s,
+                             const Eigen::VectorXd& mu) {
   Eigen::VectorXf in(s.size() + mu.size());
   in << s.cast<float>(), mu.cast<float>();
   return mlp_forward_one(r.net, in).cast<double>();

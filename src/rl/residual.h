@@ -29,7 +29,8 @@ torch::Tensor residual_forward(const FlatMlp& net, const torch::Tensor& params,
                                const torch::Tensor& s, const torch::Tensor& mu);
 
 /// h(s, mu) with the online parameters for ONE state, as acting needs it (mlp_forward_one).
-Eigen::VectorXd residual_act(const Residual& r, const Eigen::VectorXd& s, const Eigen::VectorXd& mu);
+Eigen::VectorXd residual_act(const Residual& r, const Eigen::VectorXd& s,
+                             const Eigen::VectorXd& mu);
 
 void save_residual(torch::serialize::OutputArchive& ar, const Residual& r);
 void load_residual(torch::serialize::InputArchive& ar, Residual& r);

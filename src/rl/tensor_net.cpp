@@ -45,13 +45,14 @@ torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& params, const
 
 Eigen::VectorXf mlp_forward_one(const FlatMlp& net, const Eigen::VectorXf& x) {
   using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  const torch::Tensor flat = net.flat.detach().contiguous();
-  const float* p = flat.data_ptr<float>();
+  if (x.size() != net.sizes.front()) throw InputError("mlp: input size differs from the network's");
+  // The parameters in place: flat is one contiguous float tensor (make_mlp), written in place by
+  // every update, so no tensor op (not even a detach) is needed per call.
+  const float* p = net.flat.data_ptr<float>();
   Eigen::VectorXf h = x;
   const std::size_t layers = net.sizes.size() - 1;
   for (std::size_t l = 0; l < layers; ++l) {
     const int64_t in = net.sizes[l], out = net.sizes[l + 1];
-    if (h.size() != in) throw InputError("mlp: input size differs from the network's");
     const Eigen::Map<const RowMajor> w(p, out, in);
     const Eigen::Map<const Eigen::VectorXf> b(p + out * in, out);
     p += out * (in + 1);
