@@ -70,18 +70,39 @@ inline int clp_solve(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const E
     cu[j] = clp(col_hi[j]);
     obj[j] = c[j];
   }
-  ClpSimplex model;
-  model.setLogLevel(0);
-  model.messageHandler()->setLogLevel(0);
-  model.loadProblem(n, m, start.data(), index.data(), value.data(), cl.data(), cu.data(),
-                    obj.data(), rl.data(), ru.data());
-  model.primal();
-  if (!model.isProvenOptimal() && !model.isProvenPrimalInfeasible()) model.dual();
-  if (model.isProvenOptimal()) {
-    v = Eigen::Map<const Eigen::VectorXd>(model.primalColumnSolution(), n);
-    return 0;
+  // CLP's scaled simplex can stop at a vertex that is not optimal on these small, nearly
+  // degenerate LPs: on double_integrator_n5 it gave the Chebyshev LP of regions {0} and {1}
+  // radius 0 (primal and dual alike) where the radius is 0.53, and the oracle lost both regions.
+  // Unscaled, and through initialSolve(), it finds 0.53. So every LP is solved both ways from
+  // scratch and the better optimum is kept.
+  bool optimal = false, infeasible = false;
+  double best = kInf;
+  for (const bool unscaled : {false, true}) {
+    ClpSimplex model;
+    model.setLogLevel(0);
+    model.messageHandler()->setLogLevel(0);
+    model.loadProblem(n, m, start.data(), index.data(), value.data(), cl.data(), cu.data(),
+                      obj.data(), rl.data(), ru.data());
+    if (unscaled) {
+      model.scaling(0);
+      model.primal();
+      if (!model.isProvenOptimal() && !model.isProvenPrimalInfeasible()) model.dual();
+    } else {
+      model.initialSolve();
+    }
+    if (model.isProvenOptimal()) {
+      const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(model.primalColumnSolution(), n);
+      if (!optimal || c.dot(w) < best) {
+        v = w;
+        best = c.dot(w);
+      }
+      optimal = true;
+    } else if (model.isProvenPrimalInfeasible()) {
+      infeasible = true;
+    }
   }
-  return model.isProvenPrimalInfeasible() ? 1 : 2;
+  if (optimal) return 0;  // a feasible point found by either is a proof of feasibility
+  return infeasible ? 1 : 2;
 }
 
 }  // namespace oracle_detail

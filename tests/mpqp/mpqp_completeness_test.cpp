@@ -153,23 +153,27 @@ TEST(MpqpCompleteness, HeldOutMassSpringOneInputHasEveryOracleRegion) {
   }
 }
 
-// The shipped pendulum law (configs/pendulum_n3.yaml, the main job's) has exactly the oracle's
-// regions: the same active sets, none missing, none extra. The oracle shares no code with the
-// solver (tests/mpqp/brute_force_oracle.h). (traffic_n3 takes a minute to enumerate; on
-// double_integrator_n5 the oracle's own Chebyshev LP reports radius 0 for the law's regions {0}
-// and {1}, whose radius is about 0.52 by sampling: an oracle defect, docs/mpqp.md.)
-TEST(MpqpCompleteness, ShippedPendulumLawHasExactlyTheOracleRegions) {
-  const MpQp qp =
-      condense(load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/pendulum_n3.yaml"));
-  MpqpSettings s;
-  s.threads = 1;
-  const MpqpSolution sol = testing::solve_cross_checked(qp, s);
-  ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
-  const testing::OracleResult oracle = testing::brute_force_regions(qp, qp.n_vars(), 1e-12);
-  std::set<std::vector<int>> oracle_sets;
-  for (const testing::OracleRegion& r : oracle.regions) oracle_sets.insert(r.active_set);
-  EXPECT_EQ(law_sets(sol), oracle_sets);
-  EXPECT_EQ(oracle_sets.size(), 15u);  // the README's shipped-examples table
+// Shipped laws whose oracle enumeration takes at most a second (pendulum_n3 is the main job's)
+// have exactly the oracle's regions: the same active sets, none missing, none extra. The oracle
+// shares no code with the solver (tests/mpqp/brute_force_oracle.h). The counts are the README's
+// shipped-examples table. (traffic_n3 takes a minute to enumerate and is left out. Before the
+// oracle solved each LP two ways, it missed double_integrator_n5's regions {0} and {1}.)
+TEST(MpqpCompleteness, ShippedSmallLawsHaveExactlyTheOracleRegions) {
+  for (const auto& [config, regions] : std::vector<std::pair<std::string, std::size_t>>{
+           {"pendulum_n3", 15}, {"double_integrator_n5", 21}}) {
+    SCOPED_TRACE(config);
+    const MpQp qp = condense(
+        load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/" + config + ".yaml"));
+    MpqpSettings s;
+    s.threads = 1;
+    const MpqpSolution sol = testing::solve_cross_checked(qp, s);
+    ASSERT_EQ(sol.info.status, MpqpStatus::Solved);
+    const testing::OracleResult oracle = testing::brute_force_regions(qp, qp.n_vars(), 1e-12);
+    std::set<std::vector<int>> oracle_sets;
+    for (const testing::OracleRegion& r : oracle.regions) oracle_sets.insert(r.active_set);
+    EXPECT_EQ(law_sets(sol), oracle_sets);
+    EXPECT_EQ(oracle_sets.size(), regions);
+  }
 }
 
 }  // namespace
