@@ -137,6 +137,15 @@ UpdateInfo update(PlcbcLearner& l) {
   // 3. Actor: minimise -mean Q(s, clip(pi_{r_k}(x_k))) + lambda * mean KL(pi_old || pi). Each
   //    sample uses its own region's policy, so a region learns only from its own buffer; only
   //    the regions present in the batch take part (rl/plcbc_actor.h).
+  // Before their start updates the regions and h keep their parameters while the critic (and
+  // its target) learn the values of the policy that acts, the MPC at first.
+  const bool regions_learn = c.actor_updates >= cfg.region_start;
+  const bool h_learns = l.residual && c.actor_updates >= cfg.residual_start;
+  if (!regions_learn && !h_learns) {
+    finish_actor_update(c);
+    info.actor_updated = true;
+    return info;
+  }
   auto& a = l.actor;
   const RegionSubset sub = gather_regions(a, b.region);
   const FlatMlp* h = l.residual ? &l.residual->net : nullptr;
@@ -155,16 +164,18 @@ UpdateInfo update(PlcbcLearner& l) {
     const auto kl = ((mu - mu_old).square() * l.kl_inv_two_sigma2).sum(1).mean();
     loss = loss + cfg.kl_lambda * kl.to(torch::kFloat);
   }
-  std::vector<torch::Tensor> params = {sub.weight, sub.bias};
-  const bool h_learns = l.residual && a.clock >= cfg.residual_start;  // clock: actor updates
+  std::vector<torch::Tensor> params;
+  if (regions_learn) params = {sub.weight, sub.bias};
   if (h_learns) params.push_back(l.residual->net.flat);
   const auto grads = torch::autograd::grad({loss}, params);
-  AdamHyper hyper;
-  hyper.lr = cfg.actor_lr;
-  hyper.warmup_steps = cfg.region_lr_warmup;
-  apply_actor_step(a, sub, grads[0], grads[1], hyper, cfg.tau);
+  if (regions_learn) {
+    AdamHyper hyper;
+    hyper.lr = cfg.actor_lr;
+    hyper.warmup_steps = cfg.region_lr_warmup;
+    apply_actor_step(a, sub, grads[0], grads[1], hyper, cfg.tau);
+  }
   if (h_learns) {
-    adam_step(l.residual->opt, {l.residual->net.flat}, {grads[2]});
+    adam_step(l.residual->opt, {l.residual->net.flat}, {grads.back()});
     soft_update(l.residual->target.flat, l.residual->net.flat, cfg.tau);
   }
   finish_actor_update(c);

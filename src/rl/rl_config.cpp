@@ -115,6 +115,7 @@ std::vector<Field> fields(TrainConfig& c) {
       {"off_policy", "residual_lr", &o.residual_lr},
       {"off_policy", "residual_base", &o.residual_base},
       {"off_policy", "residual_start", &o.residual_start},
+      {"off_policy", "region_start", &o.region_start},
       {"supervised", "rollout_episodes", &s.rollout_episodes},
       {"supervised", "sampled_states", &s.sampled_states},
       {"supervised", "epochs", &s.epochs},
@@ -270,6 +271,7 @@ void validate(const TrainConfig& c) {
   require(o.residual_hidden >= 0, "off_policy.residual_hidden", "must be >= 0 (0 = no residual)");
   require(o.residual_lr > 0, "off_policy.residual_lr", "must be > 0");
   require(o.residual_start >= 0, "off_policy.residual_start", "must be >= 0 (actor updates)");
+  require(o.region_start >= 0, "off_policy.region_start", "must be >= 0 (actor updates)");
   require(o.region_lr_warmup >= 0, "off_policy.region_lr_warmup", "must be >= 0 (0 = off)");
   const auto& s = c.supervised;
   require(s.rollout_episodes >= 0 && s.sampled_states >= 0, "supervised.*", "must be >= 0");

@@ -78,6 +78,9 @@ struct OffPolicyConfig {
   ResidualBase residual_base = ResidualBase::Affine;  // what h corrects (see the enum)
   int residual_start = 0;      // h stays zero (frozen) for the first this many actor updates,
                                // while the critic learns the MPC's values; 0 = from the first
+  int region_start = 0;        // the regions' affine laws stay as they are (the MPC's) for the
+                               // first this many actor updates, while the critic learns their
+                               // values; 0 = from the first
 };
 OffPolicyConfig ddpg_defaults();
 OffPolicyConfig td3_defaults();
