@@ -33,8 +33,10 @@ TEST(Study, PaperSettings) {
   EXPECT_EQ(s[4].runs[12].series(false), "plcbc-plain-clip");
   EXPECT_EQ(s[4].runs[18].series(false), "ddpg-violation-cost");
   EXPECT_EQ(s[4].runs[18].algo, "ddpg");
-  // The quadcopter ablation: PLCBC and two filter variants, DDPG and TD3 with and without it.
-  EXPECT_EQ(s[5].runs.size(), 7u * 2);
+  // The quadcopter ablation: PLCBC, two filter variants, no residual and the tight KL weight;
+  // DDPG and TD3 with and without the filter.
+  EXPECT_EQ(s[5].runs.size(), 9u * 2);
+  EXPECT_EQ(s[5].runs[8].series(false), "plcbc-tight-kl");
   EXPECT_EQ(s[5].runs[0].episodes, 300);
   // The eps = 0 quadcopter runs of Fig. 4 are those of Fig. 3b.
   std::set<std::string> fig3b;

@@ -17,15 +17,6 @@
 #   filter, exploration 0.05:      32 crashes in 45 episodes
 # The crashes are position losses (5 m off, ~20 steps after a waypoint switch): the MPC has no
 # position constraint, so the filter without the box cannot prevent them.
-off_policy:
-  noise_std: 0.02
-  kl_sigma: 0.02
-  kl_lambda: 10.0
-  kl_reference: initial
-  region_lr_warmup: 100
-train:
-  safety_filter: true
-  filter_box: true
 # Session 7 (seeds 0-4, 300 episodes, law from plcbc solve configs/quadcopter_n3.yaml; last eval,
 # crashes; this file in session 4: -541.9 +- 0.2, 0; MPC -542.0): kl_lambda 5: -542.1 +- 0.3, 0
 # crashes, no gain. The KL weight is not what holds the nominal gain back; the box filter is (the
@@ -45,3 +36,37 @@ train:
 # update 3,000 at residual_lr 3e-4 (seed 0, 300 episodes, law as above): the evaluations fall to
 # -545 in the first 30 episodes and stay below the MPC (-542.1 .. -543.8; last -543.0), no
 # violation. Not taken.
+#
+# Session 10: the KL weight was what held the policy at the MPC after all. With kl_sigma 0.02 the
+# term is lambda * |mu - mu_old|^2 / (2 * 0.02^2) in units of the half input range, a weight of
+# 12,500 per squared half range at lambda 10: every lambda tried before (10, 5, 3, 1) kept the
+# evaluations within a few units of the MPC's -542.
+# Room there is: the implicit MPC with N = 10 and the law's box as state bounds evaluates at
+# -301.6 (N = 10 without the box: -276.7; N = 3 is the MPC here). Measured (seeds 0 and 1, 300
+# episodes, plcbc train --env quadcopter --algo plcbc --episodes 300 --seed S --law quad.bin
+# --config F; h around the applied action from actor update 3,000, no per-region warm-up, filter
+# with the box; eval after 10 / last; worst training episode; crashes):
+#   kl_lambda 0.3:                 -571 / -530.0, -535.3; 0 crashes
+#   kl_lambda 0.1 (this file):     -647, -626 / -477.7, -493.6; worst -743, -679; 0 crashes
+#   kl_lambda 0.03:                -928, -605 / -466.6, -377.2; worst -2,267, -1,751; 0 crashes
+#   kl_lambda 0 (100 episodes):    collapses, -19,380 at 90, 96 crashes
+#   0.1 without h:                 -647, -626 / about -500 .. -530 at 190 (stopped)
+#   0.1 with warm-up 100:          -643, -624 / about -500 at 90 (stopped); the warm-up is not
+#                                  what matters, so it is off
+#   0.1 with exploration 0.05:     -583, -555 / -501, -473
+#   0.03, regions and h both from update 3,000 (off_policy.region_start, a critic warm-up):
+#                                  collapses at episode 20 (197 crashes); not taken
+# 0.1 is taken over 0.03: a third of the gain, but its worst training episode is -743 instead of
+# -2,267 and it is further from the collapse at 0.
+off_policy:
+  noise_std: 0.02
+  kl_sigma: 0.02
+  kl_lambda: 0.1
+  kl_reference: initial
+  region_lr_warmup: 0
+  residual_hidden: 64
+  residual_base: applied
+  residual_start: 3000
+train:
+  safety_filter: true
+  filter_box: true
