@@ -30,29 +30,52 @@ with open(summary) as f:
                 s[2].append(float(row[key + "_ci95"]) if row[key + "_ci95"] else 0.0)
 
 labels = {"ddpg": "DDPG", "td3": "TD3", "mpc": "MPC", "sp-ddpg": "SP+DDPG", "plcbc": "PLCBC", "dppo": "DPPO"}
-fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
-colors = {}
-for ax, store, heading in ((axes[0], train, "training episodes"),
-                           (axes[1], evals, "deterministic evaluation")):
-    for name, (ep, mean, ci) in store.items():
-        algo, _, eps = name.partition("@")
-        label = labels.get(algo, algo) + (f" (eps {eps})" if eps else "")
-        (line,) = ax.plot(ep, mean, label=label, linewidth=1.4, color=colors.get(name),
-                          marker="." if store is evals else None)
-        colors[name] = line.get_color()
-        lo = [m - c for m, c in zip(mean, ci)]
-        hi = [m + c for m, c in zip(mean, ci)]
-        ax.fill_between(ep, lo, hi, color=line.get_color(), alpha=0.2, linewidth=0)
-    # Returns spanning many orders of magnitude (a diverging quadcopter costs 1e8 per episode,
-    # the MPC ~6e2) would flatten every good curve onto zero: use a symmetric log axis then.
+
+
+def spans_orders(store):
+    """True when the returns span many orders of magnitude (a diverging quadcopter costs 1e8 per
+    episode, the MPC ~6e2), which would flatten every good curve onto zero on a linear axis."""
     values = sorted(abs(v) for (_, mean, _) in store.values() for v in mean if v == v and v != 0)
-    if values and values[-1] > 1e3 * values[len(values) // 4]:
-        ax.set_yscale("symlog", linthresh=10 ** math.floor(math.log10(values[0])))
-    ax.set_xlabel("Episode" if store is train else "Episodes trained")
-    ax.set_ylabel("Cumulative reward")
-    ax.set_title(f"{title}: {heading}")
-    ax.grid(alpha=0.3)
-axes[0].legend()
+    return values and values[-1] > 1e3 * values[len(values) // 4], values
+
+
+def near_mpc(name):
+    return name.partition("@")[0].split("-")[0] in ("mpc", "plcbc")
+
+
+def extent(store, keep):
+    vals = [v for n, (_, mean, ci) in store.items() if keep(n)
+            for m, c in zip(mean, ci) for v in (m - c, m + c) if v == v]
+    return max(vals) - min(vals) if vals else 0.0
+
+
+# A second row shows the MPC and PLCBC series alone when the others stretch the first row's axis
+# more than tenfold: there the gap between them (a few percent) is below its resolution.
+zoom = any(extent(store, near_mpc) > 0 and
+           extent(store, lambda n: True) > 10 * extent(store, near_mpc) for store in (train, evals))
+fig, grid = plt.subplots(2 if zoom else 1, 2, figsize=(13, 9 if zoom else 4.5), squeeze=False)
+colors = {}
+for row in range(grid.shape[0]):
+    for ax, store, heading in ((grid[row][0], train, "training episodes"),
+                               (grid[row][1], evals, "deterministic evaluation")):
+        shown = {n: v for n, v in store.items() if row == 0 or near_mpc(n)}
+        for name, (ep, mean, ci) in shown.items():
+            algo, _, eps = name.partition("@")
+            label = labels.get(algo, algo) + (f" (eps {eps})" if eps else "")
+            (line,) = ax.plot(ep, mean, label=label, linewidth=1.4, color=colors.get(name),
+                              marker="." if store is evals else None)
+            colors[name] = line.get_color()
+            lo = [m - c for m, c in zip(mean, ci)]
+            hi = [m + c for m, c in zip(mean, ci)]
+            ax.fill_between(ep, lo, hi, color=line.get_color(), alpha=0.2, linewidth=0)
+        wide, values = spans_orders(shown)
+        if row == 0 and wide:
+            ax.set_yscale("symlog", linthresh=10 ** math.floor(math.log10(values[0])))
+        ax.set_xlabel("Episode" if store is train else "Episodes trained")
+        ax.set_ylabel("Cumulative reward")
+        ax.set_title(f"{title}: {heading}" if row == 0 else f"{heading}: MPC and PLCBC only")
+        ax.grid(alpha=0.3)
+    grid[row][0].legend()
 fig.tight_layout()
 fig.savefig(out, dpi=120)
 print(out)
