@@ -4,6 +4,7 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/errors.h"
@@ -153,7 +154,8 @@ UpdateInfo update(PlcbcLearner& l) {
   const auto mu = policy_mean(l, h, b.state_f, subset_action(sub, b.x), clip);
   const auto u = clip(mu);
   auto loss = actor_q_loss(c, b, u);
-  if (cfg.kl_lambda > 0) {
+  const double kl_lambda = kl_weight(cfg, c.actor_updates);
+  if (kl_lambda > 0) {
     torch::Tensor mu_old;
     {
       torch::NoGradGuard no_grad;
@@ -162,7 +164,7 @@ UpdateInfo update(PlcbcLearner& l) {
     }
     // KL(N(mu_old, S) || N(mu, S)) = sum_j (mu_j - mu_old_j)^2 / (2 sigma_j^2), exactly.
     const auto kl = ((mu - mu_old).square() * l.kl_inv_two_sigma2).sum(1).mean();
-    loss = loss + cfg.kl_lambda * kl.to(torch::kFloat);
+    loss = loss + kl_lambda * kl.to(torch::kFloat);
   }
   std::vector<torch::Tensor> params;
   if (regions_learn) params = {sub.weight, sub.bias};
@@ -181,6 +183,12 @@ UpdateInfo update(PlcbcLearner& l) {
   finish_actor_update(c);
   info.actor_updated = true;
   return info;
+}
+
+double kl_weight(const OffPolicyConfig& cfg, std::int64_t actor_updates) {
+  if (cfg.kl_lambda_start <= 0) return cfg.kl_lambda;
+  const double f = std::min(1.0, static_cast<double>(actor_updates) / cfg.kl_decay_updates);
+  return cfg.kl_lambda_start * std::pow(cfg.kl_lambda / cfg.kl_lambda_start, f);
 }
 
 void snapshot_reference(PlcbcLearner& l) {

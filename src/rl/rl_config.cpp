@@ -106,6 +106,8 @@ std::vector<Field> fields(TrainConfig& c) {
       {"off_policy", "target_noise", &o.target_noise},
       {"off_policy", "target_noise_clip", &o.target_noise_clip},
       {"off_policy", "kl_lambda", &o.kl_lambda},
+      {"off_policy", "kl_lambda_start", &o.kl_lambda_start},
+      {"off_policy", "kl_decay_updates", &o.kl_decay_updates},
       {"off_policy", "kl_sigma", &o.kl_sigma},
       {"off_policy", "kl_reference", &o.kl_reference},
       {"off_policy", "critic_input", &o.critic_input},
@@ -267,6 +269,11 @@ void validate(const TrainConfig& c) {
   require(o.policy_delay >= 1, "off_policy.policy_delay", "must be >= 1");
   require(o.target_noise >= 0 && o.target_noise_clip >= 0, "off_policy.target_noise", ">= 0");
   require(o.kl_lambda >= 0, "off_policy.kl_lambda", "must be >= 0");
+  require(o.kl_lambda_start >= 0, "off_policy.kl_lambda_start", "must be >= 0 (0 = no schedule)");
+  require(o.kl_decay_updates >= 0, "off_policy.kl_decay_updates", "must be >= 0 (actor updates)");
+  require(o.kl_lambda_start == 0 || (o.kl_lambda > 0 && o.kl_decay_updates > 0),
+          "off_policy.kl_lambda_start",
+          "needs kl_lambda > 0 (its end) and kl_decay_updates > 0 (its length)");
   require(o.kl_sigma > 0, "off_policy.kl_sigma", "must be > 0");
   require(o.residual_hidden >= 0, "off_policy.residual_hidden", "must be >= 0 (0 = no residual)");
   require(o.residual_lr > 0, "off_policy.residual_lr", "must be > 0");

@@ -66,6 +66,10 @@ struct OffPolicyConfig {
   double target_noise_clip = 0.0;  // its clip (fraction of half range)
   // --- PLCBC-DDPG only ---
   double kl_lambda = 10.0;  // weight of the KL(pi_old || pi) term of the actor loss
+  double kl_lambda_start = 0.0;  // > 0: the weight starts here and moves geometrically to
+                                 // kl_lambda over kl_decay_updates actor updates (holding the
+                                 // policy at the MPC while the critic is young); 0 = constant
+  int kl_decay_updates = 0;      // length of that schedule in actor updates
   double kl_sigma = 0.1;    // std of the Gaussian reading of the policies in the KL term, as a
                             // fraction of the half action range (independent of noise_std)
   KlReference kl_reference = KlReference::Initial;  // pi_old of the KL term

@@ -222,6 +222,21 @@ TEST(OffPolicyUpdate, RegionsStayTheCloneUntilTheirStartUpdate) {
   EXPECT_GT(moved(), 1e-5);  // update 2: the first Adam step moves an entry by about lr
 }
 
+// The KL weight's schedule (off_policy.kl_lambda_start): geometric from the start to kl_lambda
+// over kl_decay_updates, constant after; without it, kl_lambda throughout.
+TEST(OffPolicyUpdate, KlWeightMovesGeometricallyToItsEnd) {
+  OffPolicyConfig cfg = plcbc_defaults();
+  cfg.kl_lambda = 0.1;
+  EXPECT_EQ(kl_weight(cfg, 0), 0.1);
+  EXPECT_EQ(kl_weight(cfg, 1000000), 0.1);
+  cfg.kl_lambda_start = 10.0;
+  cfg.kl_decay_updates = 1000;
+  EXPECT_DOUBLE_EQ(kl_weight(cfg, 0), 10.0);
+  EXPECT_DOUBLE_EQ(kl_weight(cfg, 500), 1.0);  // half way: the geometric mean sqrt(10 * 0.1)
+  EXPECT_DOUBLE_EQ(kl_weight(cfg, 1000), 0.1);
+  EXPECT_DOUBLE_EQ(kl_weight(cfg, 5000), 0.1);
+}
+
 // Acting evaluates h on one state in Eigen (mlp_forward_one); the update evaluates it batched in
 // torch. Both are the same float32 network, so they agree to float round-off: on a random
 // 16-64-64-4 MLP, and in the action of a learner whose h has a random (nonzero) output layer.

@@ -94,6 +94,13 @@ TEST(RlConfig, ValidateRejectsOutOfRange) {
     EXPECT_THROW(validate(c), InputError) << bad;
   }
   c = TrainConfig{};
+  c.off_policy.kl_lambda_start = 10.0;  // a schedule needs its length
+  EXPECT_THROW(validate(c), InputError);
+  c.off_policy.kl_decay_updates = 100;
+  validate(c);
+  c.off_policy.kl_lambda = 0.0;  // and an end a geometric schedule can reach
+  EXPECT_THROW(validate(c), InputError);
+  c = TrainConfig{};
   c.filter_box_scale = 2.0;  // without the box there is nothing to scale
   EXPECT_THROW(validate(c), InputError);
   c.filter_box = true;
