@@ -1,5 +1,5 @@
 // plcbc rollout --env pendulum|quadcopter|traffic
-//   [--init "x1,x2,..."] (--actions FILE | --policy mpc|zero [--law LAW.json])
+//   [--init "x1,x2,..."] (--actions FILE | --policy mpc|zero [--law LAW.json | --problem P.yaml])
 //   [--seed S] [--steps N] [--mass-error EPS] [--demand-noise SIGMA] [--out TRAJ.csv] [--json]
 // plcbc rollout --env NAME --write-problem FILE   (the env's MPC problem as a YAML file)
 #include <iostream>
@@ -9,6 +9,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/output_path.h"
+#include "control/problem_yaml.h"
 #include "envs/make_env.h"
 #include "envs/problem_yaml_export.h"
 #include "envs/rollout.h"
@@ -16,7 +17,7 @@
 namespace {
 
 struct RolloutArgs {
-  std::string env, init, actions, policy, law, out, write_problem;
+  std::string env, init, actions, policy, law, problem, out, write_problem;
   std::uint64_t seed = 0;
   int steps = 0;
   plcbc::EnvOptions options;
@@ -28,6 +29,7 @@ void run_rollout(const RolloutArgs& a) {
     if (out->empty()) continue;
     if (!a.actions.empty()) plcbc::require_distinct(*out, a.actions, "the actions file");
     if (!a.law.empty()) plcbc::require_distinct(*out, a.law, "the law file");
+    if (!a.problem.empty()) plcbc::require_distinct(*out, a.problem, "the problem file");
   }
   auto env = plcbc::make_env(a.env, a.options);
   if (!a.write_problem.empty()) {
@@ -42,8 +44,11 @@ void run_rollout(const RolloutArgs& a) {
   if (a.actions.empty() == a.policy.empty()) {
     throw plcbc::InputError("rollout: give exactly one of --actions FILE or --policy mpc|zero");
   }
-  if (!a.law.empty() && a.policy != "mpc") {
-    throw plcbc::InputError("rollout: --law needs --policy mpc");
+  if ((!a.law.empty() || !a.problem.empty()) && a.policy != "mpc") {
+    throw plcbc::InputError("rollout: --law and --problem need --policy mpc");
+  }
+  if (!a.law.empty() && !a.problem.empty()) {
+    throw plcbc::InputError("rollout: give at most one of --law and --problem");
   }
   env->reset(a.seed);
   if (!a.init.empty()) env->reset_to(plcbc::parse_number_list(a.init, "--init"));
@@ -52,16 +57,20 @@ void run_rollout(const RolloutArgs& a) {
   if (!a.actions.empty()) {
     result = plcbc::run_actions(*env, plcbc::read_actions(a.actions));
   } else {
-    const plcbc::EnvPolicy policy = a.policy == "zero" ? plcbc::zero_policy(*env)
-                                    : a.law.empty()    ? plcbc::implicit_mpc_policy(*env)
-                                                       : plcbc::explicit_law_policy(a.law);
+    const plcbc::EnvPolicy policy =
+        a.policy == "zero"   ? plcbc::zero_policy(*env)
+        : !a.law.empty()     ? plcbc::explicit_law_policy(a.law)
+        : !a.problem.empty() ? plcbc::implicit_mpc_policy(*env, plcbc::load_problem(a.problem),
+                                                          a.problem)
+                             : plcbc::implicit_mpc_policy(*env);
     result = plcbc::run_episode(*env, policy, a.steps);
   }
   if (!a.out.empty()) plcbc::write_file_atomic(a.out, plcbc::rollout_csv(*env, result));
 
-  const std::string policy = !a.actions.empty() ? "actions"
-                             : a.law.empty()    ? a.policy
-                                                : "explicit-law";
+  const std::string policy = !a.actions.empty()   ? "actions"
+                             : !a.law.empty()     ? "explicit-law"
+                             : !a.problem.empty() ? "mpc-of-problem"
+                                                  : a.policy;
   if (a.json) {
     nlohmann::json j = {{"env", a.env},
                         {"policy", policy},
@@ -96,6 +105,9 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   s->add_option("--policy", args->policy, "mpc (implicit MPC) | zero (MPC input 0)")
       ->check(CLI::IsMember({"mpc", "zero"}));
   s->add_option("--law", args->law, "Use this explicit law (LAW.json) for --policy mpc");
+  s->add_option("--problem", args->problem,
+                "For --policy mpc: the implicit MPC of this problem file (the env's sizes), e.g. "
+                "the --write-problem output with a longer horizon");
   s->add_option("--seed", args->seed, "Episode seed (default 0)");
   s->add_option("--steps", args->steps, "Stop after N steps (default: the env's episode length)");
   s->add_option("--mass-error", args->options.mass_error,

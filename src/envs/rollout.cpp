@@ -62,7 +62,18 @@ EnvPolicy zero_policy(const Env& env) {
 }
 
 EnvPolicy implicit_mpc_policy(const Env& env) {
-  auto mpc = std::make_shared<MpcPolicy>(env.mpc_problem());
+  return implicit_mpc_policy(env, env.mpc_problem(), env.name());
+}
+
+EnvPolicy implicit_mpc_policy(const Env& env, const MpcProblem& problem, const std::string& origin) {
+  const MpcProblem own = env.mpc_problem();
+  if (problem.A.rows() != own.A.rows() || problem.B.cols() != own.B.cols()) {
+    throw InputError(origin + ": the problem has " + std::to_string(problem.A.rows()) +
+                     " states and " + std::to_string(problem.B.cols()) + " inputs; env '" +
+                     env.name() + "' has " + std::to_string(own.A.rows()) + " and " +
+                     std::to_string(own.B.cols()));
+  }
+  auto mpc = std::make_shared<MpcPolicy>(problem);
   return [mpc](const Env& e) { return e.action_from_mpc(mpc->u0(e.mpc_parameter())); };
 }
 

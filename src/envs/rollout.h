@@ -39,6 +39,10 @@ RolloutResult run_actions(Env& env, const std::vector<Eigen::VectorXd>& actions)
 /// split); "mpc": the implicit MPC (online QP) on the env's own problem.
 EnvPolicy zero_policy(const Env& env);
 EnvPolicy implicit_mpc_policy(const Env& env);
+/// The implicit MPC of another problem on the env's parameter and input (e.g. the env's problem
+/// with a longer horizon, from `rollout --write-problem` edited); `origin` names it in the
+/// InputError when its state or input size differs from the env's problem.
+EnvPolicy implicit_mpc_policy(const Env& env, const MpcProblem& problem, const std::string& origin);
 /// The explicit law of a law file (point location, lowest containing region). A state outside
 /// every region is an InputError naming the state.
 EnvPolicy explicit_law_policy(const std::string& law_path);

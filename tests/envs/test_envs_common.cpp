@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -144,6 +145,32 @@ TEST(Envs, RolloutCommandPendulumCsv) {
   const std::string bad =
       std::string(PLCBC_BINARY) + " rollout --env pendulum --actions " + actions + " 2> /dev/null";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+}
+
+// rollout --policy mpc --problem FILE: the implicit MPC of a problem file on the env. The env's
+// own problem written by --write-problem and read back gives the env's MPC (same return to
+// round-off); a problem of other sizes is an input error naming both; the CLI wires the option.
+TEST(Envs, RolloutOfAProblemFileIsTheImplicitMpcOfThatProblem) {
+  const std::string dir = ::testing::TempDir();
+  const std::string problem = dir + "/envs_quad_problem.yaml";
+  const std::string bin = std::string(PLCBC_BINARY);
+  ASSERT_EQ(std::system((bin + " rollout --env quadcopter --write-problem " + problem).c_str()), 0);
+  auto env = make_env("quadcopter");
+  env->reset(1000000);
+  const double own = run_episode(*env, implicit_mpc_policy(*env), 60).total_reward;
+  env->reset(1000000);
+  const double read =
+      run_episode(*env, implicit_mpc_policy(*env, load_problem(problem), problem), 60).total_reward;
+  EXPECT_NEAR(read, own, 1e-9 * std::abs(own));
+  auto pendulum = make_env("pendulum");
+  EXPECT_THROW(implicit_mpc_policy(*pendulum, load_problem(problem), problem), InputError);
+  const std::string quiet = " > /dev/null 2>&1";
+  EXPECT_EQ(std::system((bin + " rollout --env quadcopter --policy mpc --steps 5 --problem " +
+                         problem + quiet).c_str()), 0);
+  EXPECT_EQ(WEXITSTATUS(std::system((bin + " rollout --env pendulum --policy mpc --problem " +
+                                     problem + quiet).c_str())), 2);
+  EXPECT_EQ(WEXITSTATUS(std::system((bin + " rollout --env quadcopter --policy zero --problem " +
+                                     problem + quiet).c_str())), 2);
 }
 
 TEST(Envs, ReadsNumberLists) {
