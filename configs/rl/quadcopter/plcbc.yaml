@@ -56,8 +56,12 @@
 #   0.1 with exploration 0.05:     -583, -555 / -501, -473
 #   0.03, regions and h both from update 3,000 (off_policy.region_start, a critic warm-up):
 #                                  collapses at episode 20 (197 crashes); not taken
-# 0.1 is taken over 0.03: a third of the gain, but its worst training episode is -743 instead of
-# -2,267 and it is further from the collapse at 0.
+#   0.1 with the KL weight scheduled from 10 (off_policy.kl_lambda_start 10, kl_decay_updates
+#   6,000; seed 0, 100 episodes): the dip comes later, not smaller (-750 at 30, worst -807);
+#   from 1 over 4,000: -804 at 20, worst -885. Not taken.
+# 0.1 is taken over 0.03: less gain, but its worst training episode is -743 instead of -2,267
+# and it is further from the collapse at 0. Its cost is a dip while the policy first moves: the
+# training returns are below the MPC's for about 25 episodes (README).
 off_policy:
   noise_std: 0.02
   kl_sigma: 0.02
