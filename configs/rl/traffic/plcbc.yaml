@@ -37,3 +37,7 @@ off_policy:
 #   residual 64 (residual_lr 3e-4):    final -30,263 ± 1,034, last eval -30,370 ± 1,308
 # lambda 5 is ahead of lambda 10 on both seed sets. Its final return is separated from the MPC's
 # on seeds 0-4 and on all 10 seeds, not on seeds 5-9 alone (one seed, 9, ends at the MPC's level).
+# Session 10 (the quadcopter gained from a weaker KL weight, docs/rl.md): lambda 0.5 (seeds 0
+# and 1, plcbc train --env traffic --algo plcbc --episodes 300 --seed S --config F): final
+# -30,336 / -30,233, last evaluations -30,764 / -38,271, the evaluations swinging between
+# -25,500 and -48,300 along the way. No better than lambda 5 and far less steady; not taken.
