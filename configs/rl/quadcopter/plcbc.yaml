@@ -59,10 +59,9 @@
 #   0.1 with the KL weight scheduled from 10 (off_policy.kl_lambda_start 10, kl_decay_updates
 #   6,000; seed 0, 100 episodes): the dip comes later, not smaller (-750 at 30, worst -807);
 #   from 1 over 4,000: -804 at 20, worst -885. Not taken.
-#   0.1 with actor_lr and residual_lr 3e-4 (seeds 0-2): last evaluations -461.9 / -457.4 /
-#   -496.7 (this file's: -477.7 / -493.6 / -478.6), worst training episodes -716 / -672 / -653
-#   (this file's: -743 / -679 / -674), 0 crashes. A little better on both, within the seeds'
-#   spread; not taken yet (the studies would have to run again), the next thing to measure.
+#   0.1 with actor_lr and residual_lr 3e-4 (seeds 0-4): last evaluations -461.9 / -457.4 /
+#   -496.7 / -486.8 / -517.9 (mean -484.1; this file's -477.9 +- 13.2), worst training episodes
+#   -653 .. -716 (this file's -674 .. -743), 0 crashes. No better; not taken.
 # 0.1 is taken over 0.03: less gain, but its worst training episode is -743 instead of -2,267
 # and it is further from the collapse at 0. Its cost is a dip while the policy first moves: the
 # training returns are below the MPC's for about 25 episodes (README).
