@@ -61,9 +61,14 @@ EnvPolicy zero_policy(const Env& env) {
   return [a](const Env&) { return a; };
 }
 
-EnvPolicy implicit_mpc_policy(const Env& env) {
-  return implicit_mpc_policy(env, env.mpc_problem(), env.name());
+namespace {
+EnvPolicy acting_on_parameter(const MpcProblem& problem) {
+  auto mpc = std::make_shared<const MpcPolicy>(problem);
+  return [mpc](const Env& e) { return e.action_from_mpc(mpc->u0(e.mpc_parameter())); };
 }
+}  // namespace
+
+EnvPolicy implicit_mpc_policy(const Env& env) { return acting_on_parameter(env.mpc_problem()); }
 
 EnvPolicy implicit_mpc_policy(const Env& env, const MpcProblem& problem, const std::string& origin) {
   const MpcProblem own = env.mpc_problem();
@@ -73,8 +78,7 @@ EnvPolicy implicit_mpc_policy(const Env& env, const MpcProblem& problem, const s
                      env.name() + "' has " + std::to_string(own.A.rows()) + " and " +
                      std::to_string(own.B.cols()));
   }
-  auto mpc = std::make_shared<MpcPolicy>(problem);
-  return [mpc](const Env& e) { return e.action_from_mpc(mpc->u0(e.mpc_parameter())); };
+  return acting_on_parameter(problem);
 }
 
 EnvPolicy explicit_law_policy(const std::string& law_path) {
