@@ -75,8 +75,8 @@ inline int clp_solve(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const E
   // radius 0 (primal and dual alike) where the radius is 0.53, and the oracle lost both regions.
   // Unscaled, and through initialSolve(), it finds 0.53. So every LP is solved both ways from
   // scratch and the better optimum is kept.
-  bool optimal = false, infeasible = false;
-  double best = kInf;
+  bool infeasible = false;
+  double best = kInf;  // objective of v, the best optimum so far (kInf: none)
   for (const bool unscaled : {false, true}) {
     ClpSimplex model;
     model.setLogLevel(0);
@@ -92,16 +92,15 @@ inline int clp_solve(const Eigen::VectorXd& c, const Eigen::MatrixXd& A, const E
     }
     if (model.isProvenOptimal()) {
       const Eigen::VectorXd w = Eigen::Map<const Eigen::VectorXd>(model.primalColumnSolution(), n);
-      if (!optimal || c.dot(w) < best) {
+      if (c.dot(w) < best) {
         v = w;
         best = c.dot(w);
       }
-      optimal = true;
     } else if (model.isProvenPrimalInfeasible()) {
       infeasible = true;
     }
   }
-  if (optimal) return 0;  // a feasible point found by either is a proof of feasibility
+  if (best < kInf) return 0;  // a feasible point found by either is a proof of feasibility
   return infeasible ? 1 : 2;
 }
 
