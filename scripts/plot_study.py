@@ -32,11 +32,14 @@ with open(summary) as f:
 labels = {"ddpg": "DDPG", "td3": "TD3", "mpc": "MPC", "sp-ddpg": "SP+DDPG", "plcbc": "PLCBC", "dppo": "DPPO"}
 
 
-def spans_orders(store):
-    """True when the returns span many orders of magnitude (a diverging quadcopter costs 1e8 per
-    episode, the MPC ~6e2), which would flatten every good curve onto zero on a linear axis."""
+def symlog_threshold(store):
+    """The linear range of a symmetric log axis when the returns span many orders of magnitude
+    (a diverging quadcopter costs 1e8 per episode, the MPC ~6e2), which would flatten every good
+    curve onto zero on a linear axis; None otherwise."""
     values = sorted(abs(v) for (_, mean, _) in store.values() for v in mean if v == v and v != 0)
-    return values and values[-1] > 1e3 * values[len(values) // 4], values
+    if values and values[-1] > 1e3 * values[len(values) // 4]:
+        return 10 ** math.floor(math.log10(values[0]))
+    return None
 
 
 def near_mpc(name):
@@ -68,9 +71,9 @@ for row in range(grid.shape[0]):
             lo = [m - c for m, c in zip(mean, ci)]
             hi = [m + c for m, c in zip(mean, ci)]
             ax.fill_between(ep, lo, hi, color=line.get_color(), alpha=0.2, linewidth=0)
-        wide, values = spans_orders(shown)
-        if row == 0 and wide:
-            ax.set_yscale("symlog", linthresh=10 ** math.floor(math.log10(values[0])))
+        threshold = symlog_threshold(shown) if row == 0 else None
+        if threshold is not None:
+            ax.set_yscale("symlog", linthresh=threshold)
         ax.set_xlabel("Episode" if store is train else "Episodes trained")
         ax.set_ylabel("Cumulative reward")
         ax.set_title(f"{title}: {heading}" if row == 0 else f"{heading}: MPC and PLCBC only")
