@@ -21,6 +21,10 @@ find_package(TBB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+if(PLCBC_WITH_TORCH)
+  # The learners' matrix products (src/rl/nn.cpp).
+  pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+endif()
 
 # Each folder is one stage of the data flow; sources are globbed so a new file needs no CMake edit.
 function(plcbc_folder_sources out folder)
@@ -62,7 +66,8 @@ if(PLCBC_WITH_TORCH)
   plcbc_folder_sources(RL_SRC rl)
   add_library(plcbc_learn STATIC ${CLONE_SRC} ${RL_SRC} src/envs/env.h)
   set_target_properties(plcbc_learn PROPERTIES LINKER_LANGUAGE CXX)
-  target_link_libraries(plcbc_learn PUBLIC plcbc_empc plcbc_envs ${TORCH_LIBRARIES})
+  target_link_libraries(plcbc_learn PUBLIC plcbc_empc plcbc_envs ${TORCH_LIBRARIES}
+                                           PkgConfig::OPENBLAS)
   target_compile_definitions(plcbc_learn PUBLIC PLCBC_WITH_TORCH=1)
   target_compile_options(plcbc_learn PRIVATE -Wall -Wextra)
   target_link_libraries(plcbc INTERFACE plcbc_learn)

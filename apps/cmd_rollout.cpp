@@ -64,7 +64,7 @@ void run_rollout(const RolloutArgs& a) {
         : !a.problem.empty() ? plcbc::implicit_mpc_policy(*env, plcbc::load_problem(a.problem),
                                                           a.problem)
                              : plcbc::implicit_mpc_policy(*env);
-    result = plcbc::run_episode(*env, policy, a.steps);
+    result = plcbc::rollout_episode(*env, policy, a.steps);
   }
   if (!a.out.empty()) plcbc::write_file_atomic(a.out, plcbc::rollout_csv(*env, result));
 

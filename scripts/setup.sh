@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libtorch-dev coinor-libclp-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libtbb-dev libgtest-dev libzstd-dev
-  python3-matplotlib python3-numpy python3-scipy libopenblas0-pthread
+  python3-matplotlib python3-numpy python3-scipy libopenblas0-pthread libopenblas-dev
   python3-dev python3-pybind11 python3-pytest)
 
 missing=()

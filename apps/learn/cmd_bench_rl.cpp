@@ -1,4 +1,4 @@
-// plcbc bench rl: gradient updates per second of DDPG and PLCBC-DDPG in the training loop.
+// plcbc bench rl: steps and gradient updates per CPU-second of the off-policy learners.
 // `bench` is a shared parent subcommand; other benchmarks add themselves beside `rl`.
 #include <cstdio>
 #include <iostream>
@@ -18,12 +18,15 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
     bench = root.add_subcommand("bench", plcbc::cli::learn_description("bench"));
     bench->require_subcommand(1);
   }
-  auto* s = bench->add_subcommand("rl", "DDPG / PLCBC-DDPG gradient updates per second");
+  auto* s = bench->add_subcommand("rl", "TD3 / DDPG / PLCBC-DDPG steps and updates per CPU-second");
   auto json = std::make_shared<bool>(false);
   auto opts = std::make_shared<plcbc::rl::BenchOptions>();
   s->add_flag("--json", *json, "print JSON instead of a table");
   s->add_option("--episodes", opts->episodes, "timed 200-step episodes per case (default 5)")
       ->check(CLI::Range(1, 100000));
+  s->add_option("--matched-seeds", opts->matched_seeds,
+                "seeds of the matched TD3 case, a 20,000-step run each (default 3; 0 skips it)")
+      ->check(CLI::Range(0, 100));
   s->add_option("--pendulum-law", opts->pendulum_law, "law JSON (default: solve)");
   s->add_option("--quadcopter-law", opts->quadcopter_law, "law JSON (default: solve)");
   s->add_option("--law-time-limit", opts->law_time_limit,
@@ -34,33 +37,32 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
     if (*json) {
       nlohmann::json j;
       j["threads"] = 1;
-      j["hidden"] = {64, 64};
-      j["batch_size"] = 64;
       for (const auto& c : cases)
         j["cases"].push_back({{"name", c.name},
                               {"regions", c.regions},
+                              {"steps", c.steps},
                               {"updates", c.updates},
                               {"seconds", c.seconds},
-                              {"updates_per_second", c.updates_per_second},
                               {"cpu_seconds", c.cpu_seconds},
+                              {"steps_per_cpu_second", c.steps_per_cpu_second},
                               {"updates_per_cpu_second", c.updates_per_cpu_second},
                               {"update_only_per_cpu_second", c.update_only_per_cpu_second},
+                              {"final_return", c.final_return},
                               {"law_seconds", c.law_seconds},
                               {"law_status", c.law_status},
                               {"error", c.error}});
-      j["updates_per_second"] = cases.front().updates_per_second;  // DDPG, the headline figure
       std::cout << j.dump(2) << "\n";
     } else {
-      std::printf("%-18s %8s %8s %9s %12s %14s %14s\n", "case", "regions", "updates", "seconds",
-                  "updates/s", "updates/CPU-s", "update only/s");
+      std::printf("%-30s %7s %7s %7s %8s %11s %13s %11s %9s\n", "case", "regions", "steps",
+                  "updates", "CPU-s", "steps/CPU-s", "updates/CPU-s", "update only", "return");
       for (const auto& c : cases)
         if (!c.error.empty())
-          std::printf("%-18s unavailable: %s\n", c.name.c_str(), c.error.c_str());
+          std::printf("%-30s unavailable: %s\n", c.name.c_str(), c.error.c_str());
         else
-          std::printf("%-18s %8lld %8lld %9.3f %12.1f %14.1f %14.1f\n", c.name.c_str(),
-                      static_cast<long long>(c.regions), static_cast<long long>(c.updates),
-                      c.seconds, c.updates_per_second, c.updates_per_cpu_second,
-                      c.update_only_per_cpu_second);
+          std::printf("%-30s %7lld %7lld %7lld %8.3f %11.1f %13.1f %11.1f %9.1f\n", c.name.c_str(),
+                      static_cast<long long>(c.regions), static_cast<long long>(c.steps),
+                      static_cast<long long>(c.updates), c.cpu_seconds, c.steps_per_cpu_second,
+                      c.updates_per_cpu_second, c.update_only_per_cpu_second, c.final_return);
     }
     plcbc::cli::set_exit_status(0);
   });

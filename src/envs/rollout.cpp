@@ -14,41 +14,57 @@
 namespace plcbc {
 
 namespace {
-RolloutRow take_step(Env& env, const Eigen::VectorXd& action) {
+RolloutRow take_step(Env& env, const Eigen::VectorXd& action, bool keep_state, StepResult* out) {
   RolloutRow row;
-  row.state = env.state();
-  row.info = env.info();
+  if (keep_state) {
+    row.state = env.state();
+    row.info = env.info();
+  }
   row.action = checked_clipped_action(env.name(), action, env.action_low(), env.action_high());
-  const StepResult r = env.step(action);
+  StepResult r = env.step(action);
   row.reward = r.reward;
   row.terminated = r.terminated;
   row.truncated = r.truncated;
   row.violations = env.last_step_violations();
+  if (out) *out = std::move(r);
   return row;
 }
 
-void add(RolloutResult& result, RolloutRow row) {
+void add(RolloutResult& result, RolloutRow row, bool keep) {
   result.total_reward += row.reward;
   result.total_violations += row.violations;
-  result.rows.push_back(std::move(row));
+  result.terminated = row.terminated;
+  ++result.n_steps;
+  if (keep) result.rows.push_back(std::move(row));
 }
 }  // namespace
 
-RolloutResult run_episode(Env& env, const EnvPolicy& policy, int max_steps) {
+RolloutResult run_episode(Env& env, Eigen::VectorXd observation, const StepPolicy& policy,
+                          const StepHook& after_step, bool keep_rows, int max_steps) {
   const int limit = max_steps > 0 ? max_steps : env.max_steps();
   RolloutResult result;
+  StepResult res;
   for (int k = 0; k < limit; ++k) {
-    add(result, take_step(env, policy(env)));
-    if (result.rows.back().terminated || result.rows.back().truncated) break;
+    RolloutRow row = take_step(env, policy(env, observation), keep_rows, &res);
+    if (after_step) after_step(row, res);
+    observation = std::move(res.observation);
+    add(result, std::move(row), keep_rows);
+    if (res.terminated || res.truncated) break;
   }
   return result;
+}
+
+RolloutResult rollout_episode(Env& env, const EnvPolicy& policy, int max_steps) {
+  return run_episode(
+      env, Eigen::VectorXd(), [&](const Env& e, const Eigen::VectorXd&) { return policy(e); }, {},
+      true, max_steps);
 }
 
 RolloutResult run_actions(Env& env, const std::vector<Eigen::VectorXd>& actions) {
   RolloutResult result;
   for (std::size_t k = 0; k < actions.size(); ++k) {
     try {
-      add(result, take_step(env, actions[k]));
+      add(result, take_step(env, actions[k], true, nullptr), true);
     } catch (const InputError& e) {
       throw InputError("action " + std::to_string(k + 1) + ": " + e.what());
     }

@@ -22,15 +22,29 @@ struct RolloutRow {
 };
 
 struct RolloutResult {
-  std::vector<RolloutRow> rows;
+  std::vector<RolloutRow> rows;  // empty when the episode ran without keeping rows
   double total_reward = 0.0;
   int total_violations = 0;
-  int steps() const { return static_cast<int>(rows.size()); }
+  int n_steps = 0;
+  bool terminated = false;  // the last step terminated (no bootstrap from its state)
+  int steps() const { return n_steps; }
 };
 
-/// Steps the (already reset) env until terminated/truncated or `max_steps` steps
-/// (max_steps <= 0: the env's own limit).
-RolloutResult run_episode(Env& env, const EnvPolicy& policy, int max_steps = 0);
+/// A policy that sees the env and its latest observation.
+using StepPolicy = std::function<Eigen::VectorXd(const Env&, const Eigen::VectorXd& observation)>;
+/// Called after every step with the step's row and the env's result.
+using StepHook = std::function<void(const RolloutRow&, const StepResult&)>;
+
+/// THE episode loop, of training, evaluation and rollout alike: from `observation` (the env just
+/// reset) it steps until terminated, truncated or `max_steps` steps (<= 0: the env's own limit).
+/// Every step is recorded by one rule: the state and info before the step, the action the env
+/// applied (the policy's action clipped into the env's box), the reward, the flags and the
+/// violations. Rows are kept when `keep_rows` (training keeps only the totals).
+RolloutResult run_episode(Env& env, Eigen::VectorXd observation, const StepPolicy& policy,
+                          const StepHook& after_step = {}, bool keep_rows = true,
+                          int max_steps = 0);
+/// The same for a policy of the env alone (rollout's policies).
+RolloutResult rollout_episode(Env& env, const EnvPolicy& policy, int max_steps = 0);
 
 /// Steps the (already reset) env through the given actions (all of them).
 RolloutResult run_actions(Env& env, const std::vector<Eigen::VectorXd>& actions);

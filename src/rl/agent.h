@@ -9,8 +9,10 @@
 
 #include "control/safety_filter.h"
 #include "envs/env.h"
+#include "envs/rollout.h"
 #include "pwa/locate.h"
 #include "pwa/pwa_law.h"
+#include "rl/off_policy.h"
 #include "rl/rl_config.h"
 
 namespace plcbc::rl {
@@ -27,10 +29,19 @@ struct EpisodeStats {
   int64_t violations_infeasible = 0;
 };
 
+/// The rules every agent applies to every step, in training and evaluation alike.
+struct StepRules {
+  std::shared_ptr<const SafetyFilter> filter;   // every applied action goes through it (or none)
+  std::shared_ptr<const SafetyFilter> monitor;  // the MPC's feasible set, to tell where
+                                                // violations happen (or none)
+  double violation_cost = 0.0;  // train.violation_cost: rl/learning_reward.h
+};
+
 /// A learner behind `plcbc train`. The caller (train.cpp) owns the loop: it asks for training
 /// episodes, evaluates with act(), and checkpoints with save()/load().
 class Agent {
  public:
+  explicit Agent(StepRules rules) : rules_(std::move(rules)) {}
   virtual ~Agent() = default;
   /// Once, before episode 0 of a fresh run (SP+DDPG's supervised pre-training).
   virtual void prepare(const Env& /*env*/) {}
@@ -43,14 +54,6 @@ class Agent {
   Eigen::VectorXd act(const Env& env, const Eigen::VectorXd& observation) {
     return guard(env, policy_action(env, observation), nullptr);
   }
-  /// Every action the agent applies (training and evaluation) goes through this filter; built
-  /// from env.mpc_problem(). nullptr = none.
-  void set_safety_filter(std::shared_ptr<const SafetyFilter> f) { filter_ = std::move(f); }
-  /// train.violation_cost: the price per constraint violation in the reward the agent learns
-  /// from (rl/learning_reward.h).
-  void set_violation_cost(double cost) { violation_cost_ = cost; }
-  /// The MPC's feasible set, to tell where violations happen (nullptr = not told).
-  void set_monitor(std::shared_ptr<const SafetyFilter> m) { monitor_ = std::move(m); }
   /// Gradient updates so far (actor and critic steps of one update count once).
   virtual int64_t updates() const = 0;
   virtual void save(torch::serialize::OutputArchive& ar) const = 0;
@@ -60,28 +63,29 @@ class Agent {
   /// The policy's own deterministic env action (before the filter).
   virtual Eigen::VectorXd policy_action(const Env& env, const Eigen::VectorXd& observation) = 0;
   /// `action` through the safety filter at env's state (unchanged without a filter), counting
-  /// interventions and fallbacks in `stats` (optional).
-  Eigen::VectorXd guard(const Env& env, const Eigen::VectorXd& action, EpisodeStats* stats) const;
-  const SafetyFilter* safety_filter() const { return filter_.get(); }
-  double violation_cost() const { return violation_cost_; }
-  /// Adds the step's violations to `stats`; x_before is the MPC parameter before the step.
-  void count_violations(EpisodeStats& stats, const Env& env, const Eigen::VectorXd& x_before) const;
+  /// interventions and fallbacks in `stats` (optional); `outcome` receives what the filter did.
+  Eigen::VectorXd guard(const Env& env, const Eigen::VectorXd& action, EpisodeStats* stats,
+                        FilterOutcome* outcome = nullptr) const;
+  /// One training episode by the shared runner (envs/rollout.h) from env seed `seed`: `policy`
+  /// gives each env action, `after_step` sees each step; the stats count returns and
+  /// violations. Filter outcomes are counted by guard().
+  void run_training_episode(Env& env, std::uint64_t seed, EpisodeStats& stats,
+                            const StepPolicy& policy, const StepHook& after_step = {}) const;
+  const SafetyFilter* safety_filter() const { return rules_.filter.get(); }
+  double violation_cost() const { return rules_.violation_cost; }
 
  private:
-  std::shared_ptr<const SafetyFilter> filter_;
-  double violation_cost_ = 0.0;
-  std::shared_ptr<const SafetyFilter> monitor_;  // the MPC's bounds, for violations_infeasible
+  StepRules rules_;
 };
 
 /// The agent of cfg.algo. `law` is needed by plcbc, sp-ddpg and mpc (InputError otherwise).
 std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
                                   const std::optional<PwaLaw>& law, std::uint64_t seed);
 
-/// Counts one filter outcome in an episode's stats.
-void count_filter(EpisodeStats& stats, FilterOutcome what);
-
-/// True for the algorithms that need the explicit law.
-bool needs_law(Algo algo);
+/// The off-policy learner of cfg.algo (ddpg, td3, plcbc; sp-ddpg before its pre-training),
+/// networks initialised from `seed`; what the off-policy agent trains (for the bench and tests).
+OffPolicy make_off_policy_learner(const TrainConfig& cfg, const Env& env,
+                                  const std::optional<PwaLaw>& law, std::uint64_t seed);
 
 /// Explicit-MPC action at parameter x: u0 of the law's region of x (pwa's rule: lowest
 /// containing index, least violation outside the domain), clipped to the law's input bounds; in

@@ -5,15 +5,14 @@
 #include <chrono>
 #include <ctime>
 
-#include "clone/build_clone.h"
 #include "common/errors.h"
 #include "envs/make_env.h"
 #include "mpqp/mpqp_solver.h"
 #include "pwa/law_io.h"
 #include "rl/agent.h"
-#include "rl/explore.h"
-#include "rl/mlp_learner.h"
-#include "rl/plcbc_learner.h"
+#include "rl/nn.h"
+#include "rl/evaluate.h"
+#include "rl/off_policy.h"
 
 namespace plcbc::rl {
 
@@ -22,6 +21,7 @@ namespace {
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 PwaLaw law_of(const Env& env, const std::string& path, double time_limit, double& seconds) {
   const double t0 = now();
@@ -42,22 +42,53 @@ PwaLaw law_of(const Env& env, const std::string& path, double time_limit, double
   return law;
 }
 
-double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+/// Times episodes [first, first + count) of agent->train and fills the case's rates.
+void time_training(Agent& agent, const Env& env, int64_t first, int64_t count, BenchCase& c) {
+  const int64_t u0 = agent.updates();
+  const double t0 = now(), c0 = cpu_now();
+  for (int64_t e = first; e < first + count; ++e)
+    for (const EpisodeStats& s : agent.train(env, e, 1)) c.steps += s.steps;
+  c.seconds = now() - t0;
+  c.cpu_seconds = cpu_now() - c0;
+  c.updates = agent.updates() - u0;
+  c.steps_per_cpu_second = static_cast<double>(c.steps) / c.cpu_seconds;
+  c.updates_per_cpu_second = static_cast<double>(c.updates) / c.cpu_seconds;
+}
 
 /// update() alone, 1000 times, on a buffer filled by one exploring episode.
-template <class Learner>
-double update_only_rate(Learner l, const Env& proto) {
+double update_only_rate(OffPolicy a, const Env& proto) {
   auto env = proto.clone();
-  Observation o = observe(l, *env, env->reset(7));
+  Observation o = a.actor->observe(*env, env->reset(7));
   for (int t = 0; t < env->max_steps(); ++t) {
-    const StepResult res = explore_step(l, *env, o);
-    if (res.terminated || res.truncated) o = observe(l, *env, env->reset(8 + t));
+    const Eigen::VectorXd u = explore(a, a.actor->act(o));
+    const StepResult res = env->step(a.actor->to_env(*env, u));
+    const Observation o2 = a.actor->observe(*env, res.observation);
+    store(a, o, u, res.reward, o2, res.terminated);
+    o = res.terminated || res.truncated ? a.actor->observe(*env, env->reset(8 + t)) : o2;
   }
-  for (int k = 0; k < 50; ++k) update(l);  // warm-up
+  for (int k = 0; k < 50; ++k) update(a);  // warm-up
   constexpr int kUpdates = 1000;
   const double c0 = cpu_now();
-  for (int k = 0; k < kUpdates; ++k) update(l);
+  for (int k = 0; k < kUpdates; ++k) update(a);
   return kUpdates / (cpu_now() - c0);
+}
+
+/// RLtools' standalone Pendulum TD3 settings, one whole training run of 20,000 steps.
+BenchCase matched_td3(const Env& env, std::uint64_t seed) {
+  TrainConfig cfg = default_config(Algo::Td3);
+  OffPolicyConfig& oc = cfg.off_policy;
+  oc.hidden = 64;
+  oc.batch_size = 100;
+  oc.random_steps = 100;
+  oc.learning_starts = 100;
+  oc.noise_std = 0.1;
+  cfg.eval_episodes = 10;
+  auto agent = make_agent(cfg, env, std::nullopt, seed);
+  BenchCase c;
+  c.name = "td3_pendulum_matched_seed" + std::to_string(seed);
+  time_training(*agent, env, 0, 20000 / env.max_steps(), c);
+  c.final_return = evaluate(*agent, env, cfg).mean_return;
+  return c;
 }
 
 BenchCase run_case(const std::string& name, Algo algo, const Env& env,
@@ -76,21 +107,8 @@ BenchCase run_case(const std::string& name, Algo algo, const Env& env,
   BenchCase c;
   c.name = name;
   c.regions = law ? static_cast<int64_t>(law->regions.size()) : 1;
-  const int64_t u0 = agent->updates();
-  const double t0 = now();
-  const std::clock_t c0 = std::clock();
-  for (int e = 1; e <= episodes; ++e) agent->train(env, e, 1);
-  c.seconds = now() - t0;
-  c.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  c.updates_per_cpu_second = static_cast<double>(agent->updates() - u0) / c.cpu_seconds;
-  c.updates = agent->updates() - u0;
-  c.updates_per_second = static_cast<double>(c.updates) / c.seconds;
-  const OffPolicyConfig& oc = cfg.off_policy;
-  c.update_only_per_cpu_second =
-      law ? update_only_rate(make_plcbc_learner(oc, env, build_clone(*law), 1,
-                                                std::make_shared<const PointLocator>(*law)),
-                             env)
-          : update_only_rate(make_mlp_learner(oc, env, 1), env);
+  time_training(*agent, env, 1, episodes, c);
+  c.update_only_per_cpu_second = update_only_rate(make_off_policy_learner(cfg, env, law, 1), env);
   return c;
 }
 
@@ -98,8 +116,11 @@ BenchCase run_case(const std::string& name, Algo algo, const Env& env,
 
 std::vector<BenchCase> bench_rl(const BenchOptions& opts) {
   torch::set_num_threads(1);
+  nn::set_blas_threads(1);
   std::vector<BenchCase> out;
   const auto pendulum = make_env("pendulum");
+  for (int s = 0; s < opts.matched_seeds; ++s)
+    out.push_back(matched_td3(*pendulum, static_cast<std::uint64_t>(s)));
   out.push_back(run_case("ddpg_pendulum", Algo::Ddpg, *pendulum, std::nullopt, opts.episodes));
   // PLCBC cases: a law that cannot be built is reported in the case, not fatal to the bench.
   auto plcbc_case = [&](const std::string& name, const std::string& env_name,

@@ -4,25 +4,10 @@ namespace plcbc::rl {
 
 RolloutResult evaluation_episode(Agent& agent, const Env& proto, std::uint64_t seed) {
   auto env = proto.clone();
-  RolloutResult out;
-  Eigen::VectorXd obs = env->reset(seed);
-  for (int t = 0; t < env->max_steps(); ++t) {
-    RolloutRow row;
-    row.state = env->state();
-    row.info = env->info();
-    row.action = agent.act(*env, obs);
-    const StepResult r = env->step(row.action);
-    row.reward = r.reward;
-    row.terminated = r.terminated;
-    row.truncated = r.truncated;
-    row.violations = env->last_step_violations();
-    out.total_reward += r.reward;
-    out.total_violations += row.violations;
-    out.rows.push_back(std::move(row));
-    obs = r.observation;
-    if (r.terminated || r.truncated) break;
-  }
-  return out;
+  const Eigen::VectorXd first = env->reset(seed);
+  return run_episode(*env, first, [&](const Env& e, const Eigen::VectorXd& obs) {
+    return agent.act(e, obs);
+  });
 }
 
 EvalResult evaluate(Agent& agent, const Env& env, const TrainConfig& cfg) {

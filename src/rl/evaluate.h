@@ -9,8 +9,8 @@
 
 namespace plcbc::rl {
 
-/// One deterministic episode of agent.act() from env seed `seed`, every step recorded (state and
-/// info before the step, the action, the reward) as `plcbc rollout` records it.
+/// One deterministic episode of agent.act() from env seed `seed`, every step recorded by the
+/// shared runner's rule (envs/rollout.h), as `plcbc rollout` records it.
 RolloutResult evaluation_episode(Agent& agent, const Env& env, std::uint64_t seed);
 
 /// cfg.eval_episodes deterministic episodes (env seeds cfg.eval_seed + i, agent.act()).

@@ -20,12 +20,14 @@ struct Rollout {
   std::vector<Eigen::VectorXd> obs, act;  // act: the raw Gaussian sample (normalised units)
   std::vector<double> logp, value, reward;
   double last_value = 0.0;  // V(final obs) if truncated, 0 if terminated
+  bool terminated = false;
   EpisodeStats stats;
 };
 
 class PpoAgent : public Agent {
  public:
-  PpoAgent(const PpoConfig& cfg, const Env& env, std::uint64_t seed) : cfg_(cfg), seed_(seed) {
+  PpoAgent(const PpoConfig& cfg, const Env& env, std::uint64_t seed, StepRules rules)
+      : Agent(std::move(rules)), cfg_(cfg), seed_(seed) {
     torch::manual_seed(seed);
     rng_.seed(mix_seed(seed, 0, 11));
     n_ = env.observation_low().size();
@@ -108,8 +110,7 @@ class PpoAgent : public Agent {
     const Eigen::VectorXd sd =
         Eigen::Map<const Eigen::VectorXd>(log_std.data_ptr<double>(), m_).array().exp();
     Rollout r;
-    Eigen::VectorXd obs = env->reset(episode_seed(seed_, episode));
-    for (int t = 0; t < env->max_steps(); ++t) {
+    const auto policy = [&](const Env& e, const Eigen::VectorXd& obs) {
       const Eigen::VectorXd mean = forward_mean(obs);
       Eigen::VectorXd a(m_);
       double logp = 0.0;
@@ -123,19 +124,17 @@ class PpoAgent : public Agent {
       r.logp.push_back(logp);
       r.value.push_back(forward_value(obs));
       // The env gets the filtered action; the likelihood ratio stays the policy's own sample's.
-      const Eigen::VectorXd x_before = env->mpc_parameter();
-      const StepResult res = env->step(guard(*env, to_env(a), &r.stats));
-      r.reward.push_back(learning_reward(res.reward, env->last_step_violations(), violation_cost()));
-      r.stats.ret += res.reward;
-      count_violations(r.stats, *env, x_before);
-      ++r.stats.steps;
-      obs = res.observation;
-      if (res.terminated) break;
-      if (res.truncated || t + 1 == env->max_steps()) {
-        r.last_value = forward_value(obs);
-        break;
-      }
-    }
+      return guard(e, to_env(a), &r.stats);
+    };
+    Eigen::VectorXd last_obs;
+    const auto after_step = [&](const RolloutRow& row, const StepResult& res) {
+      r.reward.push_back(learning_reward(res.reward, row.violations, violation_cost()));
+      r.terminated = res.terminated;
+      last_obs = res.observation;
+    };
+    run_training_episode(*env, episode_seed(seed_, episode), r.stats, policy, after_step);
+    // Bootstrap from the last state unless the episode truly terminated.
+    if (!r.reward.empty() && !r.terminated) r.last_value = forward_value(last_obs);
     return r;
   }
 
@@ -220,8 +219,9 @@ class PpoAgent : public Agent {
 
 }  // namespace
 
-std::unique_ptr<Agent> make_ppo_agent(const PpoConfig& cfg, const Env& env, std::uint64_t seed) {
-  return std::make_unique<PpoAgent>(cfg, env, seed);
+std::unique_ptr<Agent> make_ppo_agent(const PpoConfig& cfg, const Env& env, std::uint64_t seed,
+                                      StepRules rules) {
+  return std::make_unique<PpoAgent>(cfg, env, seed, std::move(rules));
 }
 
 }  // namespace plcbc::rl

@@ -31,31 +31,33 @@ ReplayBuffer make_replay_buffer(int64_t n, int64_t m, int64_t n_regions,
 
 namespace {
 
-Batch split_row(const torch::Tensor& rows, int64_t n, int64_t m, int64_t n_x) {
-  Batch b;
-  int64_t c = 0;
-  b.state = rows.narrow(1, c, n);
-  c += n;
-  b.action = rows.narrow(1, c, m);
-  c += m;
-  b.reward = rows.narrow(1, c, 1);
-  c += 1;
-  b.next_state = rows.narrow(1, c, n);
-  c += n;
-  b.not_done = rows.narrow(1, c, 1);
-  c += 1;
-  b.region = rows.select(1, c).to(torch::kLong);
-  b.next_region = rows.select(1, c + 1).to(torch::kLong);
-  c += 2;
-  b.x = n_x > 0 ? rows.narrow(1, c, n_x) : b.state;
-  b.next_x = n_x > 0 ? rows.narrow(1, c + n_x, n_x) : b.next_state;
-  const auto f = rows.to(torch::kFloat);  // one conversion for every critic input
-  b.state_f = f.narrow(1, 0, n);
-  b.state_action_f = f.narrow(1, 0, n + m);
-  b.reward_f = f.narrow(1, n + m, 1);
-  b.next_state_f = f.narrow(1, n + m + 1, n);
-  b.not_done_f = f.narrow(1, 2 * n + m + 1, 1);
-  return b;
+/// Pool rows `rows` into the batch's columns.
+void gather(const ReplayBuffer& buf, const int64_t* rows, int64_t count, Batch& b) {
+  const int64_t n = buf.n, m = buf.m, n_x = buf.n_x;
+  b.state_action.resize(n + m, count);
+  b.next_state.resize(n, count);
+  b.reward.resize(count);
+  b.not_done.resize(count);
+  b.action.resize(m, count);
+  b.x.resize(n_x, count);
+  b.next_x.resize(n_x, count);
+  b.region.resize(static_cast<std::size_t>(count));
+  b.next_region.resize(static_cast<std::size_t>(count));
+  const double* pool = buf.pool.data_ptr<double>();
+  for (int64_t k = 0; k < count; ++k) {
+    // Row layout (see the header): [s | u | r | s' | not_done | region | next_region | x | x'].
+    const double* p = pool + rows[k] * buf.width();
+    for (int64_t i = 0; i < n + m; ++i) b.state_action(i, k) = static_cast<float>(p[i]);
+    for (int64_t i = 0; i < m; ++i) b.action(i, k) = p[n + i];
+    p += n + m;
+    b.reward[k] = static_cast<float>(*p++);
+    for (int64_t i = 0; i < n; ++i) b.next_state(i, k) = static_cast<float>(*p++);
+    b.not_done[k] = static_cast<float>(*p++);
+    b.region[static_cast<std::size_t>(k)] = static_cast<int64_t>(*p++);
+    b.next_region[static_cast<std::size_t>(k)] = static_cast<int64_t>(*p++);
+    for (int64_t i = 0; i < n_x; ++i) b.x(i, k) = *p++;
+    for (int64_t i = 0; i < n_x; ++i) b.next_x(i, k) = *p++;
+  }
 }
 
 }  // namespace
@@ -94,19 +96,20 @@ void add(ReplayBuffer& buf, const Transition& t) {
   for (int64_t i = 0; i < buf.n_x; ++i) *p++ = t.next_x[i];
 }
 
-Batch sample(const ReplayBuffer& buf, int64_t count, std::mt19937_64& rng) {
+void sample(const ReplayBuffer& buf, int64_t count, std::mt19937_64& rng, Batch& out) {
   if (buf.used == 0) throw InputError("replay buffer: sampling from an empty buffer");
-  auto idx = torch::empty({count}, torch::kLong);
-  auto* ip = idx.data_ptr<int64_t>();
+  thread_local std::vector<int64_t> rows;
+  rows.resize(static_cast<std::size_t>(count));
   // Modulo of a 64-bit draw: portable across standard libraries (the bias is < 2^-40).
-  for (int64_t i = 0; i < count; ++i) ip[i] = static_cast<int64_t>(rng() % buf.used);
-  return split_row(buf.pool.index_select(0, idx), buf.n, buf.m, buf.n_x);
+  for (auto& r : rows) r = static_cast<int64_t>(rng() % static_cast<uint64_t>(buf.used));
+  gather(buf, rows.data(), count, out);
 }
 
 Batch region_contents(const ReplayBuffer& buf, int64_t region) {
   const auto& own = buf.rows.at(static_cast<std::size_t>(region));
-  auto idx = torch::tensor(std::vector<int64_t>(own.begin(), own.end()), torch::kLong);
-  return split_row(buf.pool.index_select(0, idx), buf.n, buf.m, buf.n_x);
+  Batch b;
+  gather(buf, own.data(), static_cast<int64_t>(own.size()), b);
+  return b;
 }
 
 void save_buffer(torch::serialize::OutputArchive& ar, const std::string& key,

@@ -5,7 +5,10 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
+
+#include "rl/nn.h"
 
 namespace plcbc::rl {
 
@@ -22,14 +25,16 @@ struct Transition {
   Eigen::VectorXd x, next_x;
 };
 
-/// A minibatch as float64 tensors: state [B, n], action [B, m], reward [B, 1],
-/// next_state [B, n], not_done [B, 1]; region, next_region long [B]; x, next_x [B, n_x] (the
-/// actor's inputs; the same tensors as state, next_state without an actor block). The *_f
-/// fields are float32 views of one converted copy (critic inputs); state_action_f =
-/// [state | action] needs no cat.
+/// A minibatch, one column per transition: the critic's inputs in float (the critics compute in
+/// float), the actor's inputs and the stored actions in double (PLCBC's affine laws are double).
 struct Batch {
-  torch::Tensor state, action, reward, next_state, not_done, region, next_region, x, next_x;
-  torch::Tensor state_f, state_action_f, reward_f, next_state_f, not_done_f;
+  nn::Mat<float> state_action;    // [n + m, B]: s above u, the critic's input as stored
+  nn::Mat<float> next_state;      // [n, B]
+  nn::Vec<float> reward, not_done;  // [B]; not_done = 0 at a true termination
+  nn::Mat<double> action;         // [m, B]
+  nn::Mat<double> x, next_x;      // [n_x, B]: the actor's inputs; empty without an actor block
+  std::vector<int64_t> region, next_region;
+  Eigen::Index size() const { return state_action.cols(); }
 };
 
 /// One FIFO replay buffer per region (PLCBC-DDPG: a transition goes to the buffer of x_t's
@@ -54,8 +59,9 @@ ReplayBuffer make_replay_buffer(int64_t n, int64_t m, int64_t n_regions,
                                 int64_t capacity_per_region, int64_t n_x = 0);
 /// Stores t in the buffer of t.region; a full region buffer replaces its oldest transition.
 void add(ReplayBuffer& buf, const Transition& t);
-/// `count` rows uniformly (with replacement) from the union of all region buffers.
-Batch sample(const ReplayBuffer& buf, int64_t count, std::mt19937_64& rng);
+/// `count` rows uniformly (with replacement) from the union of all region buffers, into `out`
+/// (its storage is reused from one call to the next).
+void sample(const ReplayBuffer& buf, int64_t count, std::mt19937_64& rng, Batch& out);
 /// The stored transitions of one region, in pool order (for tests and diagnostics).
 Batch region_contents(const ReplayBuffer& buf, int64_t region);
 

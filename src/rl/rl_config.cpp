@@ -190,6 +190,10 @@ const char* to_string(Algo a) {
   return "?";
 }
 
+bool needs_law(Algo algo) {
+  return algo == Algo::Plcbc || algo == Algo::SpDdpg || algo == Algo::Mpc;
+}
+
 std::vector<std::string> algo_names() {
   std::vector<std::string> out;
   for (const auto& a : kAlgoNames) out.emplace_back(a.name);

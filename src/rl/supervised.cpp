@@ -1,11 +1,9 @@
 #include "rl/supervised.h"
 
-#include <torch/torch.h>
-
+#include <algorithm>
 #include <vector>
 
 #include "rl/agent.h"
-#include "rl/tensor_net.h"
 
 namespace plcbc::rl {
 
@@ -18,13 +16,11 @@ SupervisedData mpc_dataset(const Env& proto, const PwaLaw& law, const Supervised
     act.push_back(env->action_from_mpc(mpc_u0(law, locator, env->mpc_parameter())));
   };
   for (int i = 0; i < cfg.rollout_episodes; ++i) {
-    Eigen::VectorXd o = env->reset(2'000'000ULL + static_cast<std::uint64_t>(i));
-    for (int t = 0; t < env->max_steps(); ++t) {
+    const Eigen::VectorXd first = env->reset(2'000'000ULL + static_cast<std::uint64_t>(i));
+    run_episode(*env, first, [&](const Env&, const Eigen::VectorXd& o) {
       label(o);
-      const StepResult r = env->step(act.back());
-      o = r.observation;
-      if (r.terminated || r.truncated) break;
-    }
+      return act.back();
+    }, {}, false);
   }
   for (int i = 0; i < cfg.sampled_states; ++i)
     label(env->reset(3'000'000ULL + static_cast<std::uint64_t>(i)));
@@ -38,40 +34,29 @@ SupervisedData mpc_dataset(const Env& proto, const PwaLaw& law, const Supervised
   return d;
 }
 
-namespace {
-
-torch::Tensor to_tensor(const Eigen::MatrixXd& m) {
-  // Eigen is column-major: build the row-major tensor from the transpose's storage.
-  const Eigen::MatrixXd t = m.transpose();
-  return torch::from_blob(const_cast<double*>(t.data()), {m.rows(), m.cols()}, torch::kDouble)
-      .clone()
-      .to(torch::kFloat);
-}
-
-}  // namespace
-
-double pretrain_actor(MlpLearner& l, const Env& env, const PwaLaw& law,
-                      const SupervisedConfig& cfg, std::uint64_t) {
+double pretrain_actor(MlpActor& actor, std::mt19937_64& rng, const Env& env, const PwaLaw& law,
+                      const SupervisedConfig& cfg) {
   const SupervisedData d = mpc_dataset(env, law, cfg);
-  const auto X = to_tensor(d.observations), U = to_tensor(d.actions);
-  auto predict = [&](const torch::Tensor& x) { return mlp_policy(l, l.actor, x); };
-  auto& s = l.core;
-  AdamState opt = make_adam({l.actor.flat}, cfg.lr);
-  const int64_t N = X.size(0), B = std::min<int64_t>(cfg.batch_size, N);
-  const int64_t steps_per_epoch = std::max<int64_t>(1, N / B);
+  const nn::Mat<float> X = d.observations.transpose().cast<float>();  // [n, N]
+  const nn::Mat<double> U = d.actions.transpose();                    // [m, N]
+  nn::Adam<float> opt = nn::make_adam<float>(actor.n_params(), cfg.lr);
+  const Eigen::Index N = X.cols(), B = std::min<Eigen::Index>(cfg.batch_size, N);
+  const Eigen::Index steps_per_epoch = std::max<Eigen::Index>(1, N / B);
+  nn::Mat<float> xb(X.rows(), B);
+  nn::Mat<double> ub(U.rows(), B);
   for (int e = 0; e < cfg.epochs; ++e) {
-    for (int64_t k = 0; k < steps_per_epoch; ++k) {
-      auto idx = torch::empty({B}, torch::kLong);
-      for (int64_t i = 0; i < B; ++i)
-        idx.data_ptr<int64_t>()[i] = static_cast<int64_t>(s.rng() % static_cast<uint64_t>(N));
-      const auto loss =
-          (predict(X.index_select(0, idx)) - U.index_select(0, idx)).square().sum(1).mean();
-      adam_step(opt, {l.actor.flat}, torch::autograd::grad({loss}, {l.actor.flat}));
+    for (Eigen::Index k = 0; k < steps_per_epoch; ++k) {
+      for (Eigen::Index i = 0; i < B; ++i) {
+        const auto j = static_cast<Eigen::Index>(rng() % static_cast<std::uint64_t>(N));
+        xb.col(i) = X.col(j);
+        ub.col(i) = U.col(j);
+      }
+      // Loss mean_i ||pi(o_i) - u_i||^2, so dL/dpi = 2 (pi - u) / B.
+      actor.step((actor.forward(xb) - ub) * (2.0 / static_cast<double>(B)), opt);
     }
   }
-  torch::NoGradGuard no_grad;
-  l.actor_target.flat.copy_(l.actor.flat);
-  return (predict(X) - U).square().sum(1).mean().item<double>();
+  actor.sync_target();
+  return (actor.forward(X) - U).colwise().squaredNorm().mean();
 }
 
 }  // namespace plcbc::rl

@@ -3,7 +3,9 @@
 
 #include "envs/env.h"
 #include "pwa/pwa_law.h"
-#include "rl/mlp_learner.h"
+#include <random>
+
+#include "rl/mlp_actor.h"
 #include "rl/rl_config.h"
 
 namespace plcbc::rl {
@@ -19,9 +21,9 @@ struct SupervisedData {
 SupervisedData mpc_dataset(const Env& env, const PwaLaw& law, const SupervisedConfig& cfg);
 
 /// SP+DDPG's pre-training: minimises mean ||pi(o) - u_mpc||^2 over the data set with Adam
-/// (minibatches drawn from the learner's rng), then copies the actor into its target. Returns the final
-/// mean squared error over the whole data set.
-double pretrain_actor(MlpLearner& l, const Env& env, const PwaLaw& law,
-                      const SupervisedConfig& cfg, std::uint64_t seed);
+/// (minibatches drawn from `rng`, the learner's stream), then copies the actor into its target.
+/// Returns the final mean squared error over the whole data set.
+double pretrain_actor(MlpActor& actor, std::mt19937_64& rng, const Env& env, const PwaLaw& law,
+                      const SupervisedConfig& cfg);
 
 }  // namespace plcbc::rl

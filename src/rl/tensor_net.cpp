@@ -3,7 +3,6 @@
 #include <torch/torch.h>
 
 #include <cmath>
-#include <cstring>
 
 #include "common/errors.h"
 
@@ -26,8 +25,6 @@ FlatMlp make_mlp(const std::vector<int64_t>& sizes) {
   return net;
 }
 
-FlatMlp detached_copy(const FlatMlp& net) { return {net.sizes, net.flat.detach().clone()}; }
-
 torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& params, const torch::Tensor& x) {
   torch::Tensor h = x;
   int64_t off = 0;
@@ -39,26 +36,6 @@ torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& params, const
     off += out * (in + 1);
     h = torch::addmm(b, h, w.t());
     if (l + 1 < layers) h = torch::relu(h);
-  }
-  return h;
-}
-
-Eigen::VectorXf mlp_forward_one(const FlatMlp& net, const Eigen::VectorXf& x) {
-  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  if (x.size() != net.sizes.front()) throw InputError("mlp: input size differs from the network's");
-  // The parameters in place: flat is one contiguous float tensor (make_mlp), written in place by
-  // every update, so no tensor op (not even a detach) is needed per call.
-  const float* p = net.flat.data_ptr<float>();
-  Eigen::VectorXf h = x;
-  const std::size_t layers = net.sizes.size() - 1;
-  for (std::size_t l = 0; l < layers; ++l) {
-    const int64_t in = net.sizes[l], out = net.sizes[l + 1];
-    const Eigen::Map<const RowMajor> w(p, out, in);
-    const Eigen::Map<const Eigen::VectorXf> b(p + out * in, out);
-    p += out * (in + 1);
-    Eigen::VectorXf next = w * h + b;
-    if (l + 1 < layers) next = next.cwiseMax(0.0f);
-    h = std::move(next);
   }
   return h;
 }
@@ -86,11 +63,6 @@ void adam_step(AdamState& o, const std::vector<torch::Tensor>& params,
     auto p = params[i];
     p.addcdiv_(o.m[i], denom, -o.lr / bc1);
   }
-}
-
-void soft_update(torch::Tensor& target, const torch::Tensor& online, double tau) {
-  torch::NoGradGuard no_grad;
-  target.lerp_(online.detach(), tau);
 }
 
 void assign(torch::Tensor& dst, const torch::Tensor& src, const std::string& what) {
@@ -131,31 +103,6 @@ void load_adam(torch::serialize::InputArchive& ar, const std::string& key, AdamS
     assign(o.m[i], m, key + ".m");
     assign(o.v[i], v, key + ".v");
   }
-}
-
-void save_string(torch::serialize::OutputArchive& ar, const std::string& key,
-                 const std::string& s) {
-  // Stored as bytes in a uint8 tensor: exact for any content.
-  auto t = torch::empty({static_cast<int64_t>(s.size())}, torch::kUInt8);
-  if (!s.empty()) std::memcpy(t.data_ptr(), s.data(), s.size());
-  ar.write(key, t);
-}
-
-std::string load_string(torch::serialize::InputArchive& ar, const std::string& key) {
-  torch::Tensor t;
-  ar.read(key, t);
-  t = t.contiguous();
-  return std::string(static_cast<const char*>(t.data_ptr()), static_cast<std::size_t>(t.numel()));
-}
-
-void save_int(torch::serialize::OutputArchive& ar, const std::string& key, int64_t v) {
-  ar.write(key, torch::tensor({v}, torch::kLong));
-}
-
-int64_t load_int(torch::serialize::InputArchive& ar, const std::string& key) {
-  torch::Tensor t;
-  ar.read(key, t);
-  return t.item<int64_t>();
 }
 
 }  // namespace plcbc::rl

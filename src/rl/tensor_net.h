@@ -7,8 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "rl/archive.h"
+
 namespace plcbc::rl {
 
+/// DPPO's networks, differentiated by libtorch's autograd (the off-policy learners use rl/nn.h).
 /// A ReLU MLP whose parameters all live in ONE flat float32 tensor (weights row-major, then the
 /// bias, layer by layer). One tensor per network keeps the optimiser, the soft target update
 /// and checkpointing at one op each, which is most of the speed of a small-network update.
@@ -20,18 +23,12 @@ struct FlatMlp {
 /// PyTorch's default Linear initialisation (U(+-1/sqrt(fan_in)) for weights and biases), drawn
 /// from the global torch generator (seeded by torch::manual_seed).
 FlatMlp make_mlp(const std::vector<int64_t>& sizes);
-/// An independent copy without gradient tracking (a target network).
-FlatMlp detached_copy(const FlatMlp& net);
 /// y = MLP(x) using the parameters in `params` (net.flat, or net.flat.detach() to stop
 /// gradients into the network while still differentiating with respect to x).
 torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& params, const torch::Tensor& x);
 inline torch::Tensor mlp_forward(const FlatMlp& net, const torch::Tensor& x) {
   return mlp_forward(net, net.flat, x);
 }
-/// The same MLP on ONE input, in Eigen on the float parameters in place (no tensors, no
-/// autograd): acting calls a network once per env step, where torch's per-op dispatch costs
-/// more than the arithmetic. Equal to mlp_forward up to float round-off (summation order).
-Eigen::VectorXf mlp_forward_one(const FlatMlp& net, const Eigen::VectorXf& x);
 
 /// Adam (Kingma & Ba; PyTorch's update without weight decay or amsgrad) over a list of tensors.
 struct AdamState {
@@ -44,18 +41,11 @@ AdamState make_adam(const std::vector<torch::Tensor>& params, double lr);
 void adam_step(AdamState& opt, const std::vector<torch::Tensor>& params,
                const std::vector<torch::Tensor>& grads);
 
-/// target <- tau * online + (1 - tau) * target, in place.
-void soft_update(torch::Tensor& target, const torch::Tensor& online, double tau);
-
 /// Checkpoint helpers: nested archives keep one file self-describing.
 void save_mlp(torch::serialize::OutputArchive& ar, const std::string& key, const FlatMlp& net);
 void load_mlp(torch::serialize::InputArchive& ar, const std::string& key, FlatMlp& net);
 void save_adam(torch::serialize::OutputArchive& ar, const std::string& key, const AdamState& o);
 void load_adam(torch::serialize::InputArchive& ar, const std::string& key, AdamState& o);
-void save_string(torch::serialize::OutputArchive& ar, const std::string& key, const std::string& s);
-std::string load_string(torch::serialize::InputArchive& ar, const std::string& key);
-void save_int(torch::serialize::OutputArchive& ar, const std::string& key, int64_t v);
-int64_t load_int(torch::serialize::InputArchive& ar, const std::string& key);
 /// Copies `src` into `dst` in place (keeps dst's requires_grad); sizes must agree.
 void assign(torch::Tensor& dst, const torch::Tensor& src, const std::string& what);
 

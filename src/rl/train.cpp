@@ -16,6 +16,7 @@
 #include "pwa/law_identity.h"
 #include "pwa/law_io.h"
 #include "rl/agent.h"
+#include "rl/nn.h"
 #include "rl/checkpoint_file.h"
 #include "rl/evaluate.h"
 #include "rl/tensor_net.h"
@@ -155,6 +156,7 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
   if (opts.episodes < 0) throw InputError("--episodes must be >= 0");
   if (opts.out_dir.empty()) throw InputError("--out is required");
   torch::set_num_threads(1);
+  nn::set_blas_threads(1);
   const DirLock lock(opts.out_dir, "train");  // one process per run directory, held to the end
   const fs::path dir(opts.out_dir);
   const std::string ckpt = checkpoint_path(opts.out_dir);

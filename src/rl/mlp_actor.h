@@ -1,0 +1,44 @@
+#pragma once
+// The actor of DDPG, TD3 and SP+DDPG: an MLP on the observation, squashed into the env's action
+// box by mid + half * tanh(z), with a target copy and one Adam state.
+#include <random>
+
+#include "rl/off_policy.h"
+
+namespace plcbc::rl {
+
+class MlpActor : public Actor {
+ public:
+  /// [n_obs, hidden, hidden, m] initialised from `init`.
+  MlpActor(const OffPolicyConfig& cfg, const ActionBox& box, int n_obs, std::mt19937_64& init);
+
+  Observation observe(const Env&, const Eigen::VectorXd& obs) override { return {obs, {}, 0}; }
+  Eigen::VectorXd act(const Observation& o) override;
+  void target_actions(const Batch& b, nn::Mat<double>& u2) override;
+  const nn::Mat<double>& mean(const Batch& b) override;
+  void learn(const nn::Mat<double>& dmu) override;
+  void save(torch::serialize::OutputArchive& ar) const override;
+  void load(torch::serialize::InputArchive& ar) override;
+
+  /// The policy on observations [n, B] with the online network (SP+DDPG's pre-training), and
+  /// one Adam step from dL/d(action) of that call.
+  const nn::Mat<double>& forward(const nn::Mat<float>& obs);
+  void step(const nn::Mat<double>& du, nn::Adam<float>& opt);
+  Eigen::Index n_params() const { return net_.params.size(); }
+  /// target <- online (after the pre-training).
+  void sync_target() { target_ = net_; }
+
+ private:
+  const nn::Mat<double>& squash(const nn::Mat<float>& z);
+
+  double tau_;
+  Eigen::VectorXd mid_, half_;
+  nn::Mlp<float> net_, target_;
+  nn::Adam<float> opt_;
+  nn::Tape<float> tape_;
+  nn::Mat<float> obs_, dz_;
+  nn::Mat<double> mu_;
+  nn::Vec<float> grad_;
+};
+
+}  // namespace plcbc::rl
