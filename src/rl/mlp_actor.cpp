@@ -38,12 +38,16 @@ const nn::Mat<double>& MlpActor::mean(const Batch& b) {
   return forward(obs_);
 }
 
-void MlpActor::step(const nn::Mat<double>& du, nn::Adam<float>& opt) {
+const nn::Vec<float>& MlpActor::gradient(const nn::Mat<double>& du) {
   // d mu / d z = half * (1 - tanh(z)^2), with tanh(z) = (mu - mid) / half.
   const auto t = (mu_.array().colwise() - mid_.array()).colwise() / half_.array();
   dz_ = (du.array() * ((1.0 - t.square()).colwise() * half_.array())).cast<float>();
   nn::backward(net_, tape_, dz_, &grad_, nullptr);
-  nn::adam_step(opt, net_.params, grad_);
+  return grad_;
+}
+
+void MlpActor::step(const nn::Mat<double>& du, nn::Adam<float>& opt) {
+  nn::adam_step(opt, net_.params, gradient(du));
 }
 
 void MlpActor::learn(const nn::Mat<double>& dmu) {

@@ -20,10 +20,12 @@ class MlpActor : public Actor {
   void save(torch::serialize::OutputArchive& ar) const override;
   void load(torch::serialize::InputArchive& ar) override;
 
-  /// The policy on observations [n, B] with the online network (SP+DDPG's pre-training), and
-  /// one Adam step from dL/d(action) of that call.
+  /// The policy on observations [n, B] with the online network (SP+DDPG's pre-training); the
+  /// gradient dL/dparams from dL/d(action) of that call (or of the last mean()); one Adam step.
   const nn::Mat<double>& forward(const nn::Mat<float>& obs);
+  const nn::Vec<float>& gradient(const nn::Mat<double>& du);
   void step(const nn::Mat<double>& du, nn::Adam<float>& opt);
+  const nn::Mlp<float>& net() const { return net_; }
   Eigen::Index n_params() const { return net_.params.size(); }
   /// target <- online (after the pre-training).
   void sync_target() { target_ = net_; }

@@ -85,6 +85,41 @@ void stack(const State& state, const nn::Mat<double>& u, nn::Mat<float>& out) {
 
 }  // namespace
 
+template <class T>
+double critic_loss_gradient(const nn::Mlp<T>& critic, const nn::Mat<T>& sa, const nn::Mat<T>& y,
+                            nn::Tape<T>& tape, nn::Vec<T>& grad) {
+  const nn::Mat<T> err = nn::forward(critic, sa, tape) - y;
+  const T B = static_cast<T>(sa.cols());
+  nn::backward(critic, tape, (err * (T(2) / B)).eval(), &grad, nullptr);
+  return static_cast<double>(err.squaredNorm() / B);
+}
+
+template <class T>
+void q_term_gradient(const nn::Mlp<T>& critic, const nn::Mat<T>& sa, Eigen::Index m,
+                     nn::Tape<T>& tape, nn::Mat<T>& du) {
+  nn::forward(critic, sa, tape);
+  const nn::Mat<T> dq = nn::Mat<T>::Constant(1, sa.cols(), T(-1) / static_cast<T>(sa.cols()));
+  nn::Mat<T> dsa;
+  nn::backward(critic, tape, dq, nullptr, &dsa);
+  du = dsa.bottomRows(m);
+}
+
+void add_kl_gradient(double lambda, const Eigen::VectorXd& inv_sigma2, const nn::Mat<double>& mu,
+                     const nn::Mat<double>& mu_old, nn::Mat<double>& dmu) {
+  dmu += (lambda / static_cast<double>(mu.cols())) * (inv_sigma2.asDiagonal() * (mu - mu_old));
+}
+
+template double critic_loss_gradient<float>(const nn::Mlp<float>&, const nn::Mat<float>&,
+                                            const nn::Mat<float>&, nn::Tape<float>&,
+                                            nn::Vec<float>&);
+template double critic_loss_gradient<double>(const nn::Mlp<double>&, const nn::Mat<double>&,
+                                             const nn::Mat<double>&, nn::Tape<double>&,
+                                             nn::Vec<double>&);
+template void q_term_gradient<float>(const nn::Mlp<float>&, const nn::Mat<float>&, Eigen::Index,
+                                     nn::Tape<float>&, nn::Mat<float>&);
+template void q_term_gradient<double>(const nn::Mlp<double>&, const nn::Mat<double>&,
+                                      Eigen::Index, nn::Tape<double>&, nn::Mat<double>&);
+
 UpdateInfo update(OffPolicy& a) {
   const OffPolicyConfig& cfg = a.cfg;
   UpdateWork& w = a.work;
@@ -114,10 +149,8 @@ UpdateInfo update(OffPolicy& a) {
 
   // 2. Critic step: one Adam step of each critic on mean_k (Q_j(s_k, u_k) - y_k)^2.
   for (std::size_t j = 0; j < a.critics.size(); ++j) {
-    w.q = nn::forward(a.critics[j], b.state_action, w.tape);
-    w.dq = (w.q - w.y) * (2.0f / static_cast<float>(B));
-    if (j == 0) info.critic_loss = (w.q - w.y).squaredNorm() / static_cast<double>(B);
-    nn::backward(a.critics[j], w.tape, w.dq, &w.grad, nullptr);
+    const double loss = critic_loss_gradient(a.critics[j], b.state_action, w.y, w.tape, w.grad);
+    if (j == 0) info.critic_loss = loss;
     nn::adam_step(a.critic_opts[j], a.critics[j].params, w.grad);
   }
   ++a.critic_updates;
@@ -130,14 +163,11 @@ UpdateInfo update(OffPolicy& a) {
   w.u = mu;
   clip_columns(a.box, w.u);
   stack(state, w.u, w.sa);
-  nn::forward(a.critics[0], w.sa, w.tape);
-  w.dq = nn::Mat<float>::Constant(1, B, -1.0f / static_cast<float>(B));
-  nn::backward(a.critics[0], w.tape, w.dq, nullptr, &w.dsa);  // the critic is held fixed
-  w.dmu = w.dsa.bottomRows(m).cast<double>();
+  q_term_gradient(a.critics[0], w.sa, m, w.tape, w.du);
+  w.dmu = w.du.cast<double>();
   clip_backward(a.box, cfg.clip_gradient, mu, w.dmu);
   if (const nn::Mat<double>* mu_old = a.actor->reference_mean(b); mu_old && cfg.kl_lambda > 0)
-    w.dmu += (cfg.kl_lambda / static_cast<double>(B)) *
-             (a.kl_inv_sigma2.asDiagonal() * (mu - *mu_old));
+    add_kl_gradient(cfg.kl_lambda, a.kl_inv_sigma2, mu, *mu_old, w.dmu);
   a.actor->learn(w.dmu);  // its Adam step and its targets' soft update
 
   // 4. Target update of the critics.

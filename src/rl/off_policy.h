@@ -74,7 +74,7 @@ class Actor {
 struct UpdateWork {
   Batch batch;
   nn::Mat<double> u2, u, dmu;
-  nn::Mat<float> next_sa, sa, y, q, dq, dsa, q2;
+  nn::Mat<float> next_sa, sa, y, q2, du;
   nn::Tape<float> tape;
   nn::Vec<float> grad;
 };
@@ -110,6 +110,24 @@ Eigen::VectorXd explore(OffPolicy& a, const Eigen::VectorXd& u);
 /// termination (no bootstrap), not a time limit.
 void store(OffPolicy& a, const Observation& o, const Eigen::VectorXd& u, double reward,
            const Observation& o2, bool terminal);
+
+// The losses of one update and their gradients, written out (tests/rl/loss_gradient_test.cpp
+// checks each against libtorch's autograd).
+
+/// The critic loss mean_k (Q(sa_k) - y_k)^2, sa [n + m, B], y [1, B]: dL/dparams into `grad`;
+/// returns the loss.
+template <class T>
+double critic_loss_gradient(const nn::Mlp<T>& critic, const nn::Mat<T>& sa, const nn::Mat<T>& y,
+                            nn::Tape<T>& tape, nn::Vec<T>& grad);
+/// The actor's Q term -mean_k Q(s_k, u_k) with the critic held fixed: dL/du [m, B] at
+/// sa = [s; u] (u its last m rows).
+template <class T>
+void q_term_gradient(const nn::Mlp<T>& critic, const nn::Mat<T>& sa, Eigen::Index m,
+                     nn::Tape<T>& tape, nn::Mat<T>& du);
+/// PLCBC's KL term lambda * mean_k sum_j (mu_jk - mu_old_jk)^2 / (2 sigma_j^2) (the KL between
+/// N(mu_old, S) and N(mu, S), S = diag(sigma^2)): adds dL/dmu to `dmu`.
+void add_kl_gradient(double lambda, const Eigen::VectorXd& inv_sigma2, const nn::Mat<double>& mu,
+                     const nn::Mat<double>& mu_old, nn::Mat<double>& dmu);
 
 struct UpdateInfo {
   double critic_loss = 0.0;  // critic 0's mean squared TD error on the minibatch

@@ -142,43 +142,49 @@ const nn::Mat<double>* RegionActor::reference_mean(const Batch&) {
   return &mu_old_;
 }
 
-void RegionActor::learn(const nn::Mat<double>& dmu) {
+const RegionActor::Gradient& RegionActor::gradient(const nn::Mat<double>& dmu) {
   // Through h: mu = base + h(s, base), so dL/dbase = dmu + (dh/dbase)^T dmu.
   nn::Mat<double> dlin = dmu;
   if (residual_) {
-    dh_ = dmu.cast<float>();
-    const bool h_learns = clock_ >= cfg_.residual_start;
-    nn::backward(h_, tape_, dh_, h_learns ? &h_grad_ : nullptr, &dh_in_);
+    const nn::Mat<float> dh = dmu.cast<float>();
+    nn::backward(h_, tape_, dh, &grad_.h, &dh_in_);
     dlin += dh_in_.bottomRows(m_).cast<double>();
-    if (h_learns) {
-      nn::adam_step(h_opt_, h_.params, h_grad_);
-      nn::soft_update(h_target_.params, h_.params, cfg_.tau);
-    }
     if (cfg_.residual_base == ResidualBase::Applied)
       clip_backward(box_, cfg_.clip_gradient, lin_, dlin);
   }
   // Each region's gradient from its own samples: dF_r = sum_k dlin_k x_k^T, dg_r = sum_k dlin_k.
-  const std::vector<int64_t> regions = distinct(region_);
-  Params grad = Params::Zero(params_.rows(), static_cast<Eigen::Index>(regions.size()));
+  grad_.regions = distinct(region_);
+  const auto& regions = grad_.regions;
+  grad_.params.setZero(params_.rows(), static_cast<Eigen::Index>(regions.size()));
   for (Eigen::Index k = 0; k < x_.cols(); ++k) {
     const auto slot = std::lower_bound(regions.begin(), regions.end(),
                                        region_[static_cast<std::size_t>(k)]) - regions.begin();
-    Eigen::Map<Eigen::MatrixXd>(grad.col(slot).data(), m_, n_) += dlin.col(k) * x_.col(k).transpose();
-    grad.col(slot).tail(m_) += dlin.col(k);
+    auto col = grad_.params.col(slot);
+    Eigen::Map<Eigen::MatrixXd>(col.data(), m_, n_) += dlin.col(k) * x_.col(k).transpose();
+    col.tail(m_) += dlin.col(k);
+  }
+  return grad_;
+}
+
+void RegionActor::learn(const nn::Mat<double>& dmu) {
+  const Gradient& g = gradient(dmu);
+  if (residual_ && clock_ >= cfg_.residual_start) {  // h frozen before residual_start
+    nn::adam_step(h_opt_, h_.params, g.h);
+    nn::soft_update(h_target_.params, h_.params, cfg_.tau);
   }
   // Per-region Adam, with each region's own bias-correction step count.
-  sync_targets(regions);  // the targets at the clock, with the parameters they have had
+  sync_targets(g.regions);  // the targets at the clock, with the parameters they have had
   nn::Adam<double> hyper;
   hyper.lr = cfg_.actor_lr;
-  for (std::size_t i = 0; i < regions.size(); ++i) {
-    const int64_t r = regions[i];
+  for (std::size_t i = 0; i < g.regions.size(); ++i) {
+    const int64_t r = g.regions[i];
     nn::adam_update(hyper, ++steps_[static_cast<std::size_t>(r)], params_.col(r), adam_m_.col(r),
-                    adam_v_.col(r), grad.col(static_cast<Eigen::Index>(i)));
+                    adam_v_.col(r), g.params.col(static_cast<Eigen::Index>(i)));
   }
   // This update's soft step: every region's target moves toward its parameters; for the regions
   // not in the batch that step is deferred to their next sync.
   ++clock_;
-  sync_targets(regions);
+  sync_targets(g.regions);
 }
 
 void RegionActor::begin_episode() {

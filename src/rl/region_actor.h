@@ -57,6 +57,18 @@ class RegionActor : public Actor {
   void save(torch::serialize::OutputArchive& ar) const override;
   void load(torch::serialize::InputArchive& ar) override;
 
+  /// The gradient of the loss with respect to the actor's parameters from dL/dmu of the last
+  /// mean(): each region of the batch's dL/d[vec(F_r); g_r] (column i for regions[i]) and
+  /// h's dL/dparams (empty without h). learn() applies it.
+  struct Gradient {
+    std::vector<int64_t> regions;  // the batch's distinct regions, sorted
+    nn::Mat<double> params;        // [m n + m, regions]
+    nn::Vec<float> h;
+  };
+  const Gradient& gradient(const nn::Mat<double>& dmu);
+  /// The MLP h (for tests): its parameters and its forward on [s; base].
+  const nn::Mlp<float>* residual() const { return residual_ ? &h_ : nullptr; }
+
   /// Region r's current affine law (F_r [m, n], g_r [m]), for tests and diagnostics.
   Eigen::MatrixXd weight(int64_t r) const;
   Eigen::VectorXd bias(int64_t r) const;
@@ -85,11 +97,11 @@ class RegionActor : public Actor {
   nn::Adam<float> h_opt_;
   // The last mean()'s intermediates, for learn().
   nn::Mat<double> lin_, base_, mu_, mu_old_, x_;
-  nn::Mat<float> s_, h_in_, dh_, dh_in_;
+  nn::Mat<float> s_, h_in_, dh_in_;
   std::vector<int64_t> region_;
   nn::Tape<float> tape_;          // h's forward in mean(), for learn()
   nn::Tape<float> scratch_tape_;  // h's other forwards (target, reference)
-  nn::Vec<float> h_grad_;
+  Gradient grad_;
 };
 
 }  // namespace plcbc::rl
