@@ -61,6 +61,13 @@ Eigen::MatrixXd RegionActor::weight(int64_t r) const {
   return Eigen::Map<const Eigen::MatrixXd>(params_.col(r).data(), m_, n_);
 }
 
+void RegionActor::set_law(Copy which, int64_t r, const Eigen::MatrixXd& F,
+                          const Eigen::VectorXd& g) {
+  Params& P = which == Copy::Online ? params_ : which == Copy::Target ? target_ : reference_;
+  P.col(r).head(m_ * n_) = Eigen::Map<const Eigen::VectorXd>(F.data(), F.size());
+  P.col(r).tail(m_) = g;
+}
+
 Eigen::VectorXd RegionActor::bias(int64_t r) const { return params_.col(r).tail(m_); }
 
 void RegionActor::affine(const Params& P, const nn::Mat<double>& x,

@@ -69,6 +69,12 @@ class RegionActor : public Actor {
   /// The MLP h (for tests): its parameters and its forward on [s; base].
   const nn::Mlp<float>* residual() const { return residual_ ? &h_ : nullptr; }
 
+  /// Test hooks: sets region r's law in the online policy, its target or its reference pi_old;
+  /// h's online parameters.
+  enum class Copy { Online, Target, Reference };
+  void set_law(Copy which, int64_t r, const Eigen::MatrixXd& F, const Eigen::VectorXd& g);
+  nn::Vec<float>* residual_params() { return residual_ ? &h_.params : nullptr; }
+
   /// Region r's current affine law (F_r [m, n], g_r [m]), for tests and diagnostics.
   Eigen::MatrixXd weight(int64_t r) const;
   Eigen::VectorXd bias(int64_t r) const;

@@ -9,7 +9,8 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "rl/tensor_net.h"
+#include "rl/archive.h"
+
 
 namespace plcbc::rl {
 

@@ -19,7 +19,7 @@
 #include "rl/nn.h"
 #include "rl/checkpoint_file.h"
 #include "rl/evaluate.h"
-#include "rl/tensor_net.h"
+#include "rl/archive.h"
 
 namespace fs = std::filesystem;
 
@@ -97,7 +97,7 @@ void require_same(const std::string& stored, const std::string& now,
 void save_checkpoint(const std::string& path, const Agent& agent, const Checkpoint& c,
                      const std::string& config, const std::string& identity) {
   torch::serialize::OutputArchive ar;
-  save_int(ar, "format_version", 2);
+  save_int(ar, "format_version", 3);
   save_int(ar, "episode", c.episode);
   ar.write("seconds", torch::tensor({c.seconds}, torch::kDouble));
   save_string(ar, "progress", progress_csv(c.rows));
@@ -120,7 +120,7 @@ Checkpoint load_checkpoint(const std::string& path, Agent& agent, const std::str
   try {
     torch::serialize::InputArchive ar;
     ar.load_from(bytes);
-    if (load_int(ar, "format_version") != 2) throw InputError("unknown format version");
+    if (load_int(ar, "format_version") != 3) throw InputError("unknown format version");
     require_same(load_string(ar, "config"), config, "its config", "the run's config.yaml");
     require_same(load_string(ar, "run"), identity, "its run record", "the run's run.yaml");
     c.episode = load_int(ar, "episode");

@@ -107,8 +107,8 @@ TEST(Envs, MpcBeatsTheZeroPolicy) {
     auto a = make_env(name), b = make_env(name);
     a->reset(0);
     b->reset(0);
-    const RolloutResult mpc = run_episode(*a, implicit_mpc_policy(*a), 60);
-    const RolloutResult zero = run_episode(*b, zero_policy(*b), 60);
+    const RolloutResult mpc = rollout_episode(*a, implicit_mpc_policy(*a), 60);
+    const RolloutResult zero = rollout_episode(*b, zero_policy(*b), 60);
     EXPECT_EQ(mpc.steps(), 60);
     EXPECT_GT(mpc.total_reward, zero.total_reward);
   }
@@ -157,10 +157,10 @@ TEST(Envs, RolloutOfAProblemFileIsTheImplicitMpcOfThatProblem) {
   ASSERT_EQ(std::system((bin + " rollout --env quadcopter --write-problem " + problem).c_str()), 0);
   auto env = make_env("quadcopter");
   env->reset(1000000);
-  const double own = run_episode(*env, implicit_mpc_policy(*env), 60).total_reward;
+  const double own = rollout_episode(*env, implicit_mpc_policy(*env), 60).total_reward;
   env->reset(1000000);
   const double read =
-      run_episode(*env, implicit_mpc_policy(*env, load_problem(problem), problem), 60).total_reward;
+      rollout_episode(*env, implicit_mpc_policy(*env, load_problem(problem), problem), 60).total_reward;
   EXPECT_NEAR(read, own, 1e-9 * std::abs(own));
   auto pendulum = make_env("pendulum");
   EXPECT_THROW(implicit_mpc_policy(*pendulum, load_problem(problem), problem), InputError);
@@ -196,8 +196,8 @@ TEST(Envs, ExplicitLawRolloutEqualsImplicitMpc) {
   auto implicit_env = make_env("pendulum"), explicit_env = make_env("pendulum");
   implicit_env->reset_to(Eigen::Vector2d(0.3, -0.2));
   explicit_env->reset_to(Eigen::Vector2d(0.3, -0.2));
-  const RolloutResult a = run_episode(*implicit_env, implicit_mpc_policy(*implicit_env));
-  const RolloutResult b = run_episode(*explicit_env, explicit_law_policy(law));
+  const RolloutResult a = rollout_episode(*implicit_env, implicit_mpc_policy(*implicit_env));
+  const RolloutResult b = rollout_episode(*explicit_env, explicit_law_policy(law));
   ASSERT_EQ(a.steps(), 200);
   ASSERT_EQ(b.steps(), 200);
   for (int k = 0; k < 200; ++k) ASSERT_NEAR(a.rows[k].action[0], b.rows[k].action[0], 1e-6) << k;

@@ -6,8 +6,8 @@
 #include "clone/build_clone.h"
 #include "envs/make_env.h"
 #include "pwa/locate.h"
-#include "rl/explore.h"
-#include "rl/plcbc_learner.h"
+#include "rl/agent.h"
+#include "rl/region_actor.h"
 #include "rl/rl_random.h"
 #include "rl/train.h"
 #include "rl_test_util.h"
@@ -35,38 +35,55 @@ struct PendulumWithLaw {
   }
 };
 
+/// PLCBC's learner on the pendulum's law with `cfg`, and its region actor.
+OffPolicy plcbc_learner(const PendulumWithLaw& p, const OffPolicyConfig& cfg) {
+  TrainConfig tc = default_config(Algo::Plcbc);
+  tc.off_policy = cfg;
+  return make_off_policy_learner(tc, *p.env, p.law, 5);
+}
+const RegionActor& region_actor(const OffPolicy& a) {
+  return static_cast<const RegionActor&>(*a.actor);
+}
+std::vector<Eigen::MatrixXd> weights(const OffPolicy& a, int64_t regions) {
+  std::vector<Eigen::MatrixXd> w;
+  for (int64_t r = 0; r < regions; ++r) w.push_back(region_actor(a).weight(r));
+  return w;
+}
+
 TEST(PlcbcRouting, TransitionsGoToTheBufferOfTheirStatesRegionAndOnlyOwnersLearn) {
   const PendulumWithLaw p;
   const auto& env = p.env;
   const PwaLaw& law = p.law;
+  const auto regions = static_cast<int64_t>(law.regions.size());
   OffPolicyConfig cfg = plcbc_defaults();
   cfg.batch_size = 32;
-  PlcbcLearner s = make_plcbc_learner(cfg, *env, build_clone(law), 5);
-  const auto w0 = s.actor.net->policy->weight.detach().clone();
+  OffPolicy s = plcbc_learner(p, cfg);
+  const auto w0 = weights(s, regions);
 
   // Collect 400 steps from several starts; no updates yet.
   auto e = env->clone();
   for (int ep = 0; ep < 2; ++ep) {
-    Observation o = observe(s, *e, e->reset(episode_seed(11, ep)));
+    Observation o = s.actor->observe(*e, e->reset(episode_seed(11, ep)));
     for (int t = 0; t < 200; ++t) {
       EXPECT_EQ(o.region, law_region(law, o.x));  // the clone's location = the law's
-      explore_step(s, *e, o);
+      o = testing::explore_step(s, *e, o);
     }
   }
   int64_t total = 0, nonempty = 0;
-  for (int64_t r = 0; r < static_cast<int64_t>(law.regions.size()); ++r) {
-    total += s.core.buffer.region_size(r);
-    if (s.core.buffer.region_size(r) == 0) continue;
+  for (int64_t r = 0; r < regions; ++r) {
+    total += s.buffer.region_size(r);
+    if (s.buffer.region_size(r) == 0) continue;
     ++nonempty;
-    const Batch b = region_contents(s.core.buffer, r);
-    for (int64_t i = 0; i < b.x.size(0); ++i) {
-      const Eigen::VectorXd x = to_eigen(b.x[i]);
+    const Batch b = region_contents(s.buffer, r);
+    for (Eigen::Index i = 0; i < b.x.cols(); ++i) {
+      const Eigen::VectorXd x = b.x.col(i);
       EXPECT_EQ(law_region(law, x), r) << "transition stored in the wrong region's buffer";
-      EXPECT_EQ(b.region[i].item<int64_t>(), r);
-      EXPECT_EQ(b.next_region[i].item<int64_t>(), law_region(law, to_eigen(b.next_x[i])));
+      EXPECT_EQ(b.region[static_cast<std::size_t>(i)], r);
+      EXPECT_EQ(b.next_region[static_cast<std::size_t>(i)],
+                law_region(law, Eigen::VectorXd(b.next_x.col(i))));
       // The critic's state is the observation (cos, sin, thetadot) of the same state.
-      EXPECT_NEAR(b.state[i][0].item<double>(), std::cos(x[0]), 1e-6);
-      EXPECT_NEAR(b.state[i][1].item<double>(), std::sin(x[0]), 1e-6);
+      EXPECT_NEAR(b.state_action(0, i), std::cos(x[0]), 1e-6);
+      EXPECT_NEAR(b.state_action(1, i), std::sin(x[0]), 1e-6);
     }
   }
   EXPECT_EQ(total, 400);
@@ -74,38 +91,40 @@ TEST(PlcbcRouting, TransitionsGoToTheBufferOfTheirStatesRegionAndOnlyOwnersLearn
 
   // Updates: only regions with stored transitions may change.
   for (int k = 0; k < 50; ++k) update(s);
-  const auto w1 = s.actor.net->policy->weight.detach();
+  const auto w1 = weights(s, regions);
   int64_t changed = 0;
-  for (int64_t r = 0; r < w1.size(0); ++r) {
-    const bool moved = !torch::equal(w0[r], w1[r]);
-    if (s.core.buffer.region_size(r) == 0)
+  for (int64_t r = 0; r < regions; ++r) {
+    const bool moved = w0[static_cast<std::size_t>(r)] != w1[static_cast<std::size_t>(r)];
+    if (s.buffer.region_size(r) == 0)
       EXPECT_FALSE(moved) << "region " << r << " has no data but its policy moved";
     changed += moved;
   }
   EXPECT_GT(changed, 0);
-  // The location network stays frozen.
-  EXPECT_TRUE(s.actor.net->location_frozen());
 }
 
 TEST(PlcbcRouting, KlTermHoldsThePolicyNearTheMpc) {
   const PendulumWithLaw p;
-  const auto& env = p.env;
-  const PwaLaw& law = p.law;
+  const auto regions = static_cast<int64_t>(p.law.regions.size());
   double drift[2];
   int i = 0;
   for (double lambda : {0.0, 1000.0}) {
     OffPolicyConfig cfg = plcbc_defaults();
     cfg.kl_lambda = lambda;
     cfg.actor_lr = 1e-2;
-    PlcbcLearner s = make_plcbc_learner(cfg, *env, build_clone(law), 5);
-    const auto w0 = s.actor.net->policy->weight.detach().clone();
-    auto e = env->clone();
-    Observation o = observe(s, *e, e->reset(3));
+    OffPolicy s = plcbc_learner(p, cfg);
+    const auto w0 = weights(s, regions);
+    auto e = p.env->clone();
+    Observation o = s.actor->observe(*e, e->reset(3));
     for (int t = 0; t < 200; ++t) {
-      explore_step(s, *e, o);
-      if (s.core.buffer.size() >= cfg.learning_starts) update(s);
+      o = testing::explore_step(s, *e, o);
+      if (s.buffer.size() >= cfg.learning_starts) update(s);
     }
-    drift[i++] = (s.actor.net->policy->weight.detach() - w0).abs().max().item<double>();
+    const auto w1 = weights(s, regions);
+    drift[i] = 0.0;
+    for (int64_t r = 0; r < regions; ++r)
+      drift[i] = std::max(drift[i], (w1[static_cast<std::size_t>(r)] -
+                                     w0[static_cast<std::size_t>(r)]).cwiseAbs().maxCoeff());
+    ++i;
   }
   EXPECT_LT(drift[1], 0.5 * drift[0]) << "lambda 0: " << drift[0] << ", lambda 1000: " << drift[1];
 }

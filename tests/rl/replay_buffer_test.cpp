@@ -30,11 +30,12 @@ TEST(ReplayBuffer, TransitionsGoToTheBufferOfTheirRegion) {
     ASSERT_EQ(buf.region_size(r), 10);
     const Batch b = region_contents(buf, r);
     for (int64_t i = 0; i < 10; ++i) {
-      EXPECT_EQ(b.region[i].item<int64_t>(), r);
-      const double x = b.state[i][0].item<double>();
+      EXPECT_EQ(b.region[i], r);
+      const double x = b.state_action(0, i);
       EXPECT_EQ(static_cast<int64_t>(x) % 3, r);
-      EXPECT_EQ(b.reward[i][0].item<double>(), 10 * x);
-      EXPECT_EQ(b.next_region[i].item<int64_t>(), (static_cast<int64_t>(x) + 1) % 3);
+      EXPECT_EQ(b.reward[i], static_cast<float>(10 * x));
+      EXPECT_EQ(b.action(0, i), -x);
+      EXPECT_EQ(b.next_region[i], (static_cast<int64_t>(x) + 1) % 3);
     }
   }
 }
@@ -47,11 +48,11 @@ TEST(ReplayBuffer, FullRegionReplacesItsOwnOldestOnly) {
   EXPECT_EQ(buf.region_size(1), 4);
   const Batch b0 = region_contents(buf, 0);
   std::vector<double> xs;
-  for (int64_t i = 0; i < 4; ++i) xs.push_back(b0.state[i][0].item<double>());
+  for (int64_t i = 0; i < 4; ++i) xs.push_back(b0.state_action(0, i));
   std::sort(xs.begin(), xs.end());
   EXPECT_EQ(xs, (std::vector<double>{2, 3, 4, 5}));
   const Batch b1 = region_contents(buf, 1);
-  for (int64_t i = 0; i < 4; ++i) EXPECT_GE(b1.state[i][0].item<double>(), 100);
+  for (int64_t i = 0; i < 4; ++i) EXPECT_GE(b1.state_action(0, i), 100);
 }
 
 TEST(ReplayBuffer, TerminalMeansNoBootstrap) {
@@ -60,7 +61,9 @@ TEST(ReplayBuffer, TerminalMeansNoBootstrap) {
   t.terminal = true;
   add(buf, t);
   std::mt19937_64 rng(1);
-  EXPECT_EQ(sample(buf, 4, rng).not_done.sum().item<double>(), 0.0);
+  Batch b;
+  sample(buf, 4, rng, b);
+  EXPECT_EQ(b.not_done.sum(), 0.0f);
 }
 
 TEST(ReplayBuffer, CheckpointRoundTripSamplesTheSame) {
@@ -76,10 +79,14 @@ TEST(ReplayBuffer, CheckpointRoundTripSamplesTheSame) {
   auto back = make_replay_buffer(2, 1, 2, 900);
   load_buffer(in, "b", back);
   std::mt19937_64 r1(5), r2(5);
-  EXPECT_TRUE(torch::equal(sample(buf, 16, r1).state, sample(back, 16, r2).state));
+  Batch b1, b2;
+  sample(buf, 16, r1, b1);
+  sample(back, 16, r2, b2);
+  EXPECT_EQ(b1.state_action, b2.state_action);
+  EXPECT_EQ(b1.region, b2.region);
   add(buf, make(-1, 1, 0));
   add(back, make(-1, 1, 0));
-  EXPECT_TRUE(torch::equal(region_contents(buf, 1).state, region_contents(back, 1).state));
+  EXPECT_EQ(region_contents(buf, 1).state_action, region_contents(back, 1).state_action);
 }
 
 /// A saved buffer's four tensors, to be altered one at a time and loaded back.
