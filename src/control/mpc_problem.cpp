@@ -160,17 +160,6 @@ double input_scale(const MpcProblem& p) {
   return scale;
 }
 
-MpcProblem with_scaled_parameter_box(MpcProblem p, double scale) {
-  if (!(std::isfinite(scale) && scale > 0))
-    throw InputError("parameter box scale must be finite and > 0 (got " + std::to_string(scale) +
-                     ")");
-  const Eigen::VectorXd centre = 0.5 * (p.theta_min + p.theta_max);
-  const Eigen::VectorXd half = 0.5 * scale * (p.theta_max - p.theta_min);
-  p.theta_min = centre - half;
-  p.theta_max = centre + half;
-  return p;
-}
-
 void complete_and_validate(MpcProblem& p) {
   if (p.terminal == TerminalKind::Lqr) {
     MpcProblem sizes = p;  // sizes and weights before the Riccati equation sees them

@@ -57,9 +57,4 @@ void complete_and_validate(MpcProblem& p);
 /// Law errors are judged relative to it (tol::law_error_tolerance).
 double input_scale(const MpcProblem& p);
 
-/// p with its parameter box scaled by `scale` (> 0) about its centre: the half-widths times
-/// scale. The safety filter's box when it may let the states leave the law's box
-/// (train.filter_box_scale).
-MpcProblem with_scaled_parameter_box(MpcProblem p, double scale);
-
 }  // namespace plcbc

@@ -183,7 +183,7 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
     agent->set_safety_filter(
         cfg.filter_box || cfg.filter_outside != FilterOutside::Pass
             ? std::make_shared<const SafetyFilter>(
-                  with_scaled_parameter_box(env.mpc_problem(), cfg.filter_box_scale),
+                  env.mpc_problem(),
                   cfg.filter_box ? FilterBounds::AndBox : FilterBounds::Constraints,
                   cfg.filter_outside)
             : monitor);

@@ -39,11 +39,7 @@ void adam_rows(torch::Tensor param, torch::Tensor& m, torch::Tensor& v, const to
   m.index_copy_(0, rows, m_new);
   v.index_copy_(0, rows, v_new);
   const auto denom = (v_new / bc2).sqrt_().add_(h.eps);
-  // Per-region warm-up: a region's k-th step is scaled by min(1, k / warmup), so a region seen
-  // in few batches does not take full steps of size lr from a handful of samples.
-  auto lr = torch::full_like(steps, h.lr);
-  if (h.warmup_steps > 0) lr = lr * torch::clamp_max(steps / h.warmup_steps, 1.0);
-  const auto p_new = param.index_select(0, rows) - lr.view(shape) * (m_new / bc1) / denom;
+  const auto p_new = param.index_select(0, rows) - h.lr * (m_new / bc1) / denom;
   param.index_copy_(0, rows, p_new);
 }
 

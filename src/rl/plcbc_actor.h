@@ -67,7 +67,6 @@ torch::Tensor reference_action(const PlcbcActor& a, const RegionSubset& sub,
 
 struct AdamHyper {
   double lr = 1e-3, beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
-  int warmup_steps = 0;  // a region's k-th step has size lr * min(1, k / warmup); 0 = off
 };
 /// One actor update of the subset's regions from the gradients of their leaf copies: per-region
 /// Adam on the network's policy, then the soft target update of those regions.

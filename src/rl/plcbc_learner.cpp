@@ -41,13 +41,9 @@ Eigen::VectorXd critic_state(CriticInput which, const Eigen::VectorXd& obs,
     case CriticInput::Observation:
       return obs;
     case CriticInput::MpcParameter:
-      return x;
-    case CriticInput::Both:
       break;
   }
-  Eigen::VectorXd both(obs.size() + x.size());
-  both << obs, x;
-  return both;
+  return x;
 }
 
 }  // namespace
@@ -138,15 +134,9 @@ UpdateInfo update(PlcbcLearner& l) {
   // 3. Actor: minimise -mean Q(s, clip(pi_{r_k}(x_k))) + lambda * mean KL(pi_old || pi). Each
   //    sample uses its own region's policy, so a region learns only from its own buffer; only
   //    the regions present in the batch take part (rl/plcbc_actor.h).
-  // Before their start updates the regions and h keep their parameters while the critic (and
-  // its target) learn the values of the policy that acts, the MPC at first.
-  const bool regions_learn = c.actor_updates >= cfg.region_start;
+  // Before its start update h keeps its parameters while the critic (and its target) learn the
+  // values of the policy that acts.
   const bool h_learns = l.residual && c.actor_updates >= cfg.residual_start;
-  if (!regions_learn && !h_learns) {
-    finish_actor_update(c);
-    info.actor_updated = true;
-    return info;
-  }
   auto& a = l.actor;
   const RegionSubset sub = gather_regions(a, b.region);
   const FlatMlp* h = l.residual ? &l.residual->net : nullptr;
@@ -154,8 +144,7 @@ UpdateInfo update(PlcbcLearner& l) {
   const auto mu = policy_mean(l, h, b.state_f, subset_action(sub, b.x), clip);
   const auto u = clip(mu);
   auto loss = actor_q_loss(c, b, u);
-  const double kl_lambda = kl_weight(cfg, c.actor_updates);
-  if (kl_lambda > 0) {
+  if (cfg.kl_lambda > 0) {
     torch::Tensor mu_old;
     {
       torch::NoGradGuard no_grad;
@@ -164,18 +153,14 @@ UpdateInfo update(PlcbcLearner& l) {
     }
     // KL(N(mu_old, S) || N(mu, S)) = sum_j (mu_j - mu_old_j)^2 / (2 sigma_j^2), exactly.
     const auto kl = ((mu - mu_old).square() * l.kl_inv_two_sigma2).sum(1).mean();
-    loss = loss + kl_lambda * kl.to(torch::kFloat);
+    loss = loss + cfg.kl_lambda * kl.to(torch::kFloat);
   }
-  std::vector<torch::Tensor> params;
-  if (regions_learn) params = {sub.weight, sub.bias};
+  std::vector<torch::Tensor> params = {sub.weight, sub.bias};
   if (h_learns) params.push_back(l.residual->net.flat);
   const auto grads = torch::autograd::grad({loss}, params);
-  if (regions_learn) {
-    AdamHyper hyper;
-    hyper.lr = cfg.actor_lr;
-    hyper.warmup_steps = cfg.region_lr_warmup;
-    apply_actor_step(a, sub, grads[0], grads[1], hyper, cfg.tau);
-  }
+  AdamHyper hyper;
+  hyper.lr = cfg.actor_lr;
+  apply_actor_step(a, sub, grads[0], grads[1], hyper, cfg.tau);
   if (h_learns) {
     adam_step(l.residual->opt, {l.residual->net.flat}, {grads.back()});
     soft_update(l.residual->target.flat, l.residual->net.flat, cfg.tau);
@@ -183,12 +168,6 @@ UpdateInfo update(PlcbcLearner& l) {
   finish_actor_update(c);
   info.actor_updated = true;
   return info;
-}
-
-double kl_weight(const OffPolicyConfig& cfg, std::int64_t actor_updates) {
-  if (cfg.kl_lambda_start <= 0) return cfg.kl_lambda;
-  const double f = std::min(1.0, static_cast<double>(actor_updates) / cfg.kl_decay_updates);
-  return cfg.kl_lambda_start * std::pow(cfg.kl_lambda / cfg.kl_lambda_start, f);
 }
 
 void snapshot_reference(PlcbcLearner& l) {

@@ -52,10 +52,6 @@ inline Eigen::VectorXd from_env_action(const PlcbcLearner&, const Env& env,
 /// the batch (per-region Adam), h's step, and the soft target updates.
 UpdateInfo update(PlcbcLearner& l);
 
-/// The KL term's weight at actor update t: kl_lambda, or with a schedule (kl_lambda_start > 0)
-/// kl_lambda_start * (kl_lambda / kl_lambda_start)^min(1, t / kl_decay_updates).
-double kl_weight(const OffPolicyConfig& cfg, std::int64_t actor_updates);
-
 /// pi_old <- the current policy (kl_reference previous): region policies and h.
 void snapshot_reference(PlcbcLearner& l);
 

@@ -34,7 +34,7 @@ struct EnumNames<KlReference> {
 };
 template <>
 struct EnumNames<CriticInput> {
-  static constexpr const char* names[] = {"observation", "mpc_parameter", "both"};
+  static constexpr const char* names[] = {"observation", "mpc_parameter"};
 };
 template <>
 struct EnumNames<ClipGradient> {
@@ -87,7 +87,6 @@ std::vector<Field> fields(TrainConfig& c) {
       {"train", "checkpoint_every", &c.checkpoint_every},
       {"train", "safety_filter", &c.safety_filter},
       {"train", "filter_box", &c.filter_box},
-      {"train", "filter_box_scale", &c.filter_box_scale},
       {"train", "filter_outside", &c.filter_outside},
       {"train", "violation_cost", &c.violation_cost},
       {"off_policy", "hidden", &o.hidden},
@@ -106,18 +105,14 @@ std::vector<Field> fields(TrainConfig& c) {
       {"off_policy", "target_noise", &o.target_noise},
       {"off_policy", "target_noise_clip", &o.target_noise_clip},
       {"off_policy", "kl_lambda", &o.kl_lambda},
-      {"off_policy", "kl_lambda_start", &o.kl_lambda_start},
-      {"off_policy", "kl_decay_updates", &o.kl_decay_updates},
       {"off_policy", "kl_sigma", &o.kl_sigma},
       {"off_policy", "kl_reference", &o.kl_reference},
       {"off_policy", "critic_input", &o.critic_input},
       {"off_policy", "clip_gradient", &o.clip_gradient},
-      {"off_policy", "region_lr_warmup", &o.region_lr_warmup},
       {"off_policy", "residual_hidden", &o.residual_hidden},
       {"off_policy", "residual_lr", &o.residual_lr},
       {"off_policy", "residual_base", &o.residual_base},
       {"off_policy", "residual_start", &o.residual_start},
-      {"off_policy", "region_start", &o.region_start},
       {"supervised", "rollout_episodes", &s.rollout_episodes},
       {"supervised", "sampled_states", &s.sampled_states},
       {"supervised", "epochs", &s.epochs},
@@ -279,10 +274,6 @@ void validate(const TrainConfig& c) {
   require(c.eval_every >= 1, "train.eval_every", "must be >= 1");
   require(c.eval_episodes >= 1, "train.eval_episodes", "must be >= 1");
   require(c.checkpoint_every >= 1, "train.checkpoint_every", "must be >= 1");
-  require(std::isfinite(c.filter_box_scale) && c.filter_box_scale > 0, "train.filter_box_scale",
-          "must be finite and > 0");
-  require(c.filter_box_scale == 1.0 || c.filter_box, "train.filter_box_scale",
-          "scales the filter's box: it needs train.filter_box: true");
   require(std::isfinite(c.violation_cost) && c.violation_cost >= 0, "train.violation_cost",
           "must be finite and >= 0");
   require(o.hidden >= 1, "off_policy.hidden", "must be >= 1");
@@ -299,17 +290,10 @@ void validate(const TrainConfig& c) {
   require(o.policy_delay >= 1, "off_policy.policy_delay", "must be >= 1");
   require(o.target_noise >= 0 && o.target_noise_clip >= 0, "off_policy.target_noise", ">= 0");
   require(o.kl_lambda >= 0, "off_policy.kl_lambda", "must be >= 0");
-  require(o.kl_lambda_start >= 0, "off_policy.kl_lambda_start", "must be >= 0 (0 = no schedule)");
-  require(o.kl_decay_updates >= 0, "off_policy.kl_decay_updates", "must be >= 0 (actor updates)");
-  require(o.kl_lambda_start == 0 || (o.kl_lambda > 0 && o.kl_decay_updates > 0),
-          "off_policy.kl_lambda_start",
-          "needs kl_lambda > 0 (its end) and kl_decay_updates > 0 (its length)");
   require(o.kl_sigma > 0, "off_policy.kl_sigma", "must be > 0");
   require(o.residual_hidden >= 0, "off_policy.residual_hidden", "must be >= 0 (0 = no residual)");
   require(o.residual_lr > 0, "off_policy.residual_lr", "must be > 0");
   require(o.residual_start >= 0, "off_policy.residual_start", "must be >= 0 (actor updates)");
-  require(o.region_start >= 0, "off_policy.region_start", "must be >= 0 (actor updates)");
-  require(o.region_lr_warmup >= 0, "off_policy.region_lr_warmup", "must be >= 0 (0 = off)");
   const auto& s = c.supervised;
   require(s.rollout_episodes >= 0 && s.sampled_states >= 0, "supervised.*", "must be >= 0");
   require(s.rollout_episodes + s.sampled_states > 0, "supervised", "needs some data");

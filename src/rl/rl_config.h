@@ -22,7 +22,6 @@ enum class KlReference {
 enum class CriticInput {
   Observation,   // the env's observation, as DDPG's critic (e.g. the pendulum's cos, sin, thdot)
   MpcParameter,  // the actor's input, the MPC parameter (e.g. the angle wrapped into [-pi, pi))
-  Both,          // [observation | MPC parameter]
 };
 /// How PLCBC's actor loss differentiates through the clip of its action into the box.
 enum class ClipGradient {
@@ -66,25 +65,16 @@ struct OffPolicyConfig {
   double target_noise_clip = 0.0;  // its clip (fraction of half range)
   // --- PLCBC-DDPG only ---
   double kl_lambda = 10.0;  // weight of the KL(pi_old || pi) term of the actor loss
-  double kl_lambda_start = 0.0;  // > 0: the weight starts here and moves geometrically to
-                                 // kl_lambda over kl_decay_updates actor updates (holding the
-                                 // policy at the MPC while the critic is young); 0 = constant
-  int kl_decay_updates = 0;      // length of that schedule in actor updates
   double kl_sigma = 0.1;    // std of the Gaussian reading of the policies in the KL term, as a
                             // fraction of the half action range (independent of noise_std)
   KlReference kl_reference = KlReference::Initial;  // pi_old of the KL term
   CriticInput critic_input = CriticInput::Observation;  // the critic's state
   ClipGradient clip_gradient = ClipGradient::Zero;      // the actor loss through the clip
-  int region_lr_warmup = 0;    // a region's k-th actor step has size actor_lr * min(1, k / this)
-                               // (per-region Adam warm-up); 0 = off
   int residual_hidden = 0;     // width of the residual network h's two hidden layers; 0 = off
   double residual_lr = 1e-3;   // Adam step size of h
   ResidualBase residual_base = ResidualBase::Affine;  // what h corrects (see the enum)
   int residual_start = 0;      // h stays zero (frozen) for the first this many actor updates,
                                // while the critic learns the MPC's values; 0 = from the first
-  int region_start = 0;        // the regions' affine laws stay as they are (the MPC's) for the
-                               // first this many actor updates, while the critic learns their
-                               // values; 0 = from the first
 };
 OffPolicyConfig ddpg_defaults();
 OffPolicyConfig td3_defaults();
@@ -126,9 +116,6 @@ struct TrainConfig {
   bool safety_filter = false;         // act through the MPC safety filter (control/safety_filter.h)
   bool filter_box = false;            // the filter also keeps the predicted states in the law's
                                       // parameter box (FilterBounds::AndBox)
-  double filter_box_scale = 1.0;      // that box's half-widths times this, about its centre
-                                      // (> 1: the states may leave the law's box by that much;
-                                      // the law is extended affinely there, pwa/locate.h)
   FilterOutside filter_outside = FilterOutside::Pass;  // what the filter applies outside the
                                       // MPC's feasible set: pass | least_violation
   double violation_cost = 0.0;        // learners see r - this * (MPC constraint violations of the

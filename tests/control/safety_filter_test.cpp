@@ -115,29 +115,6 @@ TEST(SafetyFilter, AndBoxKeepsThePredictedStatesInTheParameterBox) {
   EXPECT_GT(infeasible, 20);
 }
 
-// with_scaled_parameter_box (train.filter_box_scale): half-widths times the scale about the
-// centre, and a filter on the scaled box admits states the law's own box excludes. Double
-// integrator x+ = [1 1; 0 1] x + [1; 0.5] u, |u| <= 1: from x = (1.9, 0.9) the first predicted
-// position is 2.8 + u >= 1.8, beyond the box [-1, 1]; in [-2, 2] the sequence u = -1, -1, -1
-// gives positions 1.8, 1.2, 0.1 and speeds 0.4, -0.1, -0.6, all inside.
-TEST(SafetyFilter, ScaledParameterBoxWidensTheAndBoxAboutItsCentre) {
-  MpcProblem p = load_problem(std::string(PLCBC_SOURCE_DIR) + "/configs/double_integrator_n5.yaml");
-  p.theta_min = Eigen::Vector2d(-1, 0);
-  p.theta_max = Eigen::Vector2d(1, 2);
-  const MpcProblem wide = with_scaled_parameter_box(p, 3.0);
-  EXPECT_EQ(wide.theta_min, Eigen::Vector2d(-3, -2));  // centres 0 and 1, half-widths 1 -> 3
-  EXPECT_EQ(wide.theta_max, Eigen::Vector2d(3, 4));
-  EXPECT_THROW(with_scaled_parameter_box(p, 0.0), InputError);
-  EXPECT_THROW(with_scaled_parameter_box(p, std::nan("")), InputError);
-
-  p.theta_min = Eigen::Vector2d(-1, -1);
-  p.theta_max = Eigen::Vector2d(1, 1);
-  const Eigen::Vector2d x(1.9, 0.9);
-  EXPECT_FALSE(SafetyFilter(p, FilterBounds::AndBox).in_feasible_set(x));
-  EXPECT_TRUE(SafetyFilter(with_scaled_parameter_box(p, 2.0), FilterBounds::AndBox)
-                  .in_feasible_set(x));
-}
-
 // FilterOutside::LeastViolation against CLP. With every state row scaled by its bound's half
 // range (5 for the double integrator's |x_j| <= 5), the least uniform relaxation is the LP
 //   t* = min t  s.t.  G U - 5 t <= W + E x (state rows), G U <= W + E x (input rows), t >= 0,

@@ -201,42 +201,6 @@ TEST(OffPolicyUpdate, ResidualStaysFrozenUntilItsStartUpdate) {
   EXPECT_GT(moved(), 1e-5);  // update 2: h's first Adam step
 }
 
-// off_policy.region_start: the regions' affine laws keep the clone's parameters for the first
-// `region_start` actor updates while the critic learns, then take their first Adam step.
-TEST(OffPolicyUpdate, RegionsStayTheCloneUntilTheirStartUpdate) {
-  TinyCase c(/*a=*/1.0, /*kl_lambda=*/0.0, /*policy_offset=*/0.0,
-             [](OffPolicyConfig& cfg) { cfg.region_start = 2; });
-  const auto& policy = *c.l.actor.net->policy;
-  const auto w0 = policy.weight.detach().clone(), b0 = policy.bias.detach().clone();
-  const auto q0 = c.l.core.critics[0].flat.detach().clone();
-  const auto moved = [&] {
-    return std::max((policy.weight.detach() - w0).abs().max().item<double>(),
-                    (policy.bias.detach() - b0).abs().max().item<double>());
-  };
-  update(c.l);
-  update(c.l);
-  EXPECT_EQ(moved(), 0.0);  // actor updates 0 and 1: the regions untouched
-  EXPECT_EQ(c.l.core.actor_updates, 2);
-  EXPECT_GT((c.l.core.critics[0].flat.detach() - q0).abs().max().item<double>(), 0.0);
-  update(c.l);
-  EXPECT_GT(moved(), 1e-5);  // update 2: the first Adam step moves an entry by about lr
-}
-
-// The KL weight's schedule (off_policy.kl_lambda_start): geometric from the start to kl_lambda
-// over kl_decay_updates, constant after; without it, kl_lambda throughout.
-TEST(OffPolicyUpdate, KlWeightMovesGeometricallyToItsEnd) {
-  OffPolicyConfig cfg = plcbc_defaults();
-  cfg.kl_lambda = 0.1;
-  EXPECT_EQ(kl_weight(cfg, 0), 0.1);
-  EXPECT_EQ(kl_weight(cfg, 1000000), 0.1);
-  cfg.kl_lambda_start = 10.0;
-  cfg.kl_decay_updates = 1000;
-  EXPECT_DOUBLE_EQ(kl_weight(cfg, 0), 10.0);
-  EXPECT_DOUBLE_EQ(kl_weight(cfg, 500), 1.0);  // half way: the geometric mean sqrt(10 * 0.1)
-  EXPECT_DOUBLE_EQ(kl_weight(cfg, 1000), 0.1);
-  EXPECT_DOUBLE_EQ(kl_weight(cfg, 5000), 0.1);
-}
-
 // Acting evaluates h on one state in Eigen (mlp_forward_one); the update evaluates it batched in
 // torch. Both are the same float32 network, so they agree to float round-off: on a random
 // 16-64-64-4 MLP, and in the action of a learner whose h has a random (nonzero) output layer.

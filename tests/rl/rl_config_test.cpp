@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include "common/errors.h"
 
 namespace plcbc::rl {
@@ -99,6 +97,35 @@ TEST(RlConfig, NonFiniteRealsAndHugeStepSizesAreRejected) {
   EXPECT_NO_THROW(validate(c));
 }
 
+// Settings the learner does not offer (docs/tuning.md measures them) are unknown keys like any
+// other, and critic_input has no value `both`.
+TEST(RlConfig, SettingsNotOfferedAreRefusedNamingThem) {
+  for (const std::string key :
+       {"off_policy.region_start", "off_policy.region_lr_warmup", "off_policy.kl_lambda_start",
+        "off_policy.kl_decay_updates", "train.filter_box_scale"}) {
+    const std::string section = key.substr(0, key.find('.')), name = key.substr(key.find('.') + 1);
+    TrainConfig c = default_config(Algo::Plcbc);
+    try {
+      apply_yaml(c, section + ": {" + name + ": 5}\n", "t.yaml");
+      ADD_FAILURE() << "accepted " << key;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("t.yaml: unknown key '" + key + "'"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  TrainConfig c = default_config(Algo::Plcbc);
+  try {
+    apply_yaml(c, "off_policy: {critic_input: both}\n", "t.yaml");
+    FAIL() << "accepted critic_input: both";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("off_policy.critic_input: must be one of 'observation', 'mpc_parameter'"),
+              std::string::npos)
+        << m;
+  }
+}
+
 TEST(RlConfig, ValidateRejectsOutOfRange) {
   TrainConfig c;
   c.off_policy.tau = 1.5;
@@ -109,23 +136,6 @@ TEST(RlConfig, ValidateRejectsOutOfRange) {
   c = TrainConfig{};
   c.off_policy.residual_hidden = -1;
   EXPECT_THROW(validate(c), InputError);
-  for (const double bad : {0.0, -2.0, std::nan("")}) {
-    c = TrainConfig{};
-    c.filter_box_scale = bad;
-    EXPECT_THROW(validate(c), InputError) << bad;
-  }
-  c = TrainConfig{};
-  c.off_policy.kl_lambda_start = 10.0;  // a schedule needs its length
-  EXPECT_THROW(validate(c), InputError);
-  c.off_policy.kl_decay_updates = 100;
-  validate(c);
-  c.off_policy.kl_lambda = 0.0;  // and an end a geometric schedule can reach
-  EXPECT_THROW(validate(c), InputError);
-  c = TrainConfig{};
-  c.filter_box_scale = 2.0;  // without the box there is nothing to scale
-  EXPECT_THROW(validate(c), InputError);
-  c.filter_box = true;
-  validate(c);
 }
 
 TEST(RlConfig, ResolvedYamlRoundTrips) {
