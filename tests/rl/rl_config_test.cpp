@@ -1,7 +1,11 @@
 #include "rl/rl_config.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
+#include <filesystem>
+
+#include "common/atomic_file.h"
 #include "common/errors.h"
 
 namespace plcbc::rl {
@@ -76,27 +80,6 @@ TEST(RlConfig, UnknownKeyOrSectionIsAnInputErrorNamingIt) {
   EXPECT_THROW(apply_yaml(c, "ppo: {workers: many}\n", "h.yaml"), InputError);
 }
 
-// ".inf" and "1e300" parse as doubles: every real field must be finite, a step size <= 1.
-TEST(RlConfig, NonFiniteRealsAndHugeStepSizesAreRejected) {
-  for (const std::string yaml : {"off_policy: {critic_lr: .inf}\n", "ppo: {lr: 1e300}\n",
-                                 "off_policy: {noise_std: .nan}\n", "supervised: {lr: 2}\n"}) {
-    TrainConfig c;
-    apply_yaml(c, yaml, "h.yaml");
-    const std::string field = yaml.substr(0, yaml.find(':')) + "." +
-                              yaml.substr(yaml.find('{') + 1, yaml.find(':', yaml.find('{')) -
-                                                                  yaml.find('{') - 1);
-    try {
-      validate(c);
-      ADD_FAILURE() << "accepted " << yaml;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
-  }
-  TrainConfig c;
-  apply_yaml(c, "off_policy: {critic_lr: 1}\n", "h.yaml");
-  EXPECT_NO_THROW(validate(c));
-}
-
 // Settings the learner does not offer (docs/tuning.md measures them) are unknown keys like any
 // other, and critic_input has no value `both`.
 TEST(RlConfig, SettingsNotOfferedAreRefusedNamingThem) {
@@ -124,6 +107,37 @@ TEST(RlConfig, SettingsNotOfferedAreRefusedNamingThem) {
               std::string::npos)
         << m;
   }
+}
+
+// A document with no keys (empty, or only a comment) leaves the config as it is.
+TEST(RlConfig, ADocumentWithNoKeysChangesNothing) {
+  const TrainConfig d = default_config(Algo::Mpc);
+  for (const std::string yaml : {"", "\n", "# mpc runs on its defaults\n"}) {
+    TrainConfig c = d;
+    apply_yaml(c, yaml, "empty.yaml");
+    EXPECT_EQ(to_yaml(c), to_yaml(d)) << "'" << yaml << "'";
+  }
+}
+
+// ".inf" and "1e300" parse as doubles: every real field must be finite, a step size <= 1.
+TEST(RlConfig, NonFiniteRealsAndHugeStepSizesAreRejected) {
+  for (const std::string yaml : {"off_policy: {critic_lr: .inf}\n", "ppo: {lr: 1e300}\n",
+                                 "off_policy: {noise_std: .nan}\n", "supervised: {lr: 2}\n"}) {
+    TrainConfig c;
+    apply_yaml(c, yaml, "h.yaml");
+    const std::string field = yaml.substr(0, yaml.find(':')) + "." +
+                              yaml.substr(yaml.find('{') + 1, yaml.find(':', yaml.find('{')) -
+                                                                  yaml.find('{') - 1);
+    try {
+      validate(c);
+      ADD_FAILURE() << "accepted " << yaml;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
+  TrainConfig c;
+  apply_yaml(c, "off_policy: {critic_lr: 1}\n", "h.yaml");
+  EXPECT_NO_THROW(validate(c));
 }
 
 TEST(RlConfig, ValidateRejectsOutOfRange) {
@@ -154,38 +168,72 @@ TEST(RlConfig, AlgoNames) {
   EXPECT_THROW(parse_algo("sac"), InputError);
 }
 
-}  // namespace
-}  // namespace plcbc::rl
+/// The algorithm a variant file modifies: the longest algorithm name its name starts with
+/// (plcbc-no-box -> plcbc).
+Algo variant_algo(const std::string& variant) {
+  std::string best;
+  for (const auto& a : algo_names())
+    if (variant.rfind(a + "-", 0) == 0 && a.size() > best.size()) best = a;
+  if (best.empty()) throw InputError("variant '" + variant + "' names no algorithm");
+  return parse_algo(best);
+}
 
-#include <filesystem>
+/// Each key of the YAML file at `path`, as a one-key document.
+std::vector<std::pair<std::string, std::string>> one_key_documents(const std::string& path) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const YAML::Node root = YAML::Load(read_file(path));
+  if (root.IsNull()) return out;
+  for (const auto& sec : root)
+    for (const auto& kv : sec.second) {
+      YAML::Node doc;
+      doc[sec.first.as<std::string>()][kv.first.as<std::string>()] = kv.second;
+      YAML::Emitter e;
+      e << doc;
+      out.emplace_back(sec.first.as<std::string>() + "." + kv.first.as<std::string>(), e.c_str());
+    }
+  return out;
+}
 
-#include "common/atomic_file.h"
-
-namespace plcbc::rl {
-namespace {
-
-TEST(RlConfig, ShippedPerEnvConfigsParseAndValidate) {
+// configs/rl/<env>/<algo>.yaml holds only keys whose value differs from the algorithm's default,
+// and a variant only keys that change the per-env config it is applied over (`train --variant`).
+TEST(RlConfig, ShippedConfigsValidateAndChangeEveryKeyTheyName) {
   const auto root = std::filesystem::path(PLCBC_SOURCE_DIR) / "configs" / "rl";
   int files = 0;
   int variants = 0;
+  const auto expect_every_key_changes = [](const TrainConfig& base, const std::string& path) {
+    for (const auto& [key, doc] : one_key_documents(path)) {
+      TrainConfig c = base;
+      apply_yaml(c, doc, path);
+      EXPECT_NE(to_yaml(c), to_yaml(base)) << path << ": " << key << " restates the value it has";
+    }
+  };
+  const auto per_env = [](const std::filesystem::path& env_dir, Algo algo) {
+    TrainConfig c = default_config(algo);
+    const auto f = env_dir / (std::string(to_string(algo)) + ".yaml");
+    if (std::filesystem::exists(f)) apply_yaml(c, read_file(f.string()), f.string());
+    return c;
+  };
   for (const auto& env : std::filesystem::directory_iterator(root))
     for (const auto& f : std::filesystem::directory_iterator(env.path())) {
-      if (f.is_directory()) {  // variants/: named overrides, valid over any algorithm's defaults
+      if (f.is_directory()) {  // variants/
         for (const auto& v : std::filesystem::directory_iterator(f.path())) {
-          TrainConfig c = default_config(Algo::Plcbc);
+          const TrainConfig base = per_env(env.path(), variant_algo(v.path().stem().string()));
+          TrainConfig c = base;
           apply_yaml(c, read_file(v.path().string()), v.path().string());
           validate(c);
+          expect_every_key_changes(base, v.path().string());
           ++variants;
         }
         continue;
       }
-      const std::string algo = f.path().stem().string();
-      TrainConfig c = default_config(parse_algo(algo));
+      const TrainConfig base = default_config(parse_algo(f.path().stem().string()));
+      TrainConfig c = base;
       apply_yaml(c, read_file(f.path().string()), f.path().string());
       validate(c);
+      expect_every_key_changes(base, f.path().string());
       ++files;
     }
-  EXPECT_EQ(files, 18);  // 3 envs x (plcbc, ddpg, td3, sp-ddpg, dppo, mpc)
+  EXPECT_GT(files, 0);
   EXPECT_GT(variants, 0);
 }
 

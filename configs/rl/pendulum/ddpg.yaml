@@ -1,5 +1,3 @@
 # Pendulum-v1, DDPG: overrides of the defaults in src/rl/rl_config.h (docs/rl.md lists them).
 off_policy:
   gamma: 0.98              # discount; rl-baselines3-zoo's Pendulum value
-  random_steps: 1000       # uniform random actions first: a short warm-up of the buffer
-  learning_starts: 1000    # no update before the buffer holds the warm-up

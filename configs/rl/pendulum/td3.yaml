@@ -2,5 +2,3 @@
 # smoothing 0.2 clipped at 0.5) with the pendulum's settings of DDPG.
 off_policy:
   gamma: 0.98              # discount; rl-baselines3-zoo's Pendulum value
-  random_steps: 1000       # uniform random actions first: a short warm-up of the buffer
-  learning_starts: 1000    # no update before the buffer holds the warm-up

@@ -1,3 +1,4 @@
-# ddpg with the MPC safety filter (control/safety_filter.h) on top of configs/rl/traffic/ddpg.yaml.
+# ddpg with the MPC safety filter (control/safety_filter.h) on top of ddpg's defaults (traffic has
+# no per-env ddpg.yaml).
 train:
   safety_filter: true

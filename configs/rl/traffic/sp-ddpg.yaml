@@ -1,4 +1,0 @@
-# traffic, SP+DDPG: the actor is first regressed on explicit-MPC (observation, action) pairs.
-supervised:
-  rollout_episodes: 10     # noise-free MPC rollouts labelled by the law
-  sampled_states: 2000     # extra start states labelled by the law
