@@ -204,7 +204,7 @@ TEST(RlConfig, ShippedConfigsValidateAndChangeEveryKeyTheyName) {
     for (const auto& [key, doc] : one_key_documents(path)) {
       TrainConfig c = base;
       apply_yaml(c, doc, path);
-      EXPECT_NE(to_yaml(c), to_yaml(base)) << path << ": " << key << " restates the value it has";
+      EXPECT_TRUE(to_yaml(c) != to_yaml(base)) << path << ": " << key << " restates its value";
     }
   };
   const auto per_env = [](const std::filesystem::path& env_dir, Algo algo) {
