@@ -47,10 +47,18 @@ set_target_properties(plcbc_envs PROPERTIES LINKER_LANGUAGE CXX)
 target_link_libraries(plcbc_envs PUBLIC plcbc_empc)
 target_compile_options(plcbc_envs PRIVATE -Wall -Wextra)
 
+# --- The training config and the progress.csv format: the torch-free part of rl/, which
+# `plcbc train` writes and the studies read ---
+set(RL_CONFIG_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src/rl/rl_config.cpp
+                  ${CMAKE_CURRENT_SOURCE_DIR}/src/rl/progress.cpp)
+add_library(plcbc_rl_config STATIC ${RL_CONFIG_SRC})
+target_link_libraries(plcbc_rl_config PUBLIC plcbc_empc)
+target_compile_options(plcbc_rl_config PRIVATE -Wall -Wextra)
+
 # --- Experiment orchestration (runs `plcbc train` as processes; no libtorch) ---
 plcbc_folder_sources(EXP_SRC experiments)
 add_library(plcbc_experiments STATIC ${EXP_SRC})
-target_link_libraries(plcbc_experiments PUBLIC plcbc_empc plcbc_envs)
+target_link_libraries(plcbc_experiments PUBLIC plcbc_empc plcbc_envs plcbc_rl_config)
 target_compile_options(plcbc_experiments PRIVATE -Wall -Wextra)
 
 # --- Learning side: clone -> rl (libtorch) ---
@@ -60,9 +68,10 @@ if(PLCBC_WITH_TORCH)
   find_package(Torch REQUIRED)
   plcbc_folder_sources(CLONE_SRC clone)
   plcbc_folder_sources(RL_SRC rl)
+  list(REMOVE_ITEM RL_SRC ${RL_CONFIG_SRC})
   add_library(plcbc_learn STATIC ${CLONE_SRC} ${RL_SRC} src/envs/env.h)
   set_target_properties(plcbc_learn PROPERTIES LINKER_LANGUAGE CXX)
-  target_link_libraries(plcbc_learn PUBLIC plcbc_empc plcbc_envs ${TORCH_LIBRARIES})
+  target_link_libraries(plcbc_learn PUBLIC plcbc_empc plcbc_envs plcbc_rl_config ${TORCH_LIBRARIES})
   target_compile_definitions(plcbc_learn PUBLIC PLCBC_WITH_TORCH=1)
   target_compile_options(plcbc_learn PRIVATE -Wall -Wextra)
   target_link_libraries(plcbc INTERFACE plcbc_learn)
@@ -102,6 +111,7 @@ install(TARGETS ${PLCBC_PROGRAMS} RUNTIME DESTINATION bin)
 add_library(plcbc::empc ALIAS plcbc_empc)
 add_library(plcbc::envs ALIAS plcbc_envs)
 add_library(plcbc::experiments ALIAS plcbc_experiments)
+add_library(plcbc::rl_config ALIAS plcbc_rl_config)
 include(cmake/install.cmake)
 
 if(PLCBC_BUILD_PYTHON)

@@ -1,7 +1,8 @@
 # `cmake --install build --prefix P`: the command-line programs, the libraries, the headers and
 # a CMake package, so that an application does
 #   find_package(plcbc REQUIRED)
-#   target_link_libraries(app PRIVATE plcbc::empc)   # or plcbc::envs, plcbc::experiments
+#   target_link_libraries(app PRIVATE plcbc::empc)   # or plcbc::envs, plcbc::rl_config,
+#                                                    # plcbc::experiments
 # Included at the end of the top-level CMakeLists.txt, after every target exists.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -9,8 +10,9 @@ include(CMakePackageConfigHelpers)
 # The programs (plcbc, and plcbc-learn beside it with libtorch) are installed by the
 # top-level CMakeLists.txt's install(TARGETS ${PLCBC_PROGRAMS}), into bin/ together.
 
-# The torch-free libraries, exported as plcbc::empc, plcbc::envs, plcbc::experiments.
-set(_plcbc_exported plcbc_empc plcbc_envs plcbc_experiments)
+# The torch-free libraries, exported as plcbc::empc, plcbc::envs, plcbc::rl_config,
+# plcbc::experiments.
+set(_plcbc_exported plcbc_empc plcbc_envs plcbc_rl_config plcbc_experiments)
 foreach(_t ${_plcbc_exported})
   string(REPLACE "plcbc_" "" _name ${_t})
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${_name})

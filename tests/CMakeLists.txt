@@ -1,25 +1,36 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# A test executable from the sources ARGN, its tests labelled `label`.
+function(plcbc_add_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE plcbc GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PLCBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PLCBC_BINARY="$<TARGET_FILE:plcbc_cli>")
+  add_dependencies(${name} plcbc_cli)  # with libtorch, plcbc_cli depends on plcbc-learn
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+endfunction()
+
+# The tests of rl/'s torch-free library (plcbc_rl_config) run without libtorch, as
+# test_rl_config; the rest of tests/rl is test_rl.
+set(PLCBC_RL_CONFIG_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/rl/rl_config_test.cpp
+                          ${CMAKE_CURRENT_SOURCE_DIR}/rl/progress_test.cpp)
+
 # One test executable per source folder: tests mirror src/.
 function(plcbc_add_test_folder folder)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  list(REMOVE_ITEM _srcs ${PLCBC_RL_CONFIG_TESTS})
   if(NOT _srcs)
     return()
   endif()
-  add_executable(test_${folder} ${_srcs})
-  target_link_libraries(test_${folder} PRIVATE plcbc GTest::gtest GTest::gtest_main)
-  target_compile_definitions(test_${folder} PRIVATE
-    PLCBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PLCBC_BINARY="$<TARGET_FILE:plcbc_cli>")
-  add_dependencies(test_${folder} plcbc_cli)  # with libtorch, plcbc_cli depends on plcbc-learn
-  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${folder})
+  plcbc_add_test(test_${folder} ${folder} ${_srcs})
 endfunction()
 
 foreach(folder common control mpqp pwa envs experiments cli)
   plcbc_add_test_folder(${folder})
 endforeach()
+plcbc_add_test(test_rl_config rl ${PLCBC_RL_CONFIG_TESTS})
 if(PLCBC_WITH_TORCH)
   foreach(folder clone rl)
     plcbc_add_test_folder(${folder})

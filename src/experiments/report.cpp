@@ -281,7 +281,7 @@ StudyResult analyse_study(const StudySpec& spec, const std::string& out_dir,
       res.missing_runs.push_back(r.dir_name());
       continue;
     }
-    by_series[s].seeds.push_back(read_progress_csv(csv.string()));
+    by_series[s].seeds.push_back(rl::read_progress_csv(csv.string()));
   }
   std::vector<SeriesRuns> series;
   for (const auto& s : order) series.push_back(by_series[s]);

@@ -7,7 +7,7 @@ namespace plcbc::exp {
 /// One training run: `plcbc train` with these arguments, in its own directory.
 struct RunSpec {
   std::string env;          // pendulum | quadcopter | traffic
-  std::string algo;         // plcbc | ddpg | td3 | sp-ddpg | dppo | mpc
+  std::string algo;         // a `plcbc train --algo` name (rl::parse_algo)
   double mass_error = 0.0;  // quadcopter only: the true mass is lower by this fraction
   int seed = 0;
   int episodes = 0;

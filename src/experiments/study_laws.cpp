@@ -8,18 +8,15 @@
 #include "common/errors.h"
 #include "envs/make_env.h"
 #include "pwa/law_io.h"
+#include "rl/rl_config.h"
 
 namespace plcbc::exp {
 namespace fs = std::filesystem;
 
-bool run_needs_law(const RunSpec& r) {
-  return r.algo == "plcbc" || r.algo == "sp-ddpg" || r.algo == "mpc";
-}
-
 void prepare_laws(std::vector<RunSpec>& runs, const std::string& out_dir, int threads) {
   std::map<std::string, std::string> path_of;  // env -> law file
   for (RunSpec& r : runs) {
-    if (!run_needs_law(r)) continue;
+    if (!rl::needs_law(rl::parse_algo(r.algo))) continue;
     auto it = path_of.find(r.env);
     if (it == path_of.end()) {
       const fs::path path = fs::path(out_dir) / "laws" / (r.env + ".bin");  // binary: loads ~10x faster (pwa/law_binary.h)

@@ -6,9 +6,6 @@
 
 namespace plcbc::exp {
 
-/// True for the algorithms whose runs need the explicit law (plcbc, sp-ddpg, mpc).
-bool run_needs_law(const RunSpec& r);
-
 /// Solves the explicit MPC of every environment some run needs, once, into DIR/laws/<env>.json
 /// (atomic; an existing file is reused, so an interrupted reproduce does not solve again), and
 /// sets each such run's law_path. The law depends on the MPC's model only: the quadcopter's

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "common/atomic_file.h"
@@ -12,15 +13,6 @@ namespace plcbc::exp {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Every row is one training episode (`episode` counts from 0); eval_return is filled on the
-// rows where a deterministic evaluation ran before that episode's training.
-std::vector<double> finite_values(const std::vector<double>& col) {
-  std::vector<double> out;
-  for (double v : col)
-    if (std::isfinite(v)) out.push_back(v);
-  return out;
-}
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
@@ -65,15 +57,15 @@ void write_summary_csv(const std::vector<SeriesRuns>& series, const std::string&
   os << "series,episode,n,return_mean,return_ci95,eval_return_mean,eval_return_ci95\n";
   for (const SeriesRuns& s : series) {
     std::size_t rows = 0;
-    for (const auto& t : s.seeds) rows = std::max(rows, t.rows());
+    for (const auto& t : s.seeds) rows = std::max(rows, t.size());
     for (std::size_t i = 0; i < rows; ++i) {
       std::vector<double> ret, ev;
       double episode = kNaN;
       for (const auto& t : s.seeds) {
-        if (i >= t.rows()) continue;
-        episode = t.column("episode")[i];
-        ret.push_back(t.column("return")[i]);
-        ev.push_back(t.column("eval_return")[i]);
+        if (i >= t.size()) continue;
+        episode = static_cast<double>(t[i].episode);
+        ret.push_back(t[i].ret);
+        ev.push_back(t[i].eval_return.value_or(kNaN));
       }
       const MeanCi r = mean_ci95(ret), e = mean_ci95(ev);
       os << s.series << ',' << num(episode) << ',' << r.n << ',' << num(r.mean) << ','
@@ -91,36 +83,30 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
       eval_viol_last;
   std::map<int, std::vector<double>> evals_at;
   for (const auto& t : runs.seeds) {
-    const auto& ret = t.column("return");
-    if (ret.empty()) continue;
-    const auto& episode = t.column("episode");
-    const auto& eval_col = t.column("eval_return");
-    for (std::size_t i = 0; i < eval_col.size() && i < episode.size(); ++i)
-      if (std::isfinite(eval_col[i])) evals_at[static_cast<int>(episode[i])].push_back(eval_col[i]);
+    if (t.empty()) continue;
+    std::vector<double> ret, evals;
+    int64_t longest = 0;
+    double v = 0, iv = 0, n_infeasible = 0;
+    std::optional<double> last_eval_violations;
+    for (const rl::ProgressRow& r : t) {
+      ret.push_back(r.ret);
+      if (r.eval_return) {
+        evals.push_back(*r.eval_return);
+        evals_at[static_cast<int>(r.episode)].push_back(*r.eval_return);
+      }
+      if (r.eval_violations) last_eval_violations = r.eval_violations;
+      longest = std::max(longest, r.steps);
+      v += static_cast<double>(r.violations);
+      iv += static_cast<double>(r.interventions);
+      n_infeasible += static_cast<double>(r.violations_infeasible);
+    }
     // An episode shorter than the longest one ended early (a crash: a true termination).
-    if (t.has("steps")) {
-      const auto& steps = t.column("steps");
-      double longest = 0, short_ = 0;
-      for (double x : steps) longest = std::max(longest, std::isfinite(x) ? x : 0);
-      for (double x : steps) short_ += std::isfinite(x) && x < longest;
-      early.push_back(short_);
-    }
-    if (t.has("interventions")) {
-      double iv = 0;
-      for (double x : t.column("interventions")) iv += std::isfinite(x) ? x : 0;
-      interv.push_back(iv);
-    }
-    if (t.has("violations_infeasible")) {
-      double n = 0;
-      for (double x : t.column("violations_infeasible")) n += std::isfinite(x) ? x : 0;
-      infeas.push_back(n);
-    }
-    if (t.has("eval_violations")) {
-      const auto ev = finite_values(t.column("eval_violations"));
-      if (!ev.empty()) eval_viol_last.push_back(ev.back());
-    }
+    early.push_back(static_cast<double>(
+        std::count_if(t.begin(), t.end(), [&](const rl::ProgressRow& r) { return r.steps < longest; })));
+    interv.push_back(iv);
+    infeas.push_back(n_infeasible);
+    if (last_eval_violations) eval_viol_last.push_back(*last_eval_violations);
     first.push_back(ret.front());
-    const auto evals = finite_values(t.column("eval_return"));
     if (!evals.empty()) {
       eval0.push_back(evals.front());
       eval_last.push_back(evals.back());
@@ -139,11 +125,8 @@ SeriesStats series_stats(const SeriesRuns& runs, double threshold, int window) {
         break;
       }
     }
-    double v = 0;
-    for (double x : t.column("violations")) v += std::isfinite(x) ? x : 0;
     viol.push_back(v);
-    const auto sec = t.column("seconds");
-    secs.push_back(sec.empty() ? kNaN : sec.back());
+    secs.push_back(t.back().seconds);
   }
   st.first_return = mean_ci95(first);
   st.first_eval = mean_ci95(eval0);

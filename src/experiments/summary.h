@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/progress_csv.h"
+#include "rl/progress.h"
 
 namespace plcbc::exp {
 
@@ -19,7 +19,7 @@ double student_t95(int dof);  // two-sided 97.5 % quantile
 /// All seeds of one series (e.g. "plcbc" or "mpc@0.4") in one study.
 struct SeriesRuns {
   std::string series;
-  std::vector<ProgressTable> seeds;
+  std::vector<std::vector<rl::ProgressRow>> seeds;  // each seed's DIR/progress.csv
 };
 
 /// Per-episode mean and CI across seeds of `return` and `eval_return`, written as

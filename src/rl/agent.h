@@ -80,9 +80,6 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& cfg, const Env& env,
 /// Counts one filter outcome in an episode's stats.
 void count_filter(EpisodeStats& stats, FilterOutcome what);
 
-/// True for the algorithms that need the explicit law.
-bool needs_law(Algo algo);
-
 /// Explicit-MPC action at parameter x: u0 of the law's region of x (pwa's rule: lowest
 /// containing index, least violation outside the domain), clipped to the law's input bounds; in
 /// the MPC's coordinates. `locator` must be built from `law`.

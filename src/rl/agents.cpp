@@ -18,10 +18,6 @@
 
 namespace plcbc::rl {
 
-bool needs_law(Algo algo) {
-  return algo == Algo::Plcbc || algo == Algo::SpDdpg || algo == Algo::Mpc;
-}
-
 Eigen::VectorXd mpc_u0(const PwaLaw& law, const PointLocator& locator, const Eigen::VectorXd& x) {
   return safe_action(law, locator, x, Clip::Always);
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "common/atomic_file.h"
 #include "common/errors.h"
 
 namespace plcbc::rl {
@@ -36,20 +37,26 @@ std::string progress_csv(const std::vector<ProgressRow>& rows) {
   return out;
 }
 
-std::vector<ProgressRow> parse_progress_csv(const std::string& text) {
+std::vector<ProgressRow> parse_progress_csv(const std::string& text, const std::string& origin) {
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);
-  if (line != progress_header()) throw InputError("progress: unexpected header '" + line + "'");
+  if (line != progress_header())
+    throw InputError(origin + ":1: unexpected header '" + line + "' (expected '" +
+                     progress_header() + "')");
   std::vector<ProgressRow> rows;
+  int lineno = 1;
   while (std::getline(in, line)) {
+    ++lineno;
     if (line.empty()) continue;
+    const std::string where = origin + ":" + std::to_string(lineno);
     std::vector<std::string> f;
     std::string cell;
     std::istringstream ls(line);
     while (std::getline(ls, cell, ',')) f.push_back(cell);
     if (!line.empty() && line.back() == ',') f.emplace_back();
-    if (f.size() != 11) throw InputError("progress: bad row '" + line + "'");
+    if (f.size() != 11)
+      throw InputError(where + ": expected 11 cells, got " + std::to_string(f.size()));
     try {
       ProgressRow r;
       r.episode = std::stoll(f[0]);
@@ -65,10 +72,14 @@ std::vector<ProgressRow> parse_progress_csv(const std::string& text) {
       r.violations_infeasible = std::stoll(f[10]);
       rows.push_back(r);
     } catch (const std::logic_error&) {
-      throw InputError("progress: bad number in row '" + line + "'");
+      throw InputError(where + ": bad number in row '" + line + "'");
     }
   }
   return rows;
+}
+
+std::vector<ProgressRow> read_progress_csv(const std::string& path) {
+  return parse_progress_csv(read_file(path), path);
 }
 
 ProgressDisplay make_display(bool enabled, int64_t total) {

@@ -26,8 +26,12 @@ struct ProgressRow {
 std::string progress_header();
 /// The whole CSV (header + rows); doubles with 17 significant digits, empty when not due.
 std::string progress_csv(const std::vector<ProgressRow>& rows);
-/// Parses progress_csv() output (the copy kept in checkpoints); InputError on a bad line.
-std::vector<ProgressRow> parse_progress_csv(const std::string& text);
+/// Parses progress_csv() output (a run's DIR/progress.csv, or the copy kept in checkpoints);
+/// an InputError names `origin` and the line of a bad header or row.
+std::vector<ProgressRow> parse_progress_csv(const std::string& text,
+                                            const std::string& origin = "progress");
+/// parse_progress_csv of the file at `path` (InputError if it cannot be read).
+std::vector<ProgressRow> read_progress_csv(const std::string& path);
 
 /// Progress display: a bar redrawn in place on a terminal, one plain line per episode otherwise.
 struct ProgressDisplay {

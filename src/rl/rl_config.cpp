@@ -191,6 +191,10 @@ std::vector<std::string> algo_names() {
   return out;
 }
 
+bool needs_law(Algo algo) {
+  return algo == Algo::Plcbc || algo == Algo::SpDdpg || algo == Algo::Mpc;
+}
+
 OffPolicyConfig ddpg_defaults() { return {}; }
 
 OffPolicyConfig td3_defaults() {

@@ -12,6 +12,8 @@ enum class Algo { Plcbc, Ddpg, Td3, SpDdpg, Dppo, Mpc };
 Algo parse_algo(const std::string& name);  // InputError naming the accepted names
 const char* to_string(Algo a);
 std::vector<std::string> algo_names();
+/// True for the algorithms that need the explicit law (plcbc, sp-ddpg, mpc).
+bool needs_law(Algo algo);
 
 /// pi_old of PLCBC's KL term.
 enum class KlReference {

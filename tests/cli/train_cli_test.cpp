@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cli_run.h"
-#include "experiments/progress_csv.h"
+#include "rl/progress.h"
 
 namespace plcbc {
 namespace {
@@ -32,9 +32,9 @@ double one_episode_return(const std::string& extra) {
   const auto r = test::run_cli("train --env quadcopter --algo ddpg --episodes 1 --seed 3 --quiet " +
                                extra + " --out " + d.path.string());
   EXPECT_EQ(r.status, 0) << r.out;
-  const auto table = exp::read_progress_csv((d.path / "progress.csv").string());
-  EXPECT_EQ(table.rows(), 1u);
-  return table.rows() == 0 ? 0.0 : table.column("return")[0];
+  const auto rows = rl::read_progress_csv((d.path / "progress.csv").string());
+  EXPECT_EQ(rows.size(), 1u);
+  return rows.empty() ? 0.0 : rows[0].ret;
 }
 
 TEST(TrainCli, MassErrorReachesTheQuadcopterPlant) {

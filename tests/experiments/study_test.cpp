@@ -12,6 +12,7 @@
 #include "experiments/report.h"
 #include "experiments/run_queue.h"
 #include "experiments/study_laws.h"
+#include "rl/rl_config.h"
 
 namespace plcbc::exp {
 namespace {
@@ -47,6 +48,19 @@ TEST(Study, PaperSettings) {
   EXPECT_EQ(make_studies("pendulum", 1, 7)[0].runs[0].episodes, 7);
   EXPECT_THROW(make_studies("cartpole", 1), InputError);
   EXPECT_THROW(make_studies("pendulum", 0), InputError);
+}
+
+// Every run names an algorithm of `plcbc train --algo` and, for a variant, a file of
+// configs/rl/<env>/variants/ (`train --variant`).
+TEST(Study, RunsNameAlgorithmsAndVariantsThatExist) {
+  for (const auto& st : make_studies("all", 1))
+    for (const auto& r : st.runs) {
+      EXPECT_NO_THROW(rl::parse_algo(r.algo)) << r.algo;
+      if (r.variant.empty()) continue;
+      const auto file = std::filesystem::path(PLCBC_SOURCE_DIR) / "configs" / "rl" / r.env /
+                        "variants" / (r.variant + ".yaml");
+      EXPECT_TRUE(std::filesystem::exists(file)) << file;
+    }
 }
 
 TEST(Study, ClaimsSayPlainlyWhenABaselineWins) {

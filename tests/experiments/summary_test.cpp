@@ -4,24 +4,23 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include "common/atomic_file.h"
-#include "common/errors.h"
 
 namespace plcbc::exp {
 namespace {
 
-ProgressTable table(const std::vector<double>& returns, double violations_per_episode = 0) {
-  ProgressTable t;
-  t.columns = {"episode", "steps", "return", "eval_return", "violations", "seconds"};
+std::vector<rl::ProgressRow> table(const std::vector<double>& returns,
+                                   int64_t violations_per_episode = 0) {
+  std::vector<rl::ProgressRow> t;
   for (std::size_t i = 0; i < returns.size(); ++i) {
-    t.values["episode"].push_back(static_cast<double>(i + 1));
-    t.values["steps"].push_back(200);
-    t.values["return"].push_back(returns[i]);
-    t.values["eval_return"].push_back(std::nan(""));
-    t.values["violations"].push_back(violations_per_episode);
-    t.values["seconds"].push_back(static_cast<double>(i + 1));
+    rl::ProgressRow r;
+    r.episode = static_cast<int64_t>(i + 1);
+    r.steps = 200;
+    r.ret = returns[i];
+    r.violations = violations_per_episode;
+    r.seconds = static_cast<double>(i + 1);
+    t.push_back(r);
   }
   return t;
 }
@@ -52,6 +51,31 @@ TEST(Summary, SeriesStatsFirstFinalThresholdViolations) {
   EXPECT_DOUBLE_EQ(st.seconds.mean, 100.0);
 }
 
+// The per-run counts come from progress.csv's columns: an episode shorter than the run's longest
+// ended early; interventions and violations from outside the feasible set are summed; the
+// evaluations are those of the rows where one was due.
+TEST(Summary, SeriesStatsCountsEarlyEndsInterventionsAndEvaluations) {
+  auto t = table({-3, -2, -1, 0});
+  t[1].steps = 17;  // a crash
+  t[0].eval_return = -10.0;
+  t[0].eval_violations = 2.0;
+  t[2].eval_return = -4.0;
+  t[2].eval_violations = 1.0;
+  for (auto& r : t) {
+    r.interventions = 3;
+    r.violations_infeasible = 1;
+  }
+  const SeriesStats st = series_stats(SeriesRuns{"x", {t}}, 0.0);
+  EXPECT_DOUBLE_EQ(st.early_terminations.mean, 1.0);
+  EXPECT_DOUBLE_EQ(st.interventions.mean, 12.0);
+  EXPECT_DOUBLE_EQ(st.violations_infeasible.mean, 4.0);
+  EXPECT_DOUBLE_EQ(st.first_eval.mean, -10.0);
+  EXPECT_DOUBLE_EQ(st.last_eval.mean, -4.0);
+  EXPECT_DOUBLE_EQ(st.last_eval_violations.mean, 1.0);
+  ASSERT_EQ(st.eval_at.size(), 2u);  // rows 1 and 3 (episodes count from 1 here)
+  EXPECT_DOUBLE_EQ(st.eval_at.at(3).mean, -4.0);
+}
+
 TEST(Summary, WritesPerEpisodeMeanAndCi) {
   const auto dir = std::filesystem::temp_directory_path() / "plcbc_summary_test";
   std::filesystem::create_directories(dir);
@@ -61,22 +85,6 @@ TEST(Summary, WritesPerEpisodeMeanAndCi) {
             "series,episode,n,return_mean,return_ci95,eval_return_mean,eval_return_ci95\n"
             "a,1,2,2,12.706,,\n"  // s = sqrt(2), half-width t * s / sqrt(2) = t
             "a,2,2,3,12.706,,\n");
-}
-
-TEST(ProgressCsv, MalformedRowsNameFileAndLine) {
-  const auto dir = std::filesystem::temp_directory_path() / "plcbc_progress_test";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "progress.csv").string();
-  write_file_atomic(path, "episode,return\n1,-5\n2,abc\n");
-  try {
-    read_progress_csv(path);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("progress.csv:3"), std::string::npos) << e.what();
-  }
-  write_file_atomic(path, "episode,return\n1\n");
-  EXPECT_THROW(read_progress_csv(path), InputError);
-  EXPECT_THROW(read_progress_csv((dir / "missing.csv").string()), InputError);
 }
 
 }  // namespace

@@ -166,6 +166,8 @@ TEST(RlConfig, ResolvedYamlRoundTrips) {
 TEST(RlConfig, AlgoNames) {
   EXPECT_EQ(parse_algo("sp-ddpg"), Algo::SpDdpg);
   EXPECT_THROW(parse_algo("sac"), InputError);
+  for (const Algo a : {Algo::Plcbc, Algo::SpDdpg, Algo::Mpc}) EXPECT_TRUE(needs_law(a));
+  for (const Algo a : {Algo::Ddpg, Algo::Td3, Algo::Dppo}) EXPECT_FALSE(needs_law(a));
 }
 
 /// The algorithm a variant file modifies: the longest algorithm name its name starts with
