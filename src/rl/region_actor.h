@@ -72,6 +72,10 @@ class RegionActor : public Actor {
   /// Region r's current affine law (F_r [m, n], g_r [m]), for tests and diagnostics.
   Eigen::MatrixXd weight(int64_t r) const;
   Eigen::VectorXd bias(int64_t r) const;
+  /// Test hooks (tests/rl/loss_gradient_test.cpp): region r's affine law set to F [m, n],
+  /// g [m] (its target and reference unchanged), and h's parameters writable (nullptr without h).
+  void set_region(int64_t r, const Eigen::MatrixXd& F, const Eigen::VectorXd& g);
+  nn::Mlp<float>* mutable_residual() { return residual_ ? &h_ : nullptr; }
   /// Adam steps region r has taken.
   int64_t adam_steps(int64_t r) const { return steps_[static_cast<std::size_t>(r)]; }
 
