@@ -112,7 +112,8 @@ constexpr int kSeeds = 20;         // cases of the double-precision tests
 constexpr int kFloatSeeds = 200;   // cases of the actors' tests (float networks)
 // The actors compute their networks in float (unit round-off 6e-8) and are compared with
 // autograd in float64 on the same (cast) parameters, so they agree to float round-off, not
-// double's: hence 1e-6 where the double tests ask 1e-10.
+// double's: hence 1e-6 where the double tests ask 1e-10 (the worst over 3000 cases of each
+// actor test is about 5e-7).
 constexpr double kFloatTol = 1e-6;
 
 void record_worst(double worst, const std::string& key = "worst_relative_error") {
