@@ -15,9 +15,8 @@ MlpActor::MlpActor(const OffPolicyConfig& cfg, const ActionBox& box, int n_obs,
   opt_ = nn::make_adam<float>(net_.params.size(), cfg.actor_lr);
 }
 
-const nn::Mat<double>& MlpActor::squash(const nn::Mat<float>& z) {
-  mu_ = (z.cast<double>().array().tanh().colwise() * half_.array()).colwise() + mid_.array();
-  return mu_;
+void MlpActor::squash(const nn::Mat<float>& z, nn::Mat<double>& out) const {
+  out = (z.cast<double>().array().tanh().colwise() * half_.array()).colwise() + mid_.array();
 }
 
 Eigen::VectorXd MlpActor::act(const Observation& o) {
@@ -26,11 +25,13 @@ Eigen::VectorXd MlpActor::act(const Observation& o) {
 }
 
 void MlpActor::target_actions(const Batch& b, nn::Mat<double>& u2) {
-  u2 = squash(nn::forward(target_, b.next_state, tape_));
+  // Its own tape and output: the online pass of mean() stays intact for gradient().
+  squash(nn::forward(target_, b.next_state, target_tape_), u2);
 }
 
 const nn::Mat<double>& MlpActor::forward(const nn::Mat<float>& obs) {
-  return squash(nn::forward(net_, obs, tape_));
+  squash(nn::forward(net_, obs, tape_), mu_);
+  return mu_;
 }
 
 const nn::Mat<double>& MlpActor::mean(const Batch& b) {

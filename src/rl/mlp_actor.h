@@ -31,13 +31,13 @@ class MlpActor : public Actor {
   void sync_target() { target_ = net_; }
 
  private:
-  const nn::Mat<double>& squash(const nn::Mat<float>& z);
+  void squash(const nn::Mat<float>& z, nn::Mat<double>& out) const;  // mid + half * tanh(z)
 
   double tau_;
   Eigen::VectorXd mid_, half_;
   nn::Mlp<float> net_, target_;
   nn::Adam<float> opt_;
-  nn::Tape<float> tape_;
+  nn::Tape<float> tape_, target_tape_;
   nn::Mat<float> obs_, dz_;
   nn::Mat<double> mu_;
   nn::Vec<float> grad_;

@@ -70,7 +70,8 @@ class Actor {
   virtual void load(torch::serialize::InputArchive& ar) = 0;
 };
 
-/// Buffers of one update, sized once (an update allocates nothing after the first).
+/// Buffers of one update, sized once and reused (what is left per update are a few small
+/// temporaries inside the loss gradients).
 struct UpdateWork {
   Batch batch;
   nn::Mat<double> u2, u, dmu;

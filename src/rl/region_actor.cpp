@@ -63,18 +63,14 @@ Eigen::MatrixXd RegionActor::weight(int64_t r) const {
 
 void RegionActor::set_law(Copy which, int64_t r, const Eigen::MatrixXd& F,
                           const Eigen::VectorXd& g) {
+  if (r < 0 || r >= params_.cols() || F.rows() != m_ || F.cols() != n_ || g.size() != m_)
+    throw InputError("region actor: set_law's region or law size is out of range");
   Params& P = which == Copy::Online ? params_ : which == Copy::Target ? target_ : reference_;
   P.col(r).head(m_ * n_) = Eigen::Map<const Eigen::VectorXd>(F.data(), F.size());
   P.col(r).tail(m_) = g;
 }
 
 Eigen::VectorXd RegionActor::bias(int64_t r) const { return params_.col(r).tail(m_); }
-
-void RegionActor::set_region(int64_t r, const Eigen::MatrixXd& F, const Eigen::VectorXd& g) {
-  if (r < 0 || r >= params_.cols() || F.rows() != m_ || F.cols() != n_ || g.size() != m_)
-    throw InputError("region actor: set_region's region or law size is out of range");
-  params_.col(r) << F.reshaped(), g;
-}
 
 void RegionActor::affine(const Params& P, const nn::Mat<double>& x,
                          const std::vector<int64_t>& region, nn::Mat<double>& lin) const {

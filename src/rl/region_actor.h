@@ -69,8 +69,8 @@ class RegionActor : public Actor {
   /// The MLP h (for tests): its parameters and its forward on [s; base].
   const nn::Mlp<float>* residual() const { return residual_ ? &h_ : nullptr; }
 
-  /// Test hooks: sets region r's law in the online policy, its target or its reference pi_old;
-  /// h's online parameters.
+  /// Test hooks: sets region r's law (F [m, n], g [m]) in the online policy, its target or its
+  /// reference pi_old; h's online parameters (nullptr without h).
   enum class Copy { Online, Target, Reference };
   void set_law(Copy which, int64_t r, const Eigen::MatrixXd& F, const Eigen::VectorXd& g);
   nn::Vec<float>* residual_params() { return residual_ ? &h_.params : nullptr; }
@@ -78,10 +78,6 @@ class RegionActor : public Actor {
   /// Region r's current affine law (F_r [m, n], g_r [m]), for tests and diagnostics.
   Eigen::MatrixXd weight(int64_t r) const;
   Eigen::VectorXd bias(int64_t r) const;
-  /// Test hooks (tests/rl/loss_gradient_test.cpp): region r's affine law set to F [m, n],
-  /// g [m] (its target and reference unchanged), and h's parameters writable (nullptr without h).
-  void set_region(int64_t r, const Eigen::MatrixXd& F, const Eigen::VectorXd& g);
-  nn::Mlp<float>* mutable_residual() { return residual_ ? &h_ : nullptr; }
   /// Adam steps region r has taken.
   int64_t adam_steps(int64_t r) const { return steps_[static_cast<std::size_t>(r)]; }
 

@@ -362,10 +362,10 @@ RegionErrors check_region_actor(OffPolicyConfig cfg, double tol) {
     for (int64_t r = 0; r < R; ++r) {
       F.push_back(randn(m, n, rng, 0.5));
       g.push_back(randn(m, 1, rng, 0.3));
-      actor.set_region(r, F.back(), g.back());
+      actor.set_law(RegionActor::Copy::Online, r, F.back(), g.back());
     }
-    if (nn::Mlp<float>* h = actor.mutable_residual())
-      h->params = randn(h->params.size(), 1, rng, 0.5).cast<float>();
+    if (nn::Vec<float>* h = actor.residual_params())
+      *h = randn(h->size(), 1, rng, 0.5).cast<float>();
     Batch b;
     b.state_action = randn(n_s + m, B, rng).cast<float>();
     b.x = randn(n, B, rng);
