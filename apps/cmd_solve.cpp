@@ -15,6 +15,7 @@
 #include "apps/progress.h"
 #include "common/errors.h"
 #include "common/output_path.h"
+#include "common/tolerances.h"
 #include "control/problem_file.h"
 #include "mpqp/mpqp_solver.h"
 #include "pwa/law_io.h"
@@ -87,13 +88,23 @@ void run_solve(const SolveArgs& a) {
       };
     sol = plcbc::solve_mpqp(qp, settings);
   }
-  const plcbc::MpqpInfo& info = sol.info;
+  plcbc::PwaLaw law{problem, std::move(sol.regions), sol.info};
+  plcbc::confirm_fine_law(law, a.settings.threads);
+  const plcbc::MpqpInfo& info = law.info;
   switch (info.status) {
     case plcbc::MpqpStatus::Solved:
       break;
     case plcbc::MpqpStatus::Incomplete:
       std::cerr << (a.allow_incomplete ? "warning: " : "error: ") << a.problem
-                << ": the law is incomplete: " << info.facets_uncovered << " of " << info.facets
+                << ": the law is incomplete: ";
+      if (info.kkt_failed_regions > 0)
+        std::cerr << info.kkt_failed_regions << " of " << info.n_regions
+                  << " regions fail the KKT certificate (the smallest region's radius is "
+                  << info.min_normalised_radius
+                  << " of the normalised parameter box, below tol::kFineRegionRadius = "
+                  << plcbc::tol::kFineRegionRadius
+                  << ": finer than the solver resolves in double; narrow 'parameter_box'); ";
+      std::cerr << info.facets_uncovered << " of " << info.facets
                 << " facets lead to no region of the law (" << info.facets_qp_failed
                 << " where the QP failed); candidates discarded: " << info.n_dependent
                 << " dependent, " << info.n_lower_dimensional << " lower-dimensional, "
@@ -126,7 +137,6 @@ void run_solve(const SolveArgs& a) {
       plcbc::cli::set_exit_status(3);
       return;
   }
-  plcbc::PwaLaw law{problem, std::move(sol.regions), info};
   plcbc::save_law(law, a.out);
   if (a.json) {
     std::cout << plcbc::solve_info_json(problem.name(), info, a.out).dump() << "\n";

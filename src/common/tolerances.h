@@ -33,6 +33,15 @@ inline double law_error_tolerance(double input_scale) {
 
 // ---- mpQP solver (defaults of MpqpTolerances) ----
 
+/// The parameters are normalised on the parameter box unless the feasible parameter set spans
+/// less than 1 / kFeasibleBoxShare of it in a component; that component is then normalised on
+/// the feasible set's extent (mpqp/scaled_mpqp.cpp). A box within this factor of the feasible
+/// set keeps the tolerances below within a factor 10 of their meaning on the box.
+inline constexpr double kFeasibleBoxShare = 10.0;
+/// The feasible set's extent is widened by this fraction of its width on each side (the LPs
+/// that find it are accurate to ~kLpTolerance; regions beyond it are empty anyway).
+inline constexpr double kFeasibleBoxSlack = 1e-6;
+
 /// Lower-dimensional polytopes (scale-free rule, lp::has_interior): {x : A x <= b} with rows
 /// of unit norm has no interior when the radius of its Chebyshev ball, re-measured at the LP's
 /// centre c as r = min_i (b_i - A_i c), is at most kRadiusRoundOff * max(|b_i| + |A_i|_1 |c|)
@@ -114,6 +123,15 @@ inline constexpr double kCertifyKkt = 1e-6;
 /// identities: where variables are fixed at 0 by active bounds, their identities' terms are
 /// round-off themselves and would make round-off look like 100 %.
 inline constexpr double kKktIdentityFloor = 1e-3;
+
+/// A law whose smallest region has a Chebyshev radius below this in the solver's normalised
+/// parameters (MpqpInfo::min_normalised_radius) is KKT-certified before it counts as solved
+/// (confirm_fine_law): its regions are within 10 x of the solver's own decisions (kRedundancy,
+/// kContainment, kMinFacetStep), where a facet can be lost. Measured on the double integrator
+/// without state bounds (smallest region radius 0.0033): boxes +-1e4 and +-1e5 (3.3e-7, 3.3e-8
+/// normalised) give correct laws, +-1e6 (3.3e-9) and wider lose facets; the shipped laws' finest
+/// region is 6.3e-8 (mass_spring_2m_n10), so their solve is not slowed.
+inline constexpr double kFineRegionRadius = 1e-8;
 
 /// Two hyperplanes of the location tree closer than this (max norm, normalised) are one.
 inline constexpr double kSamePlane = 1e-12;

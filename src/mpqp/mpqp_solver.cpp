@@ -540,6 +540,8 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
   }
 
   std::vector<ThetaRegion>& found = explorer ? explorer->regions() : combinatorial_regions;
+  for (const ThetaRegion& t : found)
+    sol.info.min_normalised_radius = std::min(sol.info.min_normalised_radius, t.radius);
   sol.regions.resize(found.size());
   std::vector<std::size_t> lps(found.size(), 0);
   arena.execute([&] {

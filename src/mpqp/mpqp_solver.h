@@ -1,6 +1,7 @@
 #pragma once
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,7 +45,9 @@ struct MpqpSettings {
 
 /// Solved: the exploration ended and every facet of every region is either on the border of the
 /// feasible set (or the box) or crossed into a region of the law (MpqpInfo::facets_uncovered
-/// is 0). Incomplete: the exploration ended but some facets lead nowhere (holes possible).
+/// is 0). Incomplete: the exploration ended but some facets lead nowhere (holes possible), or
+/// (set by confirm_fine_law) a law with regions finer than the solver's tolerances failed
+/// its KKT certificate.
 enum class MpqpStatus { Solved, Incomplete, TimeLimit, RegionLimit, EmptyParameterSet, Infeasible };
 const char* to_string(MpqpStatus s);
 
@@ -71,6 +74,12 @@ struct MpqpInfo {
   std::size_t facets_crossed = 0;     // the point across lies in the neighbour's region
   std::size_t facets_uncovered = 0;   // none of these: the law may have a hole there
   std::size_t facets_qp_failed = 0;   // of the uncovered: the QP across did not converge
+  /// The smallest Chebyshev radius of a region in the normalised parameters (infinity for no
+  /// region): below tol::kFineRegionRadius the law is certified before it counts as solved
+  /// (confirm_fine_law, pwa/pwa_law.h).
+  double min_normalised_radius = std::numeric_limits<double>::infinity();
+  /// Regions that failed that certificate (0 if it did not run); > 0 makes the law Incomplete.
+  std::size_t kkt_failed_regions = 0;
 };
 
 struct MpqpSolution {

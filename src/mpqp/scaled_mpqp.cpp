@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "common/errors.h"
 #include "common/tolerances.h"
+#include "mpqp/lp.h"
 
 namespace plcbc {
 namespace {
@@ -37,6 +39,42 @@ void check_sizes(const MpQp& qp) {
   }
 }
 
+// The box the parameters are normalised on: the parameter box, except in a component where the
+// feasible parameter set (the x for which some U meets G U <= W + E x) spans less than
+// 1 / tol::kFeasibleBoxShare of it. There the solver's tolerances, absolute in the normalised
+// parameters, would be coarser than the law (a box 1e12 wide around a feasible set 20 wide
+// gave one region), so that component is normalised on the feasible set's extent, widened by
+// tol::kFeasibleBoxSlack of it; outside it the QP is infeasible, so no region is lost. The LPs
+// are solved in the user's units, where the box only bounds the variables.
+void normalisation_box(const MpQp& qp, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
+  lo = qp.theta_min;
+  hi = qp.theta_max;
+  const Eigen::Index nv = qp.H.rows(), n = qp.F.rows(), nc = qp.G.rows();
+  if (nc == 0) return;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd A(nc, nv + n);
+  A << qp.G, -qp.E;
+  Eigen::VectorXd lb = Eigen::VectorXd::Constant(nv + n, -kInf), ub = -lb;
+  lb.tail(n) = qp.theta_min;
+  ub.tail(n) = qp.theta_max;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double ext[2];
+    for (int side = 0; side < 2; ++side) {
+      Eigen::VectorXd c = Eigen::VectorXd::Zero(nv + n);
+      c[nv + j] = side == 0 ? 1.0 : -1.0;
+      const lp::LpResult r = lp::solve_lp(c, A, qp.W, lb, ub);
+      if (r.status != lp::LpStatus::Optimal) return;  // the solver reports an empty set itself
+      ext[side] = r.x[nv + j];
+    }
+    const double width = ext[1] - ext[0];
+    if (!(width > 0.0) || width * tol::kFeasibleBoxShare >= qp.theta_max[j] - qp.theta_min[j])
+      continue;
+    const double slack = tol::kFeasibleBoxSlack * width;
+    lo[j] = std::max(qp.theta_min[j], ext[0] - slack);
+    hi[j] = std::min(qp.theta_max[j], ext[1] + slack);
+  }
+}
+
 }  // namespace
 
 ScaledMpqp scale_mpqp(const MpQp& qp, const MpqpTolerances& tolerances) {
@@ -52,8 +90,10 @@ ScaledMpqp scale_mpqp(const MpQp& qp, const MpqpTolerances& tolerances) {
   ScaledMpqp s;
   s.tol = tolerances;
   s.H = Hs;
-  s.center = 0.5 * (qp.theta_max + qp.theta_min);
-  s.scale = 0.5 * (qp.theta_max - qp.theta_min);
+  Eigen::VectorXd lo, hi;
+  normalisation_box(qp, lo, hi);
+  s.center = 0.5 * (hi + lo);
+  s.scale = 0.5 * (hi - lo);
   s.Hinv_Ft = llt.solve(qp.F.transpose());
   s.Hinv_f = llt.solve(f);
   s.L_inv_t = llt.matrixU().solve(Eigen::MatrixXd::Identity(nv, nv));

@@ -1,12 +1,27 @@
 #include "pwa/pwa_law.h"
 
 #include "common/errors.h"
+#include "common/tolerances.h"
+#include "pwa/kkt_certificate.h"
 
 namespace plcbc {
 
+void confirm_fine_law(PwaLaw& law, int threads) {
+  if (law.info.status != MpqpStatus::Solved ||
+      !(law.info.min_normalised_radius < tol::kFineRegionRadius))
+    return;
+  KktCertifySettings ks;
+  ks.threads = threads;
+  const KktCertificate c = certify_kkt(law, ks);
+  law.info.kkt_failed_regions = c.failed_regions;
+  if (!c.passed()) law.info.status = MpqpStatus::Incomplete;
+}
+
 PwaLaw solve_law(const ParametricProblem& problem, const MpqpSettings& settings) {
   MpqpSolution sol = solve_mpqp(problem.mpqp(), settings);
-  return PwaLaw{problem, std::move(sol.regions), sol.info};
+  PwaLaw law{problem, std::move(sol.regions), sol.info};
+  confirm_fine_law(law, settings.threads);
+  return law;
 }
 
 PwaLaw solve_complete_law(const ParametricProblem& problem, const std::string& what,

@@ -21,8 +21,14 @@ struct PwaLaw {
   int nu() const { return problem.n_outputs(); }     // the outputs' size (MPC: u0)
 };
 
-/// problem.mpqp() solved by solve_mpqp, as a law, whatever the solver's status (a time or
-/// region limit gives a partial law: check law.info.status).
+/// A Solved law whose smallest region is finer than tol::kFineRegionRadius in the solver's
+/// normalised parameters (a parameter box far wider than the law's detail) is certified by
+/// certify_kkt; if a region fails, the status becomes Incomplete and
+/// info.kkt_failed_regions counts them. Any other law is left as it is.
+void confirm_fine_law(PwaLaw& law, int threads = 0);
+
+/// problem.mpqp() solved by solve_mpqp and passed through confirm_fine_law, as a law, whatever
+/// the solver's status (a time or region limit gives a partial law: check law.info.status).
 PwaLaw solve_law(const ParametricProblem& problem, const MpqpSettings& settings = {});
 /// solve_law, or InputError "explicit MPC of <what> did not finish: <status>".
 PwaLaw solve_complete_law(const ParametricProblem& problem, const std::string& what,

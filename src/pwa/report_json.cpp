@@ -57,6 +57,7 @@ nlohmann::json solve_info_json(const std::string& name, const MpqpInfo& info,
             {"crossed", info.facets_crossed},
             {"uncovered", info.facets_uncovered},
             {"qp_failed", info.facets_qp_failed}}},
+          {"kkt_failed_regions", info.kkt_failed_regions},
           {"output", output.empty() ? nlohmann::json(nullptr) : nlohmann::json(output)}};
 }
 

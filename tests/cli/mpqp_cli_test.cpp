@@ -146,5 +146,76 @@ theta_max: [1, 1]
   }
 }
 
+// configs/double_integrator_n5.yaml with its parameter box replaced by +-w (and, with
+// `state_bounds` false, no state bounds, so the feasible set is the whole box).
+std::string wide_double_integrator(double w, bool state_bounds) {
+  std::ifstream in(std::string(PLCBC_SOURCE_DIR) + "/configs/double_integrator_n5.yaml");
+  std::ostringstream out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!state_bounds && line.rfind("x_min:", 0) == 0) line = "x_min: [-.inf, -.inf]";
+    if (!state_bounds && line.rfind("x_max:", 0) == 0) line = "x_max: [.inf, .inf]";
+    out << line << "\n";
+  }
+  std::ostringstream box;
+  box.precision(17);
+  box << "parameter_box: {min: [" << -w << ", " << -w << "], max: [" << w << ", " << w << "]}\n";
+  return out.str() + box.str();
+}
+
+TEST_F(MpqpCli, WideBoxAroundABoundedFeasibleSetGivesTheLawOfANarrowBox) {
+  // With state bounds +-5 the feasible states lie within about +-15; a box +-50 holds them all,
+  // so its law (solved and certified here) is the reference. A box 1e9..1e12 wide gave one
+  // region and status solved, and verify --certify failed.
+  const std::string ref = path("ref.json");
+  ASSERT_EQ(run_cli("solve " + file("ref.yaml", wide_double_integrator(50, true)) + " -o " + ref)
+                .status,
+            0);
+  const std::size_t ref_regions = load_law(ref).regions.size();
+  ASSERT_GT(ref_regions, 1u);
+  for (double w : {1e9, 1e11, 1e12}) {
+    SCOPED_TRACE(w);
+    const std::string law = path("wide.json");
+    const CliRun s = run_cli("solve " + file("wide.yaml", wide_double_integrator(w, true)) +
+                             " -o " + law);
+    ASSERT_EQ(s.status, 0) << s.out;
+    EXPECT_EQ(load_law(law).regions.size(), ref_regions);
+    const CliRun v = run_cli("verify " + law + " --certify --samples 2000");
+    EXPECT_EQ(v.status, 0) << v.out;
+    for (const char* x : {"0.5,-0.3", "4,-2", "-6,3"}) {
+      EXPECT_EQ(run_cli("eval " + law + " --x " + x, false).out,
+                run_cli("eval " + ref + " --x " + x, false).out)
+          << x;
+    }
+  }
+}
+
+TEST_F(MpqpCli, BoxTooWideForTheLawsDetailIsNeverCalledSolved) {
+  // Without state bounds the regions near the origin stay about 0.003 wide while the box grows;
+  // from +-1e6 on they are finer than the solver's tolerances resolve (tol::kFineRegionRadius)
+  // and facets were lost: status solved, verify --certify failed. Now such a solve ends
+  // incomplete (exit 3, no law) or writes a law that passes the certificate.
+  for (double w : {1e4, 1e6, 1e9, 1e12}) {
+    SCOPED_TRACE(w);
+    const std::string law = path("wide.json");
+    fs::remove(law);
+    const CliRun s = run_cli("solve " + file("wide.yaml", wide_double_integrator(w, false)) +
+                             " -o " + law);
+    if (s.status == 3) {
+      EXPECT_NE(s.out.find("fail the KKT certificate"), std::string::npos) << s.out;
+      EXPECT_FALSE(fs::exists(law));
+      continue;
+    }
+    ASSERT_EQ(s.status, 0) << s.out;
+    const CliRun v = run_cli("verify " + law + " --certify --samples 2000");
+    EXPECT_EQ(v.status, 0) << v.out;
+  }
+  // The narrowest box is within the solver's resolution: it is solved, not refused.
+  EXPECT_EQ(run_cli("solve " + file("w4.yaml", wide_double_integrator(1e4, false)) + " -o " +
+                    path("w4.json"))
+                .status,
+            0);
+}
+
 }  // namespace
 }  // namespace plcbc
