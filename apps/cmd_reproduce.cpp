@@ -43,7 +43,8 @@ nlohmann::json study_json(const plcbc::exp::StudyResult& r) {
   for (const auto& c : r.claims)
     claims.push_back({{"claim", c.claim}, {"verdict", c.verdict}, {"evidence", c.evidence}});
   return {{"title", r.spec.title}, {"threshold", r.threshold}, {"series", series},
-          {"claims", claims}, {"figures", r.figures}};
+          {"claims", claims}, {"figures", r.figures},
+          {"partial_runs", r.partial_runs}};
 }
 
 void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
@@ -62,7 +63,12 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
   }
   const int jobs =
       a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::vector<std::string> extended = reconcile_budgets(runs, runs_dir);
   prepare_laws(runs, a.out, jobs);
+  if (!a.json)
+    for (const auto& r : extended)
+      std::cout << "run " << r << " is done with fewer episodes than the study's; resuming it"
+                << std::endl;
   if (!a.json)
     std::cout << "reproduce " << a.experiment << ": " << runs.size() << " runs, " << jobs
               << " at a time, in " << runs_dir << std::endl;

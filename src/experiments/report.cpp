@@ -281,7 +281,15 @@ StudyResult analyse_study(const StudySpec& spec, const std::string& out_dir,
       res.missing_runs.push_back(r.dir_name());
       continue;
     }
-    by_series[s].seeds.push_back(rl::read_progress_csv(csv.string()));
+    std::vector<rl::ProgressRow> rows = rl::read_progress_csv(csv.string());
+    const bool done = fs::exists(fs::path(runs_dir) / r.dir_name() / "DONE");
+    if (!done || rows.size() != static_cast<std::size_t>(r.episodes)) {
+      res.partial_runs.push_back(r.dir_name() + " (" + std::to_string(rows.size()) + " of " +
+                                 std::to_string(r.episodes) + " episodes" +
+                                 (done ? "" : ", not finished") + ")");
+      continue;
+    }
+    by_series[s].seeds.push_back(std::move(rows));
   }
   std::vector<SeriesRuns> series;
   for (const auto& s : order) series.push_back(by_series[s]);
@@ -344,6 +352,12 @@ std::string study_section(const StudyResult& s, const std::string& command_line)
   if (!s.missing_runs.empty()) {
     md << "**Missing runs** (no progress.csv): ";
     for (const auto& r : s.missing_runs) md << "`" << r << "` ";
+    md << "\n\n";
+  }
+  if (!s.partial_runs.empty()) {
+    md << "**Partial runs, not in the summary** (every series is summarised over runs of "
+       << (s.spec.runs.empty() ? 0 : s.spec.runs.front().episodes) << " episodes only): ";
+    for (const auto& r : s.partial_runs) md << "`" << r << "` ";
     md << "\n\n";
   }
   md << "Threshold: " << s.threshold_rule << " = " << fmt(s.threshold) << ".\n\n"

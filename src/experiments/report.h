@@ -24,9 +24,13 @@ struct StudyResult {
   std::vector<std::string> baselines_beating_plcbc;  // plain statements
   std::vector<std::string> figures;                  // paths relative to DIR
   std::vector<std::string> missing_runs;             // runs without progress.csv
+  /// Runs left out of the summary because they have not done the study's budget M (no DONE:
+  /// interrupted or still running; or another count of episodes), as "NAME (k of M episodes)".
+  std::vector<std::string> partial_runs;
 };
 
-/// Reads the study's runs from runs_dir, writes DIR/<study>/summary.csv and the figures
+/// Reads the study's runs from runs_dir (only those that are DONE with exactly the study's
+/// episode count; the others are listed in partial_runs), writes DIR/<study>/summary.csv and the figures
 /// (matplotlib via /usr/bin/python3 scripts/plot_study.py), and returns what the report needs.
 StudyResult analyse_study(const StudySpec& spec, const std::string& out_dir,
                           const std::string& runs_dir, const std::string& source_dir);

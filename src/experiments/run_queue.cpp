@@ -17,6 +17,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "rl/progress.h"
 
 extern char** environ;
 
@@ -82,6 +83,34 @@ pid_t spawn_run(const RunSpec& r, const fs::path& dir, const std::string& binary
 }
 
 }  // namespace
+
+std::size_t recorded_episodes(const std::string& run_dir) {
+  const fs::path csv = fs::path(run_dir) / "progress.csv";
+  return fs::exists(csv) ? rl::read_progress_csv(csv.string()).size() : 0;
+}
+
+std::vector<std::string> reconcile_budgets(const std::vector<RunSpec>& runs,
+                                           const std::string& runs_dir) {
+  std::string over;
+  std::vector<std::string> short_done;
+  for (const RunSpec& r : runs) {
+    const fs::path dir = fs::path(runs_dir) / r.dir_name();
+    const std::size_t have = recorded_episodes(dir.string());
+    const std::size_t want = static_cast<std::size_t>(std::max(0, r.episodes));
+    if (have > want) {
+      over += "\n  " + (dir / "progress.csv").string() + ": " + std::to_string(have) +
+              " episodes, the study's budget is " + std::to_string(want);
+    } else if (have < want && fs::exists(dir / "DONE")) {
+      short_done.push_back(r.dir_name());
+    }
+  }
+  if (!over.empty())
+    throw InputError("runs with more episodes than the study's budget (a summary would mix "
+                     "budgets; move them out of " +
+                     runs_dir + " or reproduce with their --episodes):" + over);
+  for (const std::string& name : short_done) fs::remove(fs::path(runs_dir) / name / "DONE");
+  return short_done;
+}
 
 std::string self_executable() { return fs::read_symlink("/proc/self/exe").string(); }
 

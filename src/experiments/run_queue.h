@@ -32,6 +32,20 @@ using RunEnded = std::function<void(const std::string& dir_name, bool ok, std::s
 QueueResult run_all(const std::vector<RunSpec>& runs, const std::string& runs_dir,
                     const std::string& plcbc_binary, int jobs, const RunEnded& on_ended = {});
 
+/// Makes the run directories agree with the study's episode budget before the queue runs, so
+/// that no summary mixes budgets. A run whose progress.csv holds more episodes than its
+/// RunSpec's (extended by `plcbc train --resume --episodes N`) is refused: InputError naming
+/// every such run and both counts, nothing changed. Its first M episodes are not what an
+/// M-episode run would give (its last evaluation, wall time and final episode are of the
+/// longer run, and DPPO's last iteration is cut by the budget), so they are not summarised in
+/// its place. A DONE run with fewer episodes (a study run with a smaller --episodes) loses its
+/// DONE, so run_all resumes it to the budget. Returns the names of those runs.
+std::vector<std::string> reconcile_budgets(const std::vector<RunSpec>& runs,
+                                           const std::string& runs_dir);
+
+/// Episodes recorded in DIR/progress.csv of the run directory `run_dir` (0 without one).
+std::size_t recorded_episodes(const std::string& run_dir);
+
 /// Path of the running executable (/proc/self/exe).
 std::string self_executable();
 

@@ -11,11 +11,16 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <map>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include "common/atomic_file.h"
+#include "common/errors.h"
+#include "experiments/report.h"
+#include "rl/progress.h"
 
 namespace plcbc::exp {
 namespace {
@@ -111,6 +116,97 @@ TEST_P(RunQueueStop, ASignalStopsTheRunningChildrenAndStartsNoMore) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, RunQueueStop, ::testing::Values(SIGINT, SIGTERM));
+
+/// DIR/progress.csv of `run` with `n` episodes (returns -1 each, an evaluation before episode 0).
+void write_rows(const fs::path& runs_dir, const RunSpec& run, int n, bool done) {
+  std::vector<rl::ProgressRow> rows(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    rows[static_cast<std::size_t>(i)].episode = i;
+    rows[static_cast<std::size_t>(i)].ret = -1.0;
+    rows[static_cast<std::size_t>(i)].steps = 10;
+  }
+  if (n > 0) rows[0].eval_return = -1.0;
+  fs::create_directories(runs_dir / run.dir_name());
+  write_file_atomic((runs_dir / run.dir_name() / "progress.csv").string(), rl::progress_csv(rows));
+  if (done) write_file_atomic((runs_dir / run.dir_name() / "DONE").string(), "ok\n");
+}
+
+TEST(RunBudget, ARunExtendedBeyondTheStudysBudgetIsRefusedNamingItAndBothCounts) {
+  // three_runs(): budget M = 2. Run 0 was extended by `train --resume --episodes 5`.
+  Scratch d;
+  const auto runs = three_runs();
+  const fs::path runs_dir = d.path / "runs";
+  write_rows(runs_dir, runs[0], 5, true);
+  write_rows(runs_dir, runs[1], 2, true);
+  try {
+    reconcile_budgets(runs, runs_dir.string());
+    FAIL() << "a run of 5 episodes in a study of 2 was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(runs[0].dir_name() + "/progress.csv: 5 episodes, the study's budget is 2"),
+              std::string::npos)
+        << what;
+    EXPECT_EQ(what.find(runs[1].dir_name()), std::string::npos) << what;
+  }
+  EXPECT_TRUE(fs::exists(runs_dir / runs[0].dir_name() / "DONE"));  // nothing changed
+  EXPECT_TRUE(fs::exists(runs_dir / runs[1].dir_name() / "DONE"));
+}
+
+TEST(RunBudget, ADoneRunWithFewerEpisodesIsResumedToTheBudget) {
+  // Run 1 is DONE after 1 episode (a study run with --episodes 1); the study's M is 2.
+  Scratch d;
+  const auto runs = three_runs();
+  const fs::path runs_dir = d.path / "runs";
+  write_rows(runs_dir, runs[0], 2, true);
+  write_rows(runs_dir, runs[1], 1, true);
+  const auto resumed = reconcile_budgets(runs, runs_dir.string());
+  ASSERT_EQ(resumed, std::vector<std::string>{runs[1].dir_name()});
+  EXPECT_TRUE(fs::exists(runs_dir / runs[0].dir_name() / "DONE"));
+  EXPECT_FALSE(fs::exists(runs_dir / runs[1].dir_name() / "DONE"));
+  const QueueResult q = run_all(runs, runs_dir.string(), fake_binary(d.path, "exit 0"), 1);
+  EXPECT_EQ(q.skipped, 1);
+  EXPECT_EQ(q.finished, 2);  // run 1 again (with --resume --episodes 2) and run 2
+  const auto args = lines(d.path / "args");
+  ASSERT_EQ(args.size(), 2u);
+  EXPECT_NE(args[0].find("--episodes 2 --seed 0 --out " + (runs_dir / runs[1].dir_name()).string()),
+            std::string::npos)
+      << args[0];
+}
+
+TEST(RunBudget, TheSummaryHoldsOnlyRunsThatDidTheBudget) {
+  // Pendulum study, one seed, M = 4: ddpg done with 4 episodes (in), td3 still running at 2 (no
+  // DONE), mpc done with 3 (out); the report names the two left out with their counts.
+  Scratch d;
+  StudySpec spec = make_studies("pendulum", 1, 4)[0];
+  const fs::path runs_dir = d.path / "runs";
+  auto run = [&](const std::string& algo) {
+    for (const auto& r : spec.runs)
+      if (r.algo == algo && r.variant.empty()) return r;
+    throw std::runtime_error("no run " + algo);
+  };
+  write_rows(runs_dir, run("ddpg"), 4, true);
+  write_rows(runs_dir, run("td3"), 2, false);
+  write_rows(runs_dir, run("mpc"), 3, true);
+  const StudyResult res = analyse_study(spec, d.path.string(), runs_dir.string(), "/nonexistent");
+  std::map<std::string, int> seeds;
+  for (const auto& st : res.stats) seeds[st.series] = st.seeds;
+  EXPECT_EQ(seeds["ddpg"], 1);
+  EXPECT_EQ(seeds["td3"], 0);
+  EXPECT_EQ(seeds["mpc"], 0);
+  const std::vector<std::string> partial = {"pendulum__td3__s0 (2 of 4 episodes, not finished)",
+                                            "pendulum__mpc__s0 (3 of 4 episodes)"};
+  for (const auto& p : partial)
+    EXPECT_NE(std::find(res.partial_runs.begin(), res.partial_runs.end(), p),
+              res.partial_runs.end())
+        << p;
+  write_report({res}, d.path.string(), "plcbc reproduce pendulum --episodes 4");
+  std::ifstream in(d.path / "REPORT.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("**Partial runs, not in the summary** (every series is summarised over runs "
+                    "of 4 episodes only): `pendulum__td3__s0 (2 of 4 episodes, not finished)`"),
+            std::string::npos)
+      << md;
+}
 
 }  // namespace
 }  // namespace plcbc::exp
