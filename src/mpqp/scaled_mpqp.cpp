@@ -42,8 +42,8 @@ void check_sizes(const MpQp& qp) {
 // The box the parameters are normalised on: the parameter box, except in a component where the
 // feasible parameter set (the x for which some U meets G U <= W + E x) spans less than
 // 1 / tol::kFeasibleBoxShare of it. There the solver's tolerances, absolute in the normalised
-// parameters, would be coarser than the law (a box 1e12 wide around a feasible set 20 wide
-// gave one region), so that component is normalised on the feasible set's extent, widened by
+// parameters, would be coarser than the law (on the box 1e12 wide around a feasible set 20
+// wide they make one region of the law), so that component is normalised on the feasible set's extent, widened by
 // tol::kFeasibleBoxSlack of it; outside it the QP is infeasible, so no region is lost. The LPs
 // are solved in the user's units, where the box only bounds the variables.
 void normalisation_box(const MpQp& qp, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {

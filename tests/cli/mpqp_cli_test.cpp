@@ -165,8 +165,8 @@ std::string wide_double_integrator(double w, bool state_bounds) {
 
 TEST_F(MpqpCli, WideBoxAroundABoundedFeasibleSetGivesTheLawOfANarrowBox) {
   // With state bounds +-5 the feasible states lie within about +-15; a box +-50 holds them all,
-  // so its law (solved and certified here) is the reference. A box 1e9..1e12 wide gave one
-  // region and status solved, and verify --certify failed.
+  // so its law (solved and certified here) is the reference. Normalised on such a box 1e9..1e12
+  // wide, the solver's tolerances make one region, status solved, that verify --certify fails.
   const std::string ref = path("ref.json");
   ASSERT_EQ(run_cli("solve " + file("ref.yaml", wide_double_integrator(50, true)) + " -o " + ref)
                 .status,
@@ -193,8 +193,8 @@ TEST_F(MpqpCli, WideBoxAroundABoundedFeasibleSetGivesTheLawOfANarrowBox) {
 TEST_F(MpqpCli, BoxTooWideForTheLawsDetailIsNeverCalledSolved) {
   // Without state bounds the regions near the origin stay about 0.003 wide while the box grows;
   // from +-1e6 on they are finer than the solver's tolerances resolve (tol::kFineRegionRadius)
-  // and facets were lost: status solved, verify --certify failed. Now such a solve ends
-  // incomplete (exit 3, no law) or writes a law that passes the certificate.
+  // and facets are lost (verify --certify fails such a law). Such a solve must end incomplete
+  // (exit 3, no law) or write a law that passes the certificate.
   for (double w : {1e4, 1e6, 1e9, 1e12}) {
     SCOPED_TRACE(w);
     const std::string law = path("wide.json");
