@@ -2,14 +2,14 @@
 // updates (Heess et al. 2017). Read top to bottom: networks, collection, advantages, update.
 #include "rl/ppo.h"
 
-#include <torch/torch.h>
-
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
+#include "rl/archive.h"
 #include "rl/learning_reward.h"
+#include "rl/nn.h"
 #include "rl/rl_random.h"
-#include "rl/tensor_net.h"
 
 namespace plcbc::rl {
 
@@ -28,16 +28,19 @@ class PpoAgent : public Agent {
  public:
   PpoAgent(const PpoConfig& cfg, const Env& env, std::uint64_t seed, StepRules rules)
       : Agent(std::move(rules)), cfg_(cfg), seed_(seed) {
-    torch::manual_seed(seed);
     rng_.seed(mix_seed(seed, 0, 11));
+    std::mt19937_64 init(mix_seed(seed, 0, 5));  // network initialisation: policy, then value
     n_ = env.observation_low().size();
     m_ = env.action_low().size();
     mid_ = 0.5 * (env.action_high() + env.action_low());
     half_ = 0.5 * (env.action_high() - env.action_low());
-    policy_ = make_mlp({n_, cfg.hidden, cfg.hidden, m_});
-    value_ = make_mlp({n_, cfg.hidden, cfg.hidden, 1});
-    log_std_ = torch::full({m_}, cfg.init_log_std, torch::kFloat).set_requires_grad(true);
-    opt_ = make_adam(params(), cfg.lr);
+    const int n = static_cast<int>(n_), m = static_cast<int>(m_);
+    policy_ = nn::make_mlp<float>({n, cfg.hidden, cfg.hidden, m}, init);
+    value_ = nn::make_mlp<float>({n, cfg.hidden, cfg.hidden, 1}, init);
+    log_std_ = nn::Vec<float>::Constant(m, static_cast<float>(cfg.init_log_std));
+    policy_opt_ = nn::make_adam<float>(policy_.params.size(), cfg.lr);
+    value_opt_ = nn::make_adam<float>(value_.params.size(), cfg.lr);
+    log_std_opt_ = nn::make_adam<float>(m, cfg.lr);
   }
 
   std::vector<EpisodeStats> train(const Env& env, int64_t first, int64_t max_episodes) override {
@@ -56,46 +59,39 @@ class PpoAgent : public Agent {
   }
 
   Eigen::VectorXd policy_action(const Env&, const Eigen::VectorXd& obs) override {
-    torch::InferenceMode inference;
-    const Eigen::VectorXd mean = forward_mean(obs);
-    return to_env(mean);
+    return to_env(forward_mean(obs));
   }
 
   int64_t updates() const override { return updates_; }
 
   void save(torch::serialize::OutputArchive& ar) const override {
-    save_mlp(ar, "policy", policy_);
-    save_mlp(ar, "value", value_);
-    ar.write("log_std", log_std_.detach());
-    save_adam(ar, "opt", opt_);
+    save_net(ar, "policy", policy_);
+    save_net(ar, "value", value_);
+    save_array(ar, "log_std", log_std_);
+    save_adam(ar, "policy_opt", policy_opt_);
+    save_adam(ar, "value_opt", value_opt_);
+    save_adam(ar, "log_std_opt", log_std_opt_);
     save_string(ar, "rng", rng_to_string(rng_));
     save_int(ar, "updates", updates_);
   }
 
   void load(torch::serialize::InputArchive& ar) override {
-    load_mlp(ar, "policy", policy_);
-    load_mlp(ar, "value", value_);
-    torch::Tensor t;
-    ar.read("log_std", t);
-    assign(log_std_, t, "log_std");
-    load_adam(ar, "opt", opt_);
+    load_net(ar, "policy", policy_);
+    load_net(ar, "value", value_);
+    load_array(ar, "log_std", log_std_);
+    load_adam(ar, "policy_opt", policy_opt_);
+    load_adam(ar, "value_opt", value_opt_);
+    load_adam(ar, "log_std_opt", log_std_opt_);
     rng_from_string(rng_, load_string(ar, "rng"));
     updates_ = load_int(ar, "updates");
   }
 
  private:
-  std::vector<torch::Tensor> params() const { return {policy_.flat, value_.flat, log_std_}; }
-
-  torch::Tensor row(const Eigen::VectorXd& v) const {
-    return torch::from_blob(const_cast<double*>(v.data()), {1, v.size()}, torch::kDouble)
-        .to(torch::kFloat);
-  }
   Eigen::VectorXd forward_mean(const Eigen::VectorXd& obs) const {
-    const auto mu = mlp_forward(policy_, row(obs)).to(torch::kDouble).contiguous();
-    return Eigen::Map<const Eigen::VectorXd>(mu.data_ptr<double>(), m_);
+    return nn::forward_one(policy_, nn::Vec<float>(obs.cast<float>())).cast<double>();
   }
   double forward_value(const Eigen::VectorXd& obs) const {
-    return mlp_forward(value_, row(obs)).item<double>();
+    return nn::forward_one(value_, nn::Vec<float>(obs.cast<float>()))[0];
   }
   /// Normalised action -> env action (the env clips; we clip too, so the box is explicit).
   Eigen::VectorXd to_env(const Eigen::VectorXd& a) const {
@@ -103,12 +99,9 @@ class PpoAgent : public Agent {
   }
 
   Rollout collect(const Env& proto, int64_t episode) const {
-    torch::InferenceMode inference;
     auto env = proto.clone();
     std::mt19937_64 noise(mix_seed(seed_, static_cast<std::uint64_t>(episode), 3));
-    const auto log_std = log_std_.detach().to(torch::kDouble).contiguous();
-    const Eigen::VectorXd sd =
-        Eigen::Map<const Eigen::VectorXd>(log_std.data_ptr<double>(), m_).array().exp();
+    const Eigen::VectorXd sd = log_std_.cast<double>().array().exp();
     Rollout r;
     const auto policy = [&](const Env& e, const Eigen::VectorXd& obs) {
       const Eigen::VectorXd mean = forward_mean(obs);
@@ -160,49 +153,77 @@ class PpoAgent : public Agent {
         logp.push_back(static_cast<float>(r.logp[t]));
       }
     }
-    const int64_t N = static_cast<int64_t>(adv.size());
-    const auto O = torch::tensor(obs).view({N, n_}), A = torch::tensor(act).view({N, m_});
-    const auto LP = torch::tensor(logp), R = torch::tensor(ret).to(torch::kFloat);
-    auto ADV = torch::tensor(adv).to(torch::kFloat);
-    ADV = (ADV - ADV.mean()) / (ADV.std() + 1e-8);
+    const auto N = static_cast<Eigen::Index>(adv.size());
+    const Eigen::Map<const nn::Mat<float>> O(obs.data(), n_, N), A(act.data(), m_, N);
+    const Eigen::Map<const nn::Vec<float>> LP(logp.data(), N);
+    const nn::Vec<float> R = Eigen::Map<const Eigen::VectorXd>(ret.data(), N).cast<float>();
+    nn::Vec<float> ADV = Eigen::Map<const Eigen::VectorXd>(adv.data(), N).cast<float>();
+    const float adv_std = std::sqrt((ADV.array() - ADV.mean()).square().sum() /
+                                    static_cast<float>(std::max<Eigen::Index>(N - 1, 1)));
+    ADV = (ADV.array() - ADV.mean()) / (adv_std + 1e-8f);
 
     std::vector<int64_t> perm(static_cast<std::size_t>(N));
+    nn::Mat<float> o, a;
+    nn::Vec<float> lp, ad, rt;
     for (int e = 0; e < cfg_.epochs; ++e) {
       for (int64_t i = 0; i < N; ++i) perm[i] = i;
       for (int64_t i = N - 1; i > 0; --i)  // Fisher-Yates with the agent's generator
         std::swap(perm[i], perm[static_cast<int64_t>(rng_() % static_cast<uint64_t>(i + 1))]);
       for (int64_t start = 0; start < N; start += cfg_.minibatch) {
         const int64_t B = std::min<int64_t>(cfg_.minibatch, N - start);
-        const auto idx = torch::from_blob(perm.data() + start, {B}, torch::kLong).clone();
-        minibatch_step(O.index_select(0, idx), A.index_select(0, idx), LP.index_select(0, idx),
-                       ADV.index_select(0, idx), R.index_select(0, idx));
+        o.resize(n_, B), a.resize(m_, B), lp.resize(B), ad.resize(B), rt.resize(B);
+        for (int64_t k = 0; k < B; ++k) {
+          const int64_t j = perm[static_cast<std::size_t>(start + k)];
+          o.col(k) = O.col(j), a.col(k) = A.col(j);
+          lp[k] = LP[j], ad[k] = ADV[j], rt[k] = R[j];
+        }
+        minibatch_step(o, a, lp, ad, rt);
       }
     }
   }
 
-  void minibatch_step(const torch::Tensor& o, const torch::Tensor& a, const torch::Tensor& old_logp,
-                      const torch::Tensor& adv, const torch::Tensor& ret) {
-    const auto mean = mlp_forward(policy_, o);
-    const auto logp =
-        (-0.5 * ((a - mean) * torch::exp(-log_std_)).square() - log_std_ - 0.5 * std::log(2 * M_PI))
-            .sum(1);
-    const auto ratio = torch::exp(logp - old_logp);
-    const auto pg =
-        torch::max(-adv * ratio, -adv * torch::clamp(ratio, 1 - cfg_.clip, 1 + cfg_.clip)).mean();
-    const auto v = mlp_forward(value_, o).squeeze(1);
-    const auto v_loss = 0.5 * (v - ret).square().mean();
-    const auto entropy = (log_std_ + 0.5 * std::log(2 * M_PI * M_E)).sum();
-    const auto loss = pg + cfg_.value_coef * v_loss - cfg_.entropy_coef * entropy;
-    auto grads = torch::autograd::grad({loss}, params());
-    if (cfg_.max_grad_norm > 0) {
-      torch::NoGradGuard ng;
-      double sq = 0.0;
-      for (const auto& g : grads) sq += g.square().sum().item<double>();
-      const double norm = std::sqrt(sq);
-      if (norm > cfg_.max_grad_norm)
-        for (auto& g : grads) g.mul_(cfg_.max_grad_norm / (norm + 1e-6));
+  /// One Adam step on L = pg + value_coef * v_loss - entropy_coef * entropy over a minibatch,
+  /// its gradients written out: with z = (a - mu) / std and logp = sum_j (-z_j^2 / 2 - log std_j
+  /// - log(2 pi) / 2), ratio = exp(logp - logp_old) and
+  ///   pg = mean_k max(-A_k ratio_k, -A_k clip(ratio_k, 1 - eps, 1 + eps)),
+  /// dpg/dlogp_k = -A_k ratio_k / B where the unclipped term is the larger (0 where the clipped
+  /// one is, the clip then being flat), dlogp/dmu = z / std, dlogp/dlog std = z^2 - 1;
+  /// v_loss = mean (V - R)^2 / 2, entropy = sum_j (log std_j + log(2 pi e) / 2). The gradient's
+  /// global norm is clipped to max_grad_norm.
+  void minibatch_step(const nn::Mat<float>& o, const nn::Mat<float>& a, const nn::Vec<float>& old_logp,
+                      const nn::Vec<float>& adv, const nn::Vec<float>& ret) {
+    const float B = static_cast<float>(o.cols()), eps = static_cast<float>(cfg_.clip);
+    const nn::Mat<float> mu = nn::forward(policy_, o, policy_tape_);
+    const nn::Vec<float> inv_std = (-log_std_).array().exp();
+    const nn::Mat<float> z = (a - mu).array().colwise() * inv_std.array();
+    const float log_norm = log_std_.sum() + 0.5f * static_cast<float>(m_) * std::log(2.0f * static_cast<float>(M_PI));
+    const nn::Vec<float> logp = (-0.5f * z.array().square()).colwise().sum().transpose() - log_norm;
+    const nn::Vec<float> ratio = (logp - old_logp).array().exp();
+    nn::Vec<float> g_logp(o.cols());
+    for (Eigen::Index k = 0; k < o.cols(); ++k) {
+      const float clipped = std::clamp(ratio[k], 1.0f - eps, 1.0f + eps);
+      g_logp[k] = -adv[k] * ratio[k] >= -adv[k] * clipped ? -adv[k] * ratio[k] / B : 0.0f;
     }
-    adam_step(opt_, params(), grads);
+    const nn::Mat<float> d_mu =
+        (z.array().colwise() * inv_std.array()).rowwise() * g_logp.transpose().array();
+    nn::Vec<float> g_log_std = ((z.array().square() - 1.0f).rowwise() * g_logp.transpose().array())
+                                   .rowwise().sum();
+    g_log_std.array() -= static_cast<float>(cfg_.entropy_coef);
+    const nn::Mat<float> v = nn::forward(value_, o, value_tape_);
+    const nn::Mat<float> d_v = (v - ret.transpose()) * (static_cast<float>(cfg_.value_coef) / B);
+    nn::backward(policy_, policy_tape_, d_mu, &policy_grad_, nullptr);
+    nn::backward(value_, value_tape_, d_v, &value_grad_, nullptr);
+    if (cfg_.max_grad_norm > 0) {
+      const double norm = std::sqrt(static_cast<double>(
+          policy_grad_.squaredNorm() + value_grad_.squaredNorm() + g_log_std.squaredNorm()));
+      if (norm > cfg_.max_grad_norm) {
+        const float scale = static_cast<float>(cfg_.max_grad_norm / (norm + 1e-6));
+        policy_grad_ *= scale, value_grad_ *= scale, g_log_std *= scale;
+      }
+    }
+    nn::adam_step(policy_opt_, policy_.params, policy_grad_);
+    nn::adam_step(value_opt_, value_.params, value_grad_);
+    nn::adam_step(log_std_opt_, log_std_, g_log_std);
     ++updates_;
   }
 
@@ -211,9 +232,11 @@ class PpoAgent : public Agent {
   std::mt19937_64 rng_;
   int64_t n_ = 0, m_ = 0;
   Eigen::VectorXd mid_, half_;
-  FlatMlp policy_, value_;
-  torch::Tensor log_std_;
-  AdamState opt_;
+  nn::Mlp<float> policy_, value_;
+  nn::Vec<float> log_std_;  // state-independent log std, in units of the half action range
+  nn::Adam<float> policy_opt_, value_opt_, log_std_opt_;
+  nn::Tape<float> policy_tape_, value_tape_;
+  nn::Vec<float> policy_grad_, value_grad_;
   int64_t updates_ = 0;
 };
 

@@ -31,7 +31,7 @@ enum class ClipGradient {
            // affine law saturates (most of the state space outside the MPC's domain) never
            // learns there from the critic
   Inward,  // where saturated, the gradient passes when its step would move the action back
-           // into the box (off_policy_core.h, clip_box_inward); the forward value is the clip
+           // into the box (off_policy.h, clip_backward); the forward value is the clip
 };
 /// What PLCBC's residual h corrects (off_policy.residual_base).
 enum class ResidualBase {
