@@ -6,7 +6,13 @@ set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian's Python, which ha
 find_package(Python COMPONENTS Interpreter Development REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(_plcbc module.cpp)
+# With libtorch the module also holds plcbc.clone and plcbc.train (learn.cpp, plcbc_learn).
+if(TARGET plcbc_learn)
+  pybind11_add_module(_plcbc module.cpp learn.cpp)
+  target_link_libraries(_plcbc PRIVATE plcbc_learn)
+else()
+  pybind11_add_module(_plcbc module.cpp)
+endif()
 target_link_libraries(_plcbc PRIVATE plcbc_empc plcbc_envs)
 target_include_directories(_plcbc PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(_plcbc PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/plcbc)

@@ -11,14 +11,22 @@
     obs, info = env.reset(seed=0)
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
+    net = plcbc.clone(law)                # the exact PLCBC network: net.forward(X), net.save(path)
+    rows = plcbc.train(my_env, "plcbc", episodes=20, seed=1, out="run", law=law)  # your own env
+
 Errors in the input raise ValueError with the message of the command line.
 """
+import os as _os
+
 import numpy as _np
 
+from . import _plcbc
 from ._plcbc import Law, Problem, env_names, solve  # noqa: F401
 from ._plcbc import _Env
 
-__all__ = ["Box", "Env", "Law", "Problem", "env_names", "make_env", "solve"]
+__all__ = ["Box", "Clone", "Env", "Law", "Problem", "clone", "env_names", "make_env", "solve",
+           "train"]
+Clone = getattr(_plcbc, "Clone", None)
 
 
 class Box:
@@ -112,3 +120,55 @@ def make_env(name, **options):
     if unknown:
         raise ValueError(f"make_env: unknown option(s) {sorted(unknown)} (mass_error, demand_noise)")
     return Env(name, **options)
+
+
+def clone(law):
+    """The exact PLCBC network of `law` (no training), as `plcbc clone` builds it.
+
+    `net.forward(X)` -> (u, region) for states X of shape (k, n): inside the law's domain the
+    law's input and region (law.evaluate), outside the safe answer (law.safe_evaluate);
+    `net.save(path)` writes the NET.pt of `plcbc clone LAW -o NET.pt`, `plcbc.Clone.load(path)`
+    reads one.
+    """
+    if not hasattr(_plcbc, "clone"):
+        raise RuntimeError("plcbc.clone: this plcbc was built without libtorch")
+    return _plcbc.clone(law)
+
+
+def train(env, algo, episodes, seed, out, problem=None, law=None, to_mpc_state=None, config=None,
+          resume=False, progress=False):
+    """Train on a Python environment with the trainer of `plcbc train`; returns the progress rows.
+
+    env: any object with Gymnasium's API: reset(seed=...) -> (obs, info), step(action) -> (obs,
+    reward, terminated, truncated, info), observation_space and action_space with 1-D `low` and
+    `high`, and `max_episode_steps` (or spec.max_episode_steps). The trainer resets it with a
+    seed at the start of every training and evaluation episode and calls it from its own thread
+    (holding the GIL per call); every episode uses this one object, one episode at a time.
+    algo: "plcbc", "ddpg", "td3", "sp-ddpg" or "mpc" ("dppo", whose workers need one env each in
+    parallel threads, raises ValueError).
+    problem: the plcbc.Problem of the env's linear model; or law: its solved plcbc.Law (the law
+    of plcbc, sp-ddpg and mpc; solved from the problem when not given, cached in out/law.json).
+    The env's action is the MPC's input: action_space must have the problem's nu components.
+    to_mpc_state(obs) -> x: the MPC's state of an observation (default: the observation). The
+    law, the network and the safety filter act on x; the violations of a step are its state's
+    and input's bounds of the problem that x and the action leave (by more than 1e-6).
+    config: a YAML file of overrides (or a list of them), as `plcbc train --config`.
+    out: the run directory, laid out as `plcbc train --out` writes it (progress.csv,
+    checkpoint.pt, final_episode.csv, ...); resume=True continues it (same checks as --resume).
+    An exception raised by the env (or to_mpc_state) stops the training and is raised here; a
+    step returning another arity than 5, or an observation holding NaN, raises ValueError. The
+    run directory then resumes from its last checkpoint.
+    Returns a list of dicts, one per episode, with progress.csv's columns (None where empty).
+    """
+    if not hasattr(_plcbc, "train"):
+        raise RuntimeError("plcbc.train: this plcbc was built without libtorch")
+    if not isinstance(episodes, (int, _np.integer)) or isinstance(episodes, bool):
+        raise ValueError(f"episodes: expected an integer, got {episodes!r}")
+    if not isinstance(seed, (int, _np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise ValueError(f"seed: expected an integer >= 0, got {seed!r}")
+    if isinstance(config, (str, _os.PathLike)):
+        config = [config]
+    if config is not None:
+        config = [_os.fspath(c) for c in config]
+    return _plcbc.train(env, str(algo), int(episodes), int(seed), _os.fspath(out), problem, law,
+                        to_mpc_state, config, bool(resume), bool(progress))

@@ -17,10 +17,34 @@ struct StepResult {
   bool truncated = false;   // the time limit was reached
 };
 
-/// A continuous-control environment with a linear MPC model of itself.
-/// Contract: reset(seed) with the same seed gives the same episode; step() rejects a NaN or
-/// wrong-sized action with InputError and clips out-of-range components to the action bounds
-/// (as Gymnasium's Box does in its wrappers); the true state is readable (paper, Remark 1).
+/// A continuous-control environment with a linear MPC model of itself: the interface the
+/// trainer (rl/train.h) and the rollouts (envs/rollout.h) drive. The built-in envs implement it
+/// (make_env.h); a library user trains on their own system by implementing it too
+/// (examples/cpp/own_env.cpp is a complete program). What each method must do:
+///  - reset(seed): start an episode and return its first observation; the same seed gives the
+///    same episode (the trainer seeds every training and evaluation episode).
+///  - step(action): apply one action, return the next observation, the reward and whether the
+///    episode terminated (task over) or was truncated (time limit). A NaN or wrong-sized action
+///    is an InputError and out-of-range components are clipped to [action_low, action_high]
+///    (envs/action_check.h does both, as Gymnasium's Box wrappers do).
+///  - observation_low/high, action_low/high: the boxes of observations and actions (an
+///    unbounded observation component is +-inf); the learners size their networks from them.
+///  - max_steps(): the longest episode (the rollout stops there even without truncation).
+///  - state(): the true (simulator) state, readable at every step (paper, Remark 1);
+///    mpc_parameter(): the MPC's state x of the current state, in the MPC problem's
+///    coordinates (e.g. the pendulum's angle normalised into [-pi, pi), the quadcopter's
+///    tracking error). The explicit law, the PLCBC network and the safety filter act on it.
+///    Both are read before the first reset too (the learners take their sizes from them).
+///  - action_from_mpc(u0) maps the MPC's first input to this env's action; action_to_mpc is its
+///    inverse (identity when the env's action is the MPC's input).
+///  - mpc_problem(): the linear MPC problem of the env's model (x+ = A x + B u + c, box bounds);
+///    its input size must be that of action_to_mpc's result.
+///  - last_step_violations(): the safety count of the last step (0 after reset): one per
+///    constrained state component that left its bound by more than tol::kViolation (the
+///    pendulum's speed, the quadcopter's tilts; traffic counts links beyond the jam density).
+///  - clone(): an independent copy in the same state; the trainer clones the env it is given
+///    for every episode and evaluation (DPPO's workers run their copies in parallel threads).
+/// reset_to, the column names and info() (below) have defaults.
 class Env {
  public:
   virtual ~Env() = default;
