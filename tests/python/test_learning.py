@@ -1,6 +1,8 @@
 """The learning part: plcbc.clone (the exact network) and plcbc.train on Python environments."""
+import csv
 import math
 import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -144,6 +146,28 @@ def test_the_mpc_baseline_equals_the_builtin_pendulum(tmp_path, pendulum_law):
                        to_mpc_state=lambda obs: env.mpc_state(), config=config)
     assert rows[0]["eval_return"] == pytest.approx(builtin_mpc_evaluation(pendulum_law, 2),
                                                    rel=1e-12)
+
+
+def test_the_python_pendulum_trains_as_plcbc_train_does(tmp_path, pendulum_law):
+    """Equal transitions and MPC states (and no violation, which the built-in pendulum counts
+    before its speed clip and the Python env cannot see) give equal progress rows."""
+    overrides = write_config(tmp_path, "train:\n  eval_every: 2\n  eval_episodes: 2\n")[1]
+    env = PyPendulum()
+    rows = plcbc.train(env, "plcbc", 4, 7, tmp_path / "py", law=pendulum_law,
+                       to_mpc_state=lambda obs: env.mpc_state(),
+                       config=[PENDULUM_CONFIG, overrides])
+    subprocess.run([os.environ["PLCBC_BINARY"], "train", "--env", "pendulum", "--algo", "plcbc",
+                    "--episodes", "4", "--seed", "7", "--out", str(tmp_path / "cli"),
+                    "--config", overrides, "--quiet"], check=True, capture_output=True)
+    with open(tmp_path / "cli" / "progress.csv") as f:
+        cli = list(csv.DictReader(f))
+    assert sum(int(r["violations"]) for r in cli) == 0
+    assert rows[3]["updates"] > 0  # it learnt in these episodes
+    for py_row, cli_row in zip(rows, cli, strict=True):
+        for key, value in py_row.items():
+            if key != "seconds":
+                assert str(value if value is not None else "") == cli_row[key] or \
+                    float(value) == float(cli_row[key]), (py_row["episode"], key)
 
 
 class Raising(PyPendulum):
