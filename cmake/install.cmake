@@ -2,7 +2,7 @@
 # a CMake package, so that an application does
 #   find_package(plcbc REQUIRED)
 #   target_link_libraries(app PRIVATE plcbc::empc)   # or plcbc::envs, plcbc::rl_config,
-#                                                    # plcbc::experiments
+#                                                    # plcbc::experiments, plcbc::learn
 # Included at the end of the top-level CMakeLists.txt, after every target exists.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -10,9 +10,12 @@ include(CMakePackageConfigHelpers)
 # The programs (plcbc, and plcbc-learn beside it with libtorch) are installed by the
 # top-level CMakeLists.txt's install(TARGETS ${PLCBC_PROGRAMS}), into bin/ together.
 
-# The torch-free libraries, exported as plcbc::empc, plcbc::envs, plcbc::rl_config,
-# plcbc::experiments.
+# The libraries, exported as plcbc::empc, plcbc::envs, plcbc::rl_config, plcbc::experiments
+# and, with libtorch, plcbc::learn (clone/ and rl/: the exact network and the trainer).
 set(_plcbc_exported plcbc_empc plcbc_envs plcbc_rl_config plcbc_experiments)
+if(TARGET plcbc_learn)
+  list(APPEND _plcbc_exported plcbc_learn)
+endif()
 foreach(_t ${_plcbc_exported})
   string(REPLACE "plcbc_" "" _name ${_t})
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${_name})
@@ -20,10 +23,6 @@ endforeach()
 install(TARGETS ${_plcbc_exported} EXPORT plcbcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-# The learning library (libtorch) is installed as an archive, not exported.
-if(TARGET plcbc_learn)
-  install(TARGETS plcbc_learn ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-endif()
 
 # Headers keep their src/ layout: #include "pwa/law_io.h" (or <plcbc/pwa/law_io.h>).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/
