@@ -105,7 +105,9 @@ Eigen::VectorXd finite_vector(const py::handle& value, Eigen::Index size, const 
 /// call). Copies share the one Python object: the trainer resets it at the start of every
 /// episode and evaluation, and uses one copy at a time (DPPO, which does not, is refused).
 /// mpc_parameter = to_mpc_state(observation) (default: the observation), computed once per
-/// step; the action is the MPC's input (identity maps); state() is the observation.
+/// step; the action is the MPC's input (identity maps); state() is the observation. A step's
+/// violations are the env's info["violations"] when it reports them, else the problem's bounds
+/// that the MPC state and the applied action leave.
 class PyEnv : public Env {
  public:
   // Before the first reset the observation and the MPC state are zeros (their sizes are read).
@@ -131,6 +133,7 @@ class PyEnv : public Env {
   StepResult step(const Eigen::VectorXd& action) override {
     const Eigen::VectorXd a = checked_clipped_action(s_->name, action, s_->act_low, s_->act_high);
     StepResult res;
+    std::optional<int> reported;  // the env's own count, info["violations"]
     python([&] {
       const py::object r = s_->env.attr("step")(py::array_t<double>(a.size(), a.data()));
       if (!py::isinstance<py::tuple>(r) || py::len(r) != 5)
@@ -145,9 +148,17 @@ class PyEnv : public Env {
         throw InputError("env.step: reward is " + std::to_string(res.reward));
       res.terminated = py::bool_(t[2]);
       res.truncated = py::bool_(t[3]);
+      reported.reset();
+      if (py::isinstance<py::dict>(t[4]) && py::dict(t[4]).contains("violations")) {
+        const py::object v = py::dict(t[4])["violations"];
+        if (!py::isinstance<py::int_>(v) || v.cast<long long>() < 0)
+          throw InputError("env.step: info['violations'] must be an integer >= 0, got " +
+                           std::string(py::repr(v)));
+        reported = v.cast<int>();
+      }
     });
     res.observation = obs_;
-    violations_ = count_violations(a);
+    violations_ = reported ? *reported : count_violations(a);
     return res;
   }
 
@@ -191,8 +202,8 @@ class PyEnv : public Env {
     }
   }
 
-  // One per bound of the problem the step left by more than tol::kViolation: the state's
-  // after the step, the applied input's.
+  // One per bound of the problem the step left by more than tol::kViolation (the built-in
+  // envs' rule): the state's after the step, the applied input's.
   int count_violations(const Eigen::VectorXd& u) const {
     const MpcProblem& p = s_->problem;
     int v = 0;

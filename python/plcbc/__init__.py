@@ -150,8 +150,9 @@ def train(env, algo, episodes, seed, out, problem=None, law=None, to_mpc_state=N
     of plcbc, sp-ddpg and mpc; solved from the problem when not given, cached in out/law.json).
     The env's action is the MPC's input: action_space must have the problem's nu components.
     to_mpc_state(obs) -> x: the MPC's state of an observation (default: the observation). The
-    law, the network and the safety filter act on x; the violations of a step are its state's
-    and input's bounds of the problem that x and the action leave (by more than 1e-6).
+    law, the network and the safety filter act on x. The violations of a step are the env's
+    own count when its info has "violations" (an int), else the problem's state and input bounds
+    that x and the action leave (by more than 1e-6).
     config: a YAML file of overrides (or a list of them), as `plcbc train --config`.
     out: the run directory, laid out as `plcbc train --out` writes it (progress.csv,
     checkpoint.pt, final_episode.csv, ...); resume=True continues it (same checks as --resume).

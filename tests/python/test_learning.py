@@ -84,11 +84,13 @@ class PyPendulum:
         an = (th + math.pi) % (2 * math.pi) - math.pi
         costs = an * an + 0.1 * (thdot * thdot) + 0.001 * (u * u)
         newthdot = thdot + (3 * 10.0 / (2 * 1.0) * math.sin(th) + 3.0 / (1.0 * (1.0 * 1.0)) * u) * 0.05
+        violations = 1 if abs(newthdot) > 8.0 + 1e-6 else 0  # the built-in's count: the clip acts
         newthdot = min(max(newthdot, -8.0), 8.0)
         self.th = th + newthdot * 0.05
         self.thdot = newthdot
         self.steps += 1
-        return self._obs(), -costs, False, self.steps >= self.max_episode_steps, {}
+        return (self._obs(), -costs, False, self.steps >= self.max_episode_steps,
+                {"violations": violations})
 
 
 @pytest.fixture(scope="module")
@@ -149,20 +151,19 @@ def test_the_mpc_baseline_equals_the_builtin_pendulum(tmp_path, pendulum_law):
 
 
 def test_the_python_pendulum_trains_as_plcbc_train_does(tmp_path, pendulum_law):
-    """Equal transitions and MPC states (and no violation, which the built-in pendulum counts
-    before its speed clip and the Python env cannot see) give equal progress rows."""
-    overrides = write_config(tmp_path, "train:\n  eval_every: 2\n  eval_episodes: 2\n")[1]
+    """Equal transitions, MPC states and violation counts give equal progress rows."""
+    overrides = write_config(tmp_path, "train:\n  eval_every: 10\n")[1]
     env = PyPendulum()
-    rows = plcbc.train(env, "plcbc", 4, 7, tmp_path / "py", law=pendulum_law,
+    rows = plcbc.train(env, "plcbc", 25, 1, tmp_path / "py", law=pendulum_law,
                        to_mpc_state=lambda obs: env.mpc_state(),
                        config=[PENDULUM_CONFIG, overrides])
     subprocess.run([os.environ["PLCBC_BINARY"], "train", "--env", "pendulum", "--algo", "plcbc",
-                    "--episodes", "4", "--seed", "7", "--out", str(tmp_path / "cli"),
+                    "--episodes", "25", "--seed", "1", "--out", str(tmp_path / "cli"),
                     "--config", overrides, "--quiet"], check=True, capture_output=True)
     with open(tmp_path / "cli" / "progress.csv") as f:
         cli = list(csv.DictReader(f))
-    assert sum(int(r["violations"]) for r in cli) == 0
-    assert rows[3]["updates"] > 0  # it learnt in these episodes
+    assert sum(int(r["violations"]) for r in cli) > 0  # counted alike (episodes 22 and 24)
+    assert rows[-1]["updates"] > 1000  # it learnt in these episodes
     for py_row, cli_row in zip(rows, cli, strict=True):
         for key, value in py_row.items():
             if key != "seconds":
@@ -260,3 +261,44 @@ def test_the_clone_is_the_law(tmp_path, pendulum_law):
     np.testing.assert_array_equal(again.forward(X)[0], net.forward(X)[0])
     with pytest.raises(ValueError, match=r"X: expected shape \(k, 2\)"):
         net.forward(np.zeros((3, 3)))
+
+
+def test_violations_are_the_problems_bounds_the_step_leaves(tmp_path):
+    class Drift:
+        """x+ = x + 0.5 whatever the action: from 0, x = 0.5, 1, 1.5, 2 leaves |x| <= 1 twice."""
+        observation_space = plcbc.Box([-10.0], [10.0])
+        action_space = plcbc.Box([-1.0], [1.0])
+        max_episode_steps = 4
+
+        def reset(self, seed=None, options=None):
+            self.x = 0.0
+            return np.array([self.x]), {}
+
+        def step(self, action):
+            self.x += 0.5
+            return np.array([self.x]), -self.x**2, False, False, {}
+
+    problem = plcbc.Problem(A=[[1]], B=[[1]], Q=1, R=1, horizon=2, x_min=[-1], x_max=[1],
+                            u_min=[-1], u_max=[1])
+    config = write_config(tmp_path, "train:\n  eval_every: 1\n  eval_episodes: 1\n")[1:]
+    rows = plcbc.train(Drift(), "mpc", 2, 0, tmp_path / "run", problem=problem, config=config)
+    assert [r["violations"] for r in rows] == [2, 2]
+    assert [r["steps"] for r in rows] == [4, 4]  # max_episode_steps ends the episode
+    assert rows[0]["eval_violations"] == 2.0
+
+
+def test_ctrl_c_stops_training(tmp_path, pendulum_law):
+    import signal
+    import threading
+    import time
+
+    env = PyPendulum()
+    main = threading.main_thread().ident
+    timer = threading.Timer(0.5, lambda: signal.pthread_kill(main, signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        plcbc.train(env, "plcbc", 100000, 0, tmp_path / "run", law=pendulum_law,
+                    to_mpc_state=lambda obs: env.mpc_state())
+    timer.join()
+    assert time.monotonic() - start < 10
