@@ -69,7 +69,8 @@ def main(out):
     for algo in ("plcbc", "ddpg"):
         rows = plcbc.train(Room(), algo, episodes=16, seed=1, out=os.path.join(out, algo),
                            law=law, config=config)
-        runs[algo] = [(r["episode"], r["eval_return"]) for r in rows if r["eval_return"] is not None]
+        runs[algo] = [(r["episode"], r["eval_return"]) for r in rows
+                      if r["eval_return"] is not None]
         print(algo, " ".join(f"{e}:{v:.3f}" for e, v in runs[algo]))
 
     fig, ax = plt.subplots(figsize=(6, 4))

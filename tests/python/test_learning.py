@@ -14,7 +14,7 @@ PENDULUM_CONFIG = os.path.join(SOURCE, "configs", "rl", "pendulum", "plcbc.yaml"
 
 
 class MT19937_64:
-    """std::mt19937_64, the generator the built-in envs draw their starts from (envs/seeded_rng.h)."""
+    """std::mt19937_64: the built-in envs draw their starts from it (envs/seeded_rng.h)."""
 
     MASK = (1 << 64) - 1
 
@@ -83,10 +83,11 @@ class PyPendulum:
         th, thdot = self.th, self.thdot
         an = (th + math.pi) % (2 * math.pi) - math.pi
         costs = an * an + 0.1 * (thdot * thdot) + 0.001 * (u * u)
-        newthdot = thdot + (3 * 10.0 / (2 * 1.0) * math.sin(th) + 3.0 / (1.0 * (1.0 * 1.0)) * u) * 0.05
+        g, m, l, dt = 10.0, 1.0, 1.0, 0.05  # the expressions and their order: pendulum.py's
+        newthdot = thdot + (3 * g / (2 * l) * math.sin(th) + 3.0 / (m * (l * l)) * u) * dt
         violations = 1 if abs(newthdot) > 8.0 + 1e-6 else 0  # the built-in's count: the clip acts
         newthdot = min(max(newthdot, -8.0), 8.0)
-        self.th = th + newthdot * 0.05
+        self.th = th + newthdot * dt
         self.thdot = newthdot
         self.steps += 1
         return (self._obs(), -costs, False, self.steps >= self.max_episode_steps,
@@ -302,3 +303,35 @@ def test_ctrl_c_stops_training(tmp_path, pendulum_law):
                     to_mpc_state=lambda obs: env.mpc_state())
     timer.join()
     assert time.monotonic() - start < 10
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "sp-ddpg"])
+def test_the_other_learners_train_on_a_python_env(tmp_path, pendulum_law, algo):
+    env = PyPendulum(max_episode_steps=50)
+    config = write_config(tmp_path, "train:\n  eval_every: 2\n  eval_episodes: 1\n"
+                                    "off_policy:\n  learning_starts: 20\n  random_steps: 20\n"
+                                    "supervised:\n  rollout_episodes: 2\n  sampled_states: 50\n"
+                                    "  epochs: 2\n")[1:]
+    rows = plcbc.train(env, algo, 3, 2, tmp_path / "run", law=pendulum_law, config=config,
+                       to_mpc_state=lambda obs: env.mpc_state())
+    assert [r["steps"] for r in rows] == [50, 50, 50]
+    assert rows[-1]["updates"] > 0
+    assert (tmp_path / "run" / "checkpoint.pt").exists()
+
+
+def test_resuming_with_another_law_is_refused(tmp_path, pendulum_law):
+    env = PyPendulum(max_episode_steps=20)
+    config = write_config(tmp_path, "train:\n  eval_every: 5\n  eval_episodes: 1\n")[1:]
+    plcbc.train(env, "mpc", 1, 0, tmp_path / "run", law=pendulum_law, config=config,
+                to_mpc_state=lambda obs: env.mpc_state())
+    problem = plcbc.make_env("pendulum").mpc_problem()
+    other = plcbc.Problem(A=problem.A, B=problem.B, Q=problem.Q, R=problem.R, horizon=2,
+                          terminal=problem.P, x_min=problem.x_min, x_max=problem.x_max,
+                          u_min=problem.u_min, u_max=problem.u_max,
+                          parameter_box=(problem.theta_min, problem.theta_max))
+    with pytest.raises(ValueError, match="law: differs from the law of the run"):
+        plcbc.train(env, "mpc", 2, 0, tmp_path / "run", law=plcbc.solve(other), config=config,
+                    to_mpc_state=lambda obs: env.mpc_state(), resume=True)
+    with pytest.raises(ValueError, match="already holds a run"):
+        plcbc.train(env, "mpc", 2, 0, tmp_path / "run", law=pendulum_law, config=config,
+                    to_mpc_state=lambda obs: env.mpc_state())
