@@ -72,6 +72,7 @@ struct PythonRaised : std::runtime_error {
 /// and the problem read once, and the first exception a Python call raised.
 struct PyEnvShared {
   py::object env, to_mpc_state;
+  bool copy_per_clone = false;  // dppo: every clone() drives its own copy.deepcopy(env)
   std::string name;
   Eigen::VectorXd obs_low, obs_high, act_low, act_high;
   int max_steps = 0;
@@ -103,7 +104,8 @@ Eigen::VectorXd finite_vector(const py::handle& value, Eigen::Index size, const 
 
 /// The Env the trainer drives, calling the Python env's reset and step (with the GIL, per
 /// call). Copies share the one Python object: the trainer resets it at the start of every
-/// episode and evaluation, and uses one copy at a time (DPPO, which does not, is refused).
+/// episode and evaluation, and uses one copy at a time; except for DPPO, whose workers run
+/// their episodes in parallel threads: there every copy drives its own copy.deepcopy(env).
 /// mpc_parameter = to_mpc_state(observation) (default: the observation), computed once per
 /// step; the action is the MPC's input (identity maps); state() is the observation. A step's
 /// violations are the env's info["violations"] when it reports them, else the problem's bounds
@@ -111,8 +113,10 @@ Eigen::VectorXd finite_vector(const py::handle& value, Eigen::Index size, const 
 class PyEnv : public Env {
  public:
   // Before the first reset the observation and the MPC state are zeros (their sizes are read).
+  // Constructed with the GIL held.
   explicit PyEnv(std::shared_ptr<PyEnvShared> s)
       : s_(std::move(s)),
+        obj_(hold(s_->env)),
         obs_(Eigen::VectorXd::Zero(s_->obs_low.size())),
         x_(Eigen::VectorXd::Zero(s_->problem.nx())) {}
 
@@ -120,7 +124,7 @@ class PyEnv : public Env {
 
   Eigen::VectorXd reset(std::uint64_t seed) override {
     python([&] {
-      const py::object r = s_->env.attr("reset")(py::arg("seed") = seed);
+      const py::object r = obj_->attr("reset")(py::arg("seed") = seed);
       if (!py::isinstance<py::tuple>(r) || py::len(r) != 2)
         throw InputError("env.reset: expected a tuple (obs, info), got " +
                          std::string(py::repr(r)));
@@ -135,7 +139,7 @@ class PyEnv : public Env {
     StepResult res;
     std::optional<int> reported;  // the env's own count, info["violations"]
     python([&] {
-      const py::object r = s_->env.attr("step")(py::array_t<double>(a.size(), a.data()));
+      const py::object r = obj_->attr("step")(py::array_t<double>(a.size(), a.data()));
       if (!py::isinstance<py::tuple>(r) || py::len(r) != 5)
         throw InputError("env.step: expected a tuple of 5 (obs, reward, terminated, truncated, "
                          "info), got " +
@@ -173,13 +177,26 @@ class PyEnv : public Env {
   Eigen::VectorXd action_to_mpc(const Eigen::VectorXd& a) const override { return a; }
   MpcProblem mpc_problem() const override { return s_->problem; }
   int last_step_violations() const override { return violations_; }
-  std::unique_ptr<Env> clone() const override { return std::make_unique<PyEnv>(*this); }
+  std::unique_ptr<Env> clone() const override {
+    auto copy = std::make_unique<PyEnv>(*this);
+    if (s_->copy_per_clone)
+      python([&] { copy->obj_ = hold(py::module_::import("copy").attr("deepcopy")(*obj_)); });
+    return copy;
+  }
 
  private:
+  // A Python object that copies of the adapter share without the GIL (released with it).
+  static std::shared_ptr<py::object> hold(py::object o) {
+    return std::shared_ptr<py::object>(new py::object(std::move(o)), [](py::object* p) {
+      const py::gil_scoped_acquire gil;
+      delete p;
+    });
+  }
+
   // Runs f with the GIL; a Python exception (or a pending Ctrl-C) is kept for train() and
   // stops the trainer as PythonRaised.
   template <class F>
-  void python(F&& f) {
+  void python(F&& f) const {
     const py::gil_scoped_acquire gil;
     try {
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -215,6 +232,7 @@ class PyEnv : public Env {
   }
 
   std::shared_ptr<PyEnvShared> s_;
+  std::shared_ptr<py::object> obj_;  // the env this copy drives
   Eigen::VectorXd obs_, x_;
   int violations_ = 0;
 };
@@ -285,10 +303,6 @@ py::list train(const py::object& env, const std::string& algo, int64_t episodes,
                bool resume, bool progress) {
   rl::TrainOptions opts;
   opts.algo = rl::parse_algo(algo);
-  if (opts.algo == rl::Algo::Dppo)
-    throw InputError("algo: dppo runs its workers' episodes in parallel threads, each on its own "
-                     "copy of the env, but a Python env is one object shared by every episode "
-                     "(use plcbc, ddpg, td3, sp-ddpg or mpc)");
   if (episodes < 0) throw InputError("episodes: expected >= 0, got " + std::to_string(episodes));
   if (out.empty()) throw InputError("out: expected a run directory");
   opts.episodes = episodes;
@@ -321,6 +335,7 @@ py::list train(const py::object& env, const std::string& algo, int64_t episodes,
   }
   s->env = env;
   s->to_mpc_state = to_mpc_state;
+  s->copy_per_clone = opts.algo == rl::Algo::Dppo;
   if (!to_mpc_state.is_none() && !PyCallable_Check(to_mpc_state.ptr()))
     throw InputError("to_mpc_state: expected a function of the observation");
   s->name = py::hasattr(env, "name") && py::isinstance<py::str>(env.attr("name"))

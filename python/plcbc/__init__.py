@@ -142,10 +142,10 @@ def train(env, algo, episodes, seed, out, problem=None, law=None, to_mpc_state=N
     env: any object with Gymnasium's API: reset(seed=...) -> (obs, info), step(action) -> (obs,
     reward, terminated, truncated, info), observation_space and action_space with 1-D `low` and
     `high`, and `max_episode_steps` (or spec.max_episode_steps). The trainer resets it with a
-    seed at the start of every training and evaluation episode and calls it from its own thread
-    (holding the GIL per call); every episode uses this one object, one episode at a time.
-    algo: "plcbc", "ddpg", "td3", "sp-ddpg" or "mpc" ("dppo", whose workers need one env each in
-    parallel threads, raises ValueError).
+    seed at the start of every training and evaluation episode, holding the GIL per call;
+    every episode uses this one object, one episode at a time, except with "dppo", whose
+    parallel workers each run a copy.deepcopy(env) (to_mpc_state then must not read env).
+    algo: "plcbc", "ddpg", "td3", "sp-ddpg", "dppo" or "mpc".
     problem: the plcbc.Problem of the env's linear model; or law: its solved plcbc.Law (the law
     of plcbc, sp-ddpg and mpc; solved from the problem when not given, cached in out/law.json).
     The env's action is the MPC's input: action_space must have the problem's nu components.

@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <exception>
 #include <thread>
 
 #include "rl/learning_reward.h"
@@ -45,9 +46,18 @@ class PpoAgent : public Agent {
     const int64_t k = std::min<int64_t>(cfg_.workers, max_episodes);
     std::vector<Rollout> rollouts(static_cast<std::size_t>(k));
     std::vector<std::thread> threads;
+    std::vector<std::exception_ptr> failed(static_cast<std::size_t>(k));  // a worker's exception
     for (int64_t w = 0; w < k; ++w)
-      threads.emplace_back([&, w] { rollouts[w] = collect(env, first + w); });
+      threads.emplace_back([&, w] {
+        try {
+          rollouts[w] = collect(env, first + w);
+        } catch (...) {
+          failed[w] = std::current_exception();
+        }
+      });
     for (auto& t : threads) t.join();
+    for (const auto& e : failed)  // the first worker's, once all have stopped
+      if (e) std::rethrow_exception(e);
     // 2. Advantages (GAE) and the update.
     learn(rollouts);
     std::vector<EpisodeStats> out;

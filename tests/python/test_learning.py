@@ -228,8 +228,6 @@ def test_a_nan_observation_raises_value_error(tmp_path, pendulum_law):
 
 def test_bad_arguments_name_themselves(tmp_path, pendulum_law):
     env = PyPendulum()
-    with pytest.raises(ValueError, match="algo: dppo"):
-        plcbc.train(env, "dppo", 1, 0, tmp_path / "a", law=pendulum_law)
     with pytest.raises(ValueError, match="problem: the MPC problem"):
         plcbc.train(env, "ddpg", 1, 0, tmp_path / "b")
     with pytest.raises(ValueError, match=r"env.reset: observation \(the MPC state without "
@@ -335,3 +333,31 @@ def test_resuming_with_another_law_is_refused(tmp_path, pendulum_law):
     with pytest.raises(ValueError, match="already holds a run"):
         plcbc.train(env, "mpc", 2, 0, tmp_path / "run", law=pendulum_law, config=config,
                     to_mpc_state=lambda obs: env.mpc_state())
+
+
+def pendulum_mpc_state(obs):
+    """The MPC state of a pendulum observation alone (as DPPO's copies of the env need)."""
+    return np.array([math.atan2(obs[1], obs[0]), obs[2]])
+
+
+def test_dppo_runs_its_workers_on_copies_of_a_python_env(tmp_path, pendulum_law):
+    config = write_config(tmp_path, "train:\n  eval_every: 4\n  eval_episodes: 1\n"
+                                    "ppo:\n  workers: 4\n")[1:]
+    env = PyPendulum(max_episode_steps=50)
+    runs = [plcbc.train(env, "dppo", 8, 3, tmp_path / name, law=pendulum_law, config=config,
+                        to_mpc_state=pendulum_mpc_state) for name in ("a", "b")]
+    assert [r["steps"] for r in runs[0]] == [50] * 8 and runs[0][-1]["updates"] > 0
+    # Four threads, one deep copy each: the rows do not depend on their scheduling.
+    strip = [[{k: v for k, v in r.items() if k != "seconds"} for r in rows] for rows in runs]
+    assert strip[0] == strip[1]
+    assert env.steps == 0  # the env given was copied, never stepped
+
+    class FailsInTraining(PyPendulum):
+        def reset(self, seed=None, options=None):
+            if not 1000000 <= seed < 1000100:  # a training episode (not an evaluation's seed)
+                raise ArithmeticError(f"worker episode with seed {seed}")
+            return super().reset(seed)
+
+    with pytest.raises(ArithmeticError, match="worker episode with seed"):
+        plcbc.train(FailsInTraining(50), "dppo", 8, 3, tmp_path / "c", law=pendulum_law,
+                    config=config, to_mpc_state=pendulum_mpc_state)
