@@ -164,7 +164,8 @@ def test_the_python_pendulum_trains_as_plcbc_train_does(tmp_path, pendulum_law):
     with open(tmp_path / "cli" / "progress.csv") as f:
         cli = list(csv.DictReader(f))
     assert sum(int(r["violations"]) for r in cli) > 0  # counted alike (episodes 22 and 24)
-    assert rows[-1]["updates"] > 1000  # it learnt in these episodes
+    assert rows[-1]["updates"] > 1000
+    assert rows[20]["eval_return"] > rows[0]["eval_return"] + 100  # it learnt beyond the MPC
     for py_row, cli_row in zip(rows, cli, strict=True):
         for key, value in py_row.items():
             if key != "seconds":
