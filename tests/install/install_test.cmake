@@ -52,6 +52,26 @@ endif()
 if(NOT EXISTS ${WORK_DIR}/law.h)
   message(FATAL_ERROR "the example wrote no C header")
 endif()
+# The Python package, imported from the prefix alone (with libtorch: its clone of a law).
+if(EXISTS ${BUILD_DIR}/python/plcbc/__init__.py)
+  file(GLOB_RECURSE module ${prefix}/*/python3/dist-packages/plcbc/_plcbc*.so)
+  if(NOT module)
+    message(FATAL_ERROR "not installed: the Python package plcbc under ${prefix}")
+  endif()
+  get_filename_component(package ${module} DIRECTORY)
+  get_filename_component(site ${package} DIRECTORY)
+  # (Lines, not semicolons: run() passes its arguments as a CMake list.)
+  set(check "import os, plcbc
+assert plcbc.__file__.startswith(os.environ['PREFIX']), plcbc.__file__
+law = plcbc.solve(plcbc.Problem.from_yaml('${SOURCE_DIR}/configs/double_integrator_n5.yaml'))
+print(len(law))
+print(plcbc.clone(law).regions if plcbc.Clone else len(law))")
+  run(${CMAKE_COMMAND} -E env PREFIX=${prefix}
+      PYTHONPATH=${site} /usr/bin/python3 -c "${check}")
+  if(NOT RUN_OUTPUT STREQUAL "21\n21\n")
+    message(FATAL_ERROR "the installed Python package gave:\n${RUN_OUTPUT}")
+  endif()
+endif()
 # With libtorch: the trainer on the example's own environment, 8 episodes.
 if(EXISTS ${BUILD_DIR}/plcbc-learn)
   if(NOT EXISTS ${WORK_DIR}/example/own_env)
