@@ -4,6 +4,10 @@ import re
 import subprocess
 import sys
 
+import pytest
+
+import plcbc
+
 SOURCE = os.environ.get("PLCBC_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
@@ -22,6 +26,7 @@ def test_regions_plot(tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.skipif(plcbc.Clone is None, reason="plcbc built without libtorch")
 def test_own_environment_fine_tuning(tmp_path):
     out = run("own_env.py", tmp_path)
     evals = {algo: [float(v) for v in re.findall(r"\d+:(-?[\d.]+)", line)]
