@@ -121,7 +121,8 @@ include(cmake/install.cmake)
 
 if(PLCBC_BUILD_PYTHON)
   # The Python module is a shared library built from these static libraries.
-  set_target_properties(plcbc_empc plcbc_envs plcbc_rl_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(plcbc_empc plcbc_envs plcbc_rl_config
+                        PROPERTIES POSITION_INDEPENDENT_CODE ON)
   if(TARGET plcbc_learn)
     set_target_properties(plcbc_learn PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endif()
