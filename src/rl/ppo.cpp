@@ -192,48 +192,24 @@ class PpoAgent : public Agent {
     }
   }
 
-  /// One Adam step on L = pg + value_coef * v_loss - entropy_coef * entropy over a minibatch,
-  /// its gradients written out: with z = (a - mu) / std and logp = sum_j (-z_j^2 / 2 - log std_j
-  /// - log(2 pi) / 2), ratio = exp(logp - logp_old) and
-  ///   pg = mean_k max(-A_k ratio_k, -A_k clip(ratio_k, 1 - eps, 1 + eps)),
-  /// dpg/dlogp_k = -A_k ratio_k / B where the unclipped term is the larger (0 where the clipped
-  /// one is, the clip then being flat), dlogp/dmu = z / std, dlogp/dlog std = z^2 - 1;
-  /// v_loss = mean (V - R)^2 / 2, entropy = sum_j (log std_j + log(2 pi e) / 2). The gradient's
-  /// global norm is clipped to max_grad_norm.
-  void minibatch_step(const nn::Mat<float>& o, const nn::Mat<float>& a, const nn::Vec<float>& old_logp,
-                      const nn::Vec<float>& adv, const nn::Vec<float>& ret) {
-    const float B = static_cast<float>(o.cols()), eps = static_cast<float>(cfg_.clip);
-    const nn::Mat<float> mu = nn::forward(policy_, o, policy_tape_);
-    const nn::Vec<float> inv_std = (-log_std_).array().exp();
-    const nn::Mat<float> z = (a - mu).array().colwise() * inv_std.array();
-    const float log_norm = log_std_.sum() + 0.5f * static_cast<float>(m_) * std::log(2.0f * static_cast<float>(M_PI));
-    const nn::Vec<float> logp = (-0.5f * z.array().square()).colwise().sum().transpose() - log_norm;
-    const nn::Vec<float> ratio = (logp - old_logp).array().exp();
-    nn::Vec<float> g_logp(o.cols());
-    for (Eigen::Index k = 0; k < o.cols(); ++k) {
-      const float clipped = std::clamp(ratio[k], 1.0f - eps, 1.0f + eps);
-      g_logp[k] = -adv[k] * ratio[k] >= -adv[k] * clipped ? -adv[k] * ratio[k] / B : 0.0f;
-    }
-    const nn::Mat<float> d_mu =
-        (z.array().colwise() * inv_std.array()).rowwise() * g_logp.transpose().array();
-    nn::Vec<float> g_log_std = ((z.array().square() - 1.0f).rowwise() * g_logp.transpose().array())
-                                   .rowwise().sum();
-    g_log_std.array() -= static_cast<float>(cfg_.entropy_coef);
-    const nn::Mat<float> v = nn::forward(value_, o, value_tape_);
-    const nn::Mat<float> d_v = (v - ret.transpose()) * (static_cast<float>(cfg_.value_coef) / B);
-    nn::backward(policy_, policy_tape_, d_mu, &policy_grad_, nullptr);
-    nn::backward(value_, value_tape_, d_v, &value_grad_, nullptr);
+  /// One Adam step on PPO's minibatch loss (ppo_loss_gradient), the gradient's global norm
+  /// clipped to max_grad_norm.
+  void minibatch_step(const nn::Mat<float>& o, const nn::Mat<float>& a,
+                      const nn::Vec<float>& old_logp, const nn::Vec<float>& adv,
+                      const nn::Vec<float>& ret) {
+    ppo_loss_gradient(cfg_, policy_, value_, log_std_, o, a, old_logp, adv, ret, policy_tape_,
+                      value_tape_, grad_);
     if (cfg_.max_grad_norm > 0) {
       const double norm = std::sqrt(static_cast<double>(
-          policy_grad_.squaredNorm() + value_grad_.squaredNorm() + g_log_std.squaredNorm()));
+          grad_.policy.squaredNorm() + grad_.value.squaredNorm() + grad_.log_std.squaredNorm()));
       if (norm > cfg_.max_grad_norm) {
         const float scale = static_cast<float>(cfg_.max_grad_norm / (norm + 1e-6));
-        policy_grad_ *= scale, value_grad_ *= scale, g_log_std *= scale;
+        grad_.policy *= scale, grad_.value *= scale, grad_.log_std *= scale;
       }
     }
-    nn::adam_step(policy_opt_, policy_.params, policy_grad_);
-    nn::adam_step(value_opt_, value_.params, value_grad_);
-    nn::adam_step(log_std_opt_, log_std_, g_log_std);
+    nn::adam_step(policy_opt_, policy_.params, grad_.policy);
+    nn::adam_step(value_opt_, value_.params, grad_.value);
+    nn::adam_step(log_std_opt_, log_std_, grad_.log_std);
     ++updates_;
   }
 
@@ -246,11 +222,59 @@ class PpoAgent : public Agent {
   nn::Vec<float> log_std_;  // state-independent log std, in units of the half action range
   nn::Adam<float> policy_opt_, value_opt_, log_std_opt_;
   nn::Tape<float> policy_tape_, value_tape_;
-  nn::Vec<float> policy_grad_, value_grad_;
+  PpoGradient<float> grad_;
   int64_t updates_ = 0;
 };
 
 }  // namespace
+
+template <class T>
+double ppo_loss_gradient(const PpoConfig& cfg, const nn::Mlp<T>& policy, const nn::Mlp<T>& value,
+                         const nn::Vec<T>& log_std, const nn::Mat<T>& o, const nn::Mat<T>& a,
+                         const nn::Vec<T>& old_logp, const nn::Vec<T>& adv, const nn::Vec<T>& ret,
+                         nn::Tape<T>& policy_tape, nn::Tape<T>& value_tape, PpoGradient<T>& g) {
+  const T B = static_cast<T>(o.cols()), eps = static_cast<T>(cfg.clip);
+  const Eigen::Index m = a.rows();
+  const nn::Mat<T> mu = nn::forward(policy, o, policy_tape);
+  const nn::Vec<T> inv_std = (-log_std).array().exp();
+  const nn::Mat<T> z = (a - mu).array().colwise() * inv_std.array();
+  const T log_norm = log_std.sum() + T(0.5) * static_cast<T>(m) * std::log(T(2) * T(M_PI));
+  const nn::Vec<T> logp = (T(-0.5) * z.array().square()).colwise().sum().transpose() - log_norm;
+  const nn::Vec<T> ratio = (logp - old_logp).array().exp();
+  nn::Vec<T> g_logp(o.cols());
+  T pg = 0;
+  for (Eigen::Index k = 0; k < o.cols(); ++k) {
+    const T unclipped = -adv[k] * ratio[k];
+    const T clipped = -adv[k] * std::clamp(ratio[k], T(1) - eps, T(1) + eps);
+    pg += std::max(unclipped, clipped) / B;
+    g_logp[k] = unclipped >= clipped ? unclipped / B : T(0);
+  }
+  const nn::Mat<T> d_mu =
+      (z.array().colwise() * inv_std.array()).rowwise() * g_logp.transpose().array();
+  g.log_std = ((z.array().square() - T(1)).rowwise() * g_logp.transpose().array()).rowwise().sum();
+  g.log_std.array() -= static_cast<T>(cfg.entropy_coef);
+  const nn::Mat<T> v = nn::forward(value, o, value_tape);
+  const nn::Mat<T> err = v - ret.transpose();
+  const nn::Mat<T> d_v = err * (static_cast<T>(cfg.value_coef) / B);
+  nn::backward(policy, policy_tape, d_mu, &g.policy, nullptr);
+  nn::backward(value, value_tape, d_v, &g.value, nullptr);
+  const T entropy = log_std.sum() + T(0.5) * static_cast<T>(m) * std::log(T(2) * T(M_PI) * T(M_E));
+  return static_cast<double>(pg + static_cast<T>(cfg.value_coef) * T(0.5) * err.squaredNorm() / B -
+                             static_cast<T>(cfg.entropy_coef) * entropy);
+}
+
+template double ppo_loss_gradient<float>(const PpoConfig&, const nn::Mlp<float>&,
+                                         const nn::Mlp<float>&, const nn::Vec<float>&,
+                                         const nn::Mat<float>&, const nn::Mat<float>&,
+                                         const nn::Vec<float>&, const nn::Vec<float>&,
+                                         const nn::Vec<float>&, nn::Tape<float>&,
+                                         nn::Tape<float>&, PpoGradient<float>&);
+template double ppo_loss_gradient<double>(const PpoConfig&, const nn::Mlp<double>&,
+                                          const nn::Mlp<double>&, const nn::Vec<double>&,
+                                          const nn::Mat<double>&, const nn::Mat<double>&,
+                                          const nn::Vec<double>&, const nn::Vec<double>&,
+                                          const nn::Vec<double>&, nn::Tape<double>&,
+                                          nn::Tape<double>&, PpoGradient<double>&);
 
 std::unique_ptr<Agent> make_ppo_agent(const PpoConfig& cfg, const Env& env, std::uint64_t seed,
                                       StepRules rules) {

@@ -20,6 +20,7 @@
 #include "clone/build_clone.h"
 #include "rl/mlp_actor.h"
 #include "rl/off_policy.h"
+#include "rl/ppo.h"
 #include "rl/region_actor.h"
 
 namespace plcbc::rl {
@@ -230,6 +231,73 @@ TEST(LossGradient, KlGradientEqualsAutogradAndIsAdded) {
 }
 
 // 5a. The Zero rule is torch.clamp's gradient, the box's bounds included (an entry on a bound
+
+// DPPO's minibatch loss (clipped surrogate, value loss, entropy) and its gradient in the
+// policy, the value network and log std; ratios spread over both sides of the clip.
+TEST(LossGradient, PpoLossGradientEqualsAutograd) {
+  double worst = 0.0;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    std::mt19937_64 rng(700 + seed);
+    const int n = draw(3, 7, rng), m = draw(1, 3, rng), hidden = draw(4, 9, rng);
+    const int B = draw(5, 11, rng);
+    PpoConfig cfg;
+    cfg.entropy_coef = 0.01;
+    const auto policy = nn::make_mlp<double>({n, hidden, hidden, m}, rng);
+    const auto value = nn::make_mlp<double>({n, hidden, hidden, 1}, rng);
+    const Eigen::VectorXd log_std = randn(m, 1, rng, 0.3);
+    const Eigen::MatrixXd o = randn(n, B, rng), a = randn(m, B, rng);
+    const Eigen::VectorXd adv = randn(B, 1, rng), ret = randn(B, 1, rng);
+    // Old log-likelihoods near the current ones, so that ratios fall inside and outside the clip.
+    Eigen::VectorXd old_logp(B);
+    {
+      const Eigen::MatrixXd mu = [&] {
+        nn::Tape<double> t;
+        return Eigen::MatrixXd(nn::forward(policy, Eigen::MatrixXd(o), t));
+      }();
+      const Eigen::ArrayXd inv = (-log_std).array().exp();
+      for (int k = 0; k < B; ++k)
+        old_logp[k] = (-0.5 * ((a.col(k) - mu.col(k)).array() * inv).square()).sum() -
+                      log_std.sum() - 0.5 * m * std::log(2 * M_PI) + randn(1, 1, rng, 0.3)(0, 0);
+    }
+    nn::Tape<double> pt, vt;
+    PpoGradient<double> g;
+    const double L = ppo_loss_gradient<double>(cfg, policy, value, log_std, o, a, old_logp, adv,
+                                               ret, pt, vt, g);
+
+    const TorchMlp tp(policy), tv(value);
+    const torch::Tensor ls = to_torch(log_std).requires_grad_(true);  // [m, 1]
+    const torch::Tensor mu = tp.forward(to_torch(o));                 // [m, B]
+    const torch::Tensor z = (to_torch(a) - mu) * torch::exp(-ls);
+    const torch::Tensor logp =
+        (-0.5 * z.square()).sum(0) - ls.sum() - 0.5 * m * std::log(2 * M_PI);
+    const torch::Tensor ratio = torch::exp(logp - to_torch(old_logp).squeeze(1));
+    const torch::Tensor A = to_torch(adv).squeeze(1);
+    const torch::Tensor pg =
+        torch::max(-A * ratio, -A * torch::clamp(ratio, 1 - cfg.clip, 1 + cfg.clip)).mean();
+    const torch::Tensor v = tv.forward(to_torch(o)).squeeze(0);
+    const torch::Tensor v_loss = 0.5 * (v - to_torch(ret).squeeze(1)).square().mean();
+    const torch::Tensor entropy = (ls + 0.5 * std::log(2 * M_PI * M_E)).sum();
+    const torch::Tensor Lt = pg + cfg.value_coef * v_loss - cfg.entropy_coef * entropy;
+    std::vector<torch::Tensor> at = tp.leaves();
+    const std::vector<torch::Tensor> vl = tv.leaves();
+    at.insert(at.end(), vl.begin(), vl.end());
+    at.push_back(ls);
+    const auto grads = autograd(Lt, at);
+    const std::vector<torch::Tensor> gp(grads.begin(), grads.begin() + 6),
+        gv(grads.begin() + 6, grads.begin() + 12);
+    const double e_l = std::abs(L - Lt.item<double>()) / std::abs(Lt.item<double>());
+    const double e_p = rel_err(g.policy, tp.flat(gp)), e_v = rel_err(g.value, tv.flat(gv));
+    const double e_s = rel_err(g.log_std, to_eigen(grads.back()));
+    EXPECT_LE(e_l, 1e-10);
+    EXPECT_LE(e_p, 1e-10);
+    EXPECT_LE(e_v, 1e-10);
+    EXPECT_LE(e_s, 1e-10);
+    worst = std::max({worst, e_l, e_p, e_v, e_s});
+  }
+  record_worst(worst);
+}
+
 // passes), on random entries of which about a third are outside the box.
 TEST(LossGradient, ZeroClipBackwardIsClampsGradient) {
   for (int seed = 0; seed < kSeeds; ++seed) {
