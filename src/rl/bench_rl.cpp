@@ -59,13 +59,7 @@ void time_training(Agent& agent, const Env& env, int64_t first, int64_t count, B
 double update_only_rate(OffPolicy a, const Env& proto) {
   auto env = proto.clone();
   Observation o = a.actor->observe(*env, env->reset(7));
-  for (int t = 0; t < env->max_steps(); ++t) {
-    const Eigen::VectorXd u = explore(a, a.actor->act(o));
-    const StepResult res = env->step(a.actor->to_env(*env, u));
-    const Observation o2 = a.actor->observe(*env, res.observation);
-    store(a, o, u, res.reward, o2, res.terminated);
-    o = res.terminated || res.truncated ? a.actor->observe(*env, env->reset(8 + t)) : o2;
-  }
+  for (int t = 0; t < env->max_steps(); ++t) o = explore_step(a, *env, o, 8 + t);
   for (int k = 0; k < 50; ++k) update(a);  // warm-up
   constexpr int kUpdates = 1000;
   const double c0 = cpu_now();

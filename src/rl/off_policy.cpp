@@ -73,6 +73,15 @@ void store(OffPolicy& a, const Observation& o, const Eigen::VectorXd& u, double 
   ++a.env_steps;
 }
 
+Observation explore_step(OffPolicy& a, Env& env, const Observation& o, std::uint64_t next_seed) {
+  const Eigen::VectorXd u = explore(a, a.actor->act(o));
+  const StepResult res = env.step(a.actor->to_env(env, u));
+  const Observation o2 = a.actor->observe(env, res.observation);
+  store(a, o, u, res.reward, o2, res.terminated);
+  if (res.terminated || res.truncated) return a.actor->observe(env, env.reset(next_seed));
+  return o2;
+}
+
 namespace {
 
 /// [s; u] with s from `state` (float, [n, B]) and u [m, B] into `out` (the critics' input).

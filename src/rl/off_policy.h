@@ -130,6 +130,12 @@ void q_term_gradient(const nn::Mlp<T>& critic, const nn::Mat<T>& sa, Eigen::Inde
 void add_kl_gradient(double lambda, const Eigen::VectorXd& inv_sigma2, const nn::Mat<double>& mu,
                      const nn::Mat<double>& mu_old, nn::Mat<double>& dmu);
 
+/// One exploring step on env from o without a safety filter, stored in the buffer of o's region
+/// (no update): the collection half of the loop, for the bench and tests (the agents add the
+/// filter and the price, rl/agents.cpp). Returns the next observation, or the first of a fresh
+/// episode (reset to `next_seed`) when the episode ended.
+Observation explore_step(OffPolicy& a, Env& env, const Observation& o, std::uint64_t next_seed);
+
 struct UpdateInfo {
   double critic_loss = 0.0;  // critic 0's mean squared TD error on the minibatch
   bool actor_updated = false;

@@ -66,7 +66,7 @@ TEST(PlcbcRouting, TransitionsGoToTheBufferOfTheirStatesRegionAndOnlyOwnersLearn
     Observation o = s.actor->observe(*e, e->reset(episode_seed(11, ep)));
     for (int t = 0; t < 200; ++t) {
       EXPECT_EQ(o.region, law_region(law, o.x));  // the clone's location = the law's
-      o = testing::explore_step(s, *e, o);
+      o = explore_step(s, *e, o, 0);
     }
   }
   int64_t total = 0, nonempty = 0;
@@ -116,7 +116,7 @@ TEST(PlcbcRouting, KlTermHoldsThePolicyNearTheMpc) {
     auto e = p.env->clone();
     Observation o = s.actor->observe(*e, e->reset(3));
     for (int t = 0; t < 200; ++t) {
-      o = testing::explore_step(s, *e, o);
+      o = explore_step(s, *e, o, 0);
       if (s.buffer.size() >= cfg.learning_starts) update(s);
     }
     const auto w1 = weights(s, regions);

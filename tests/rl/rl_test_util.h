@@ -4,8 +4,6 @@
 #include <string>
 
 #include "common/atomic_file.h"
-#include "envs/env.h"
-#include "rl/off_policy.h"
 #include "rl/progress.h"
 
 namespace plcbc::rl::testing {
@@ -33,19 +31,6 @@ inline std::string write_config(const TempDir& dir, const std::string& name,
   const std::string p = dir.file(name);
   write_file_atomic(p, yaml);
   return p;
-}
-
-/// One exploring step of the learner on env from o, stored in the buffer of o's region (no
-/// safety filter, no update): the collection half of the agents' loop. Returns the next
-/// observation, or a fresh episode's first when the episode ended (reset to `next_seed`).
-inline Observation explore_step(OffPolicy& a, Env& env, const Observation& o,
-                                std::uint64_t next_seed = 0) {
-  const Eigen::VectorXd u = explore(a, a.actor->act(o));
-  const StepResult res = env.step(a.actor->to_env(env, u));
-  const Observation o2 = a.actor->observe(env, res.observation);
-  store(a, o, u, res.reward, o2, res.terminated);
-  if (res.terminated || res.truncated) return a.actor->observe(env, env.reset(next_seed));
-  return o2;
 }
 
 }  // namespace plcbc::rl::testing
