@@ -194,6 +194,17 @@ TrainResult run_training(const Env& env, const TrainOptions& opts) {
       throw InputError("--episodes " + std::to_string(opts.episodes) + " is fewer than the " +
                        std::to_string(state.episode) + " episodes '" + opts.out_dir +
                        "' has done; give --episodes >= " + std::to_string(state.episode));
+    // DPPO updates once per iteration of ppo.workers episodes; a run whose budget ended inside
+    // an iteration updated on fewer rollouts than an uninterrupted longer run does, so it cannot
+    // be extended exactly. (Checkpoints before a run's end always fall between iterations.)
+    if (cfg.algo == Algo::Dppo && state.episode < opts.episodes &&
+        state.episode % cfg.ppo.workers != 0)
+      throw InputError("'" + opts.out_dir + "' is a DPPO run that ended after " +
+                       std::to_string(state.episode) + " episodes, inside an iteration of " +
+                       "ppo.workers = " + std::to_string(cfg.ppo.workers) +
+                       " episodes: extended to --episodes " + std::to_string(opts.episodes) +
+                       " it would differ from an uninterrupted run; start a new run (a DPPO "
+                       "budget that is a multiple of ppo.workers can be extended)");
     result.resumed = true;
     result.resumed_from = state.episode;
   } else {

@@ -231,6 +231,46 @@ TEST_P(Resume, CrashThenResumeEqualsAnUninterruptedRun) {
   expect_same_rows(full.rows, parse_progress_csv(read_file(cut.file("progress.csv"))));
 }
 
+TEST_P(Resume, ExtendingAFinishedRunEqualsAnUninterruptedLongerRun) {
+  // A finished 4-episode run continued by `train --resume --episodes 6` (4 is a whole number of
+  // DPPO iterations of kSmall's 2 workers) must equal a 6-episode run started at once.
+  const auto env = make_env("pendulum");
+  const Algo algo = GetParam();
+  TempDir whole("whole_ext"), cut("cut_ext");
+  auto a = options(algo, whole, 6, 4);
+  a.config_files = {write_config(whole, "h.yaml", kSmall)};
+  const auto full = run_training(*env, a);
+  auto b = options(algo, cut, 4, 4);
+  b.config_files = a.config_files;
+  run_training(*env, b);
+  b.episodes = 6;
+  b.resume = true;
+  const auto extended = run_training(*env, b);
+  EXPECT_EQ(extended.resumed_from, 4);
+  expect_same_rows(full.rows, extended.rows);
+}
+
+TEST(TrainResume, ADppoRunEndedInsideAnIterationIsNotExtended) {
+  // kSmall: ppo.workers 2. A 3-episode run's last iteration collected one episode and updated on
+  // it; an uninterrupted 5-episode run updates on episodes 2-3 together, so the extension is
+  // refused (naming the option), not run into a different result.
+  const auto env = make_env("pendulum");
+  TempDir dir("dppo_odd");
+  auto o = options(Algo::Dppo, dir, 3, 2);
+  o.config_files = {write_config(dir, "h.yaml", kSmall)};
+  run_training(*env, o);
+  o.episodes = 5;
+  o.resume = true;
+  try {
+    run_training(*env, o);
+    FAIL() << "extension accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ppo.workers = 2"), std::string::npos) << e.what();
+  }
+  o.episodes = 3;  // the same budget resumes (nothing to do)
+  EXPECT_NO_THROW(run_training(*env, o));
+}
+
 INSTANTIATE_TEST_SUITE_P(Algos, Resume,
                          ::testing::Values(Algo::Ddpg, Algo::Td3, Algo::Plcbc, Algo::SpDdpg,
                                            Algo::Dppo),
