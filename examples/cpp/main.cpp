@@ -5,13 +5,12 @@
 #include <iostream>
 #include <string>
 
-#include "control/condense.h"
 #include "control/problem_yaml.h"
-#include "mpqp/mpqp_solver.h"
 #include "pwa/certify.h"
 #include "pwa/export_c.h"
 #include "pwa/kkt_certificate.h"
 #include "pwa/locate.h"
+#include "pwa/pwa_law.h"
 
 // x+ = [1 1; 0 1] x + [1; 0.5] u, |x| <= 5, |u| <= 1, Q = I, R = 1, N = 5, no terminal cost
 // (the same problem as configs/double_integrator_n5.yaml).
@@ -34,12 +33,11 @@ plcbc::MpcProblem double_integrator() {
 int main(int argc, char** argv) {
   try {
     const plcbc::MpcProblem problem = argc > 1 ? plcbc::load_problem(argv[1]) : double_integrator();
-    plcbc::MpqpSolution sol = plcbc::solve_mpqp(plcbc::condense(problem), plcbc::MpqpSettings{});
-    if (sol.info.status != plcbc::MpqpStatus::Solved) {
-      std::cerr << problem.name << ": " << plcbc::to_string(sol.info.status) << "\n";
+    const plcbc::PwaLaw law = plcbc::solve_law(problem);
+    if (law.info.status != plcbc::MpqpStatus::Solved) {
+      std::cerr << problem.name << ": " << plcbc::to_string(law.info.status) << "\n";
       return 3;
     }
-    const plcbc::PwaLaw law{problem, std::move(sol.regions), sol.info};
     std::cout << problem.name << ": " << law.regions.size() << " regions\n";
 
     plcbc::CertifySettings settings;

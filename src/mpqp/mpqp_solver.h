@@ -89,6 +89,8 @@ struct MpqpSolution {
 
 /// Finds every full-dimensional critical region of `qp` inside its parameter box by exploring
 /// neighbouring active sets. The region set and order are identical for any thread count.
+/// This is the solver alone: a law's callers use solve_law (pwa/pwa_law.h), which also
+/// KKT-certifies a Solved law finer than the solver resolves before it counts as solved.
 MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings = {});
 
 }  // namespace plcbc
