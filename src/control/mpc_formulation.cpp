@@ -71,6 +71,27 @@ void validate(const MpcProblem& p, const MpcFormulation& form) {
     if (!(std::isfinite(s->linear) && s->linear > 0)) fail("soft_states.linear", "must be > 0");
     if (!(std::isfinite(s->quadratic) && s->quadratic > 0))
       fail("soft_states.quadratic", "must be > 0");
+    require_magnitude(Eigen::VectorXd::Constant(1, s->linear), "soft_states.linear");
+    require_magnitude(Eigen::VectorXd::Constant(1, s->quadratic), "soft_states.quadratic");
+  }
+  if (const auto& t = form.tracking)
+    for (auto [M, f] : {std::pair<const Eigen::MatrixXd*, const char*>{&t->C, "tracking.C"},
+                        {&t->weight, "tracking.weight"}})
+      require_magnitude(*M, f);
+  if (const auto& t = form.tracking)
+    for (auto [v, f] :
+         {std::pair<const Eigen::VectorXd*, const char*>{&t->y_min, "tracking.y_min"},
+          {&t->y_max, "tracking.y_max"},
+          {&t->reference_min, "tracking.reference_box.min"},
+          {&t->reference_max, "tracking.reference_box.max"}})
+      require_magnitude(*v, f);
+  if (const auto& r = form.rate) {
+    require_magnitude(r->weight, "rate.weight");
+    for (auto [v, f] : {std::pair<const Eigen::VectorXd*, const char*>{&r->du_min, "rate.du_min"},
+                        {&r->du_max, "rate.du_max"},
+                        {&r->previous_min, "rate.previous_box.min"},
+                        {&r->previous_max, "rate.previous_box.max"}})
+      require_magnitude(*v, f);
   }
 }
 

@@ -41,20 +41,6 @@ void require_no_nan(const Eigen::MatrixXd& M, const std::string& field, bool all
   }
 }
 
-// Every finite entry within kMaxProblemMagnitude (+-inf is left to require_no_nan's rule).
-void require_magnitude(const Eigen::MatrixXd& M, const std::string& field) {
-  for (Eigen::Index idx = 0; idx < M.size(); ++idx) {
-    const double v = M.data()[idx];
-    if (std::isfinite(v) && std::abs(v) > kMaxProblemMagnitude) {
-      std::ostringstream os;
-      os << "field '" << field << "' has the entry " << v << " (row " << idx % M.rows()
-         << ", column " << idx / M.rows() << "), beyond the magnitude limit "
-         << kMaxProblemMagnitude << " of the solver and its certificate (rescale the units)";
-      throw InputError(os.str());
-    }
-  }
-}
-
 // Smallest eigenvalue relative to the largest magnitude; requires symmetry first.
 double relative_min_eigenvalue(const Eigen::MatrixXd& M, const std::string& field) {
   const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
@@ -78,6 +64,19 @@ void require_bounds_ordered(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi
 }
 
 }  // namespace
+
+void require_magnitude(const Eigen::MatrixXd& M, const std::string& field) {
+  for (Eigen::Index idx = 0; idx < M.size(); ++idx) {
+    const double v = M.data()[idx];
+    if (std::isfinite(v) && std::abs(v) > kMaxProblemMagnitude) {
+      std::ostringstream os;
+      os << "field '" << field << "' has the entry " << v << " (row " << idx % M.rows()
+         << ", column " << idx / M.rows() << "), beyond the magnitude limit "
+         << kMaxProblemMagnitude << " of the solver and its certificate (rescale the units)";
+      throw InputError(os.str());
+    }
+  }
+}
 
 void validate(const MpcProblem& p) {
   const Eigen::Index n = p.A.rows();

@@ -43,6 +43,9 @@ inline constexpr long kMaxDecisionVariables = 1000;
 /// within 1e12 the condensed numbers stay far below CLP's infinity. A problem beyond it is an
 /// InputError naming the field: express it in other units.
 inline constexpr double kMaxProblemMagnitude = 1e12;
+/// InputError naming `field`, the entry and its position if a finite entry of M is beyond
+/// kMaxProblemMagnitude (+-inf is left to the caller's own rule). Both problem kinds use it.
+void require_magnitude(const Eigen::MatrixXd& M, const std::string& field);
 
 /// Checks sizes, the horizon bound above, the magnitude limit above, symmetry, Q PSD, R PD, P PSD, bound ordering,
 /// a finite non-empty parameter box.

@@ -67,13 +67,26 @@ void validate(const MpqpProblem& p) {
   require_finite(p.b, "b");
   require_finite(p.theta_min, "theta_min");
   require_finite(p.theta_max, "theta_max");
+  for (auto [M, field] : {std::pair<const Eigen::MatrixXd*, const char*>{&p.H, "H"},
+                          {&p.F, "F"},
+                          {&p.A, "A"},
+                          {&p.B, "B"}})
+    require_magnitude(*M, field);
+  require_magnitude(p.f, "f");
+  require_magnitude(p.b, "b");
+  require_magnitude(p.theta_min, "theta_min");
+  require_magnitude(p.theta_max, "theta_max");
   const double scale = std::max(1.0, p.H.cwiseAbs().maxCoeff());
   if ((p.H - p.H.transpose()).cwiseAbs().maxCoeff() > tol::kSymmetry * (1.0 + scale))
     fail("H", "must be symmetric");
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(p.H, Eigen::EigenvaluesOnly);
   if (es.eigenvalues().minCoeff() <= tol::kEigen * scale)
-    fail("H", "must be positive definite (smallest eigenvalue " +
-                  std::to_string(es.eigenvalues().minCoeff()) + ")");
+  {
+    std::ostringstream os;
+    os << "must be positive definite: its smallest eigenvalue " << es.eigenvalues().minCoeff()
+       << " is not above " << tol::kEigen << " times its largest entry " << scale;
+    fail("H", os.str());
+  }
   for (Eigen::Index i = 0; i < nt; ++i)
     if (!(p.theta_min[i] < p.theta_max[i])) {
       std::ostringstream os;

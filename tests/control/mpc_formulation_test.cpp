@@ -184,6 +184,10 @@ soft_states: {linear: 100}
   expect_error("soft_states: {linear: 0}\n", "soft_states.linear");
   expect_error("tracking: {weight: [1, 1], reference_box: {min: [1, 1], max: [0, 2]}}\n",
                "tracking.reference_box");
+  // Beyond kMaxProblemMagnitude (1e12), as the MPC fields.
+  expect_error("tracking: {C: [[1e13, 0]], weight: 1}\n", "field 'tracking.C' has the entry");
+  expect_error("rate: {weight: 1, du_max: [1e20]}\n", "field 'rate.du_max' has the entry");
+  expect_error("soft_states: {linear: 1e300}\n", "field 'soft_states.linear' has the entry");
 }
 
 }  // namespace

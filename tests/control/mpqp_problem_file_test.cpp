@@ -132,6 +132,12 @@ TEST(MpqpProblemFile, BadInputNamesTheField) {
   expect_error(replace(kGood, "f: [1, -1]", "f: [1, .inf]"), "field 'f'");
   expect_error(replace(kGood, "A: [[1, 1], [-1, 0]]", "A: [[1, 1, 0], [-1, 0, 0]]"), "field 'A'");
   expect_error(replace(kGood, "b: [3, 0]\n", ""), "'b'");
+  // Finite numbers beyond kMaxProblemMagnitude (1e12), as for the MPC file.
+  expect_error(replace(kGood, "b: [3, 0]", "b: [1e200, 0]"), "field 'b' has the entry 1e+200");
+  expect_error(replace(kGood, "theta_max: [1, 1, 1]", "theta_max: [1, 1e13, 1]"),
+               "field 'theta_max'");
+  expect_error(replace(kGood, "H: [[2, 0], [0, 4]]", "H: [[1e300, 0], [0, 4]]"),
+               "field 'H' has the entry");
   expect_error(replace(kGood, "kind: mpqp", "kind: lp"), "field 'kind'");
   expect_error(std::string(kGood) + "typo: 1\n", "unknown field 'typo'");
   expect_error(std::string(kGood) + "H: [[1]]\n", "duplicate key 'H'");
