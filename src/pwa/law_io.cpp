@@ -205,7 +205,11 @@ json parse_strict(const std::string& text, const std::string& origin) {
   try {
     return json::parse(text, track);
   } catch (const json::exception& e) {
-    const std::string where = cur.path();
+    std::string where = cur.path();
+    // A deeply nested file's path would make the message as long as the file: keep its ends.
+    constexpr std::size_t kShown = 80;
+    if (where.size() > 2 * kShown)
+      where = where.substr(0, kShown) + "..." + where.substr(where.size() - kShown);
     throw InputError(origin + ": malformed JSON" +
                      (where.empty() ? std::string() : " in field '" + where + "'") + ": " +
                      e.what());

@@ -106,6 +106,21 @@ TEST(LawIo, MalformedJsonNamesPath) {
   std::remove(path.c_str());
 }
 
+TEST(LawIo, ADeeplyNestedFileGivesAShortMessage) {
+  // 100,000 open brackets: the field path is 300,000 characters; the message keeps its ends.
+  const std::string path = temp_path("nested.json");
+  write_text(path, std::string(100000, '['));
+  try {
+    load_law(path);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("malformed JSON"), std::string::npos);
+    EXPECT_LT(what.size(), 1000u) << what.size();
+  }
+  std::remove(path.c_str());
+}
+
 TEST(LawIo, WrongRegionWidthNamesRegionAndField) {
   nlohmann::json j = law_to_json(synthetic::separable_law(3));
   j["regions"][3]["H"] = nlohmann::json::array({{1.0, 0.0}, {0.0, 1.0}});
