@@ -110,7 +110,8 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
                 "For --policy mpc: the implicit MPC of this problem file (the env's sizes), e.g. "
                 "the --write-problem output with a longer horizon");
   plcbc::cli::add_seed_option(s, args->seed, "Episode seed (default 0)");
-  s->add_option("--steps", args->steps, "Stop after N steps (default: the env's episode length)");
+  s->add_option("--steps", args->steps, "Stop after N steps (default: the env's episode length)")
+      ->check(CLI::Range(1, 100'000'000));
   s->add_option("--mass-error", args->options.mass_error,
                 "quadcopter: true mass = (1 - EPS) x model mass (0, 0.1, 0.4)");
   s->add_option("--demand-noise", args->options.demand_noise,

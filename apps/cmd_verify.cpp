@@ -100,7 +100,8 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   s->add_option("law", args->law, "Law file (.json or .bin)")->required();
   plcbc::cli::add_samples_option(s, args->settings.samples, "Uniform states in the parameter box");
   plcbc::cli::add_seed_option(s, args->settings.seed, "Seed of the sample");
-  s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)");
+  s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
   s->add_flag("--certify", args->certify,
               "Also prove, by LPs over every region, that the law meets the QP's KKT conditions "
               "on the whole region");

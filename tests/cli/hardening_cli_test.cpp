@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_run.h"
 #include "law_dir_test.h"
@@ -64,6 +66,47 @@ TEST_F(HardeningCli, EveryParseErrorExitsTwo) {
                  "--time-limit");
   EXPECT_EQ(run_cli("solve --help").status, 0);
   EXPECT_FALSE(fs::exists(path("x.json")));
+}
+
+TEST_F(HardeningCli, EveryNumericOptionRefusesANegativeNumber) {
+  // No count, seed, size, time or rate of any command is negative: -1 is exit 2 naming it
+  // (never read as "default", never wrapped to a huge unsigned number).
+  const std::string out = " --out " + path("never");
+  std::vector<std::pair<std::string, std::string>> cases = {
+      {"solve " + kProblem + " -o " + path("x.json") + " --threads -1", "--threads"},
+      {"solve " + kProblem + " -o " + path("x.json") + " --time-limit -1", "--time-limit"},
+      {"solve " + kProblem + " -o " + path("x.json") + " --region-limit -1", "--region-limit"},
+      {"verify " + law_ + " --samples -1", "--samples"},
+      {"verify " + law_ + " --seed -1", "--seed"},
+      {"verify " + law_ + " --threads -1", "--threads"},
+      {"eval " + law_ + " --x 0,0 --threads -1", "--threads"},
+      {"rollout --env pendulum --policy zero --seed -1", "--seed"},
+      {"rollout --env pendulum --policy zero --steps -1", "--steps"},
+      {"rollout --env pendulum --policy zero --steps 0", "--steps"},
+      {"rollout --env quadcopter --policy zero --mass-error -1", "mass error"},
+      {"rollout --env traffic --policy zero --demand-noise -1", "demand noise"},
+  };
+#ifdef PLCBC_WITH_TORCH
+  for (const auto& c : std::vector<std::pair<std::string, std::string>>{
+           {"train --env pendulum --algo mpc --seed 0 --episodes -1" + out, "--episodes"},
+           {"train --env pendulum --algo mpc --episodes 1 --seed -1" + out, "--seed"},
+           {"train --env quadcopter --algo mpc --episodes 1 --seed 0 --mass-error -1" + out,
+            "mass error"},
+           {"reproduce pendulum --seeds -1" + out, "--seeds"},
+           {"reproduce pendulum --episodes -1" + out, "--episodes"},
+           {"reproduce pendulum --jobs -1" + out, "--jobs"},
+           {"bench rl --episodes -1", "--episodes"},
+           {"bench rl --matched-seeds -1", "--matched-seeds"},
+           {"bench rl --law-time-limit -1", "--law-time-limit"},
+           {"verify-clone net.pt " + law_ + " --samples -1", "--samples"},
+           {"verify-clone net.pt " + law_ + " --tolerance -1", "--tolerance"}})
+    cases.push_back(c);
+#endif
+  for (const auto& [command, option] : cases) {
+    SCOPED_TRACE(command);
+    expect_failure(run_cli(command), 2, option);
+  }
+  EXPECT_FALSE(fs::exists(path("never")));
 }
 
 TEST_F(HardeningCli, ADeviceOrAFifoIsNeverReplaced) {
