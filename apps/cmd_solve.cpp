@@ -97,13 +97,22 @@ void run_solve(const SolveArgs& a) {
     case plcbc::MpqpStatus::Incomplete:
       std::cerr << (a.allow_incomplete ? "warning: " : "error: ") << a.problem
                 << ": the law is incomplete: ";
-      if (info.kkt_failed_regions > 0)
+      if (info.kkt_failed_regions > 0) {
         std::cerr << info.kkt_failed_regions << " of " << info.n_regions
-                  << " regions fail the KKT certificate (the smallest region's radius is "
-                  << info.min_normalised_radius
-                  << " of the normalised parameter box, below tol::kFineRegionRadius = "
-                  << plcbc::tol::kFineRegionRadius
-                  << ": finer than the solver resolves in double; narrow 'parameter_box'); ";
+                  << " regions fail the KKT certificate (";
+        if (info.min_normalised_radius < plcbc::tol::kFineRegionRadius)
+          std::cerr << "the smallest region's radius is " << info.min_normalised_radius
+                    << " of the normalised parameter box, below tol::kFineRegionRadius = "
+                    << plcbc::tol::kFineRegionRadius
+                    << ": finer than the solver resolves in double; narrow 'parameter_box'";
+        else
+          std::cerr << "a constraint's right-hand side reaches " << info.max_normalised_rhs
+                    << " in the solver's normalised form, above tol::kLargeRowRhs = "
+                    << plcbc::tol::kLargeRowRhs
+                    << ": the problem is badly scaled for double (e.g. a tiny B against wide "
+                       "input bounds); rescale its units";
+        std::cerr << "); ";
+      }
       std::cerr << info.facets_uncovered << " of " << info.facets
                 << " facets lead to no region of the law (" << info.facets_qp_failed
                 << " where the QP failed); candidates discarded: " << info.n_dependent

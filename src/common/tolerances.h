@@ -132,6 +132,10 @@ inline constexpr double kKktIdentityFloor = 1e-3;
 /// normalised) give correct laws, +-1e6 (3.3e-9) and wider lose facets; the shipped laws' finest
 /// region is 6.3e-8 (mass_spring_2m_n10), so their solve is not slowed.
 inline constexpr double kFineRegionRadius = 1e-8;
+/// A law whose largest unit-row right-hand side over the normalised box
+/// (MpqpInfo::max_normalised_rhs) exceeds this is KKT-certified the same way: the solver's
+/// absolute tolerances (1e-9) are then within 1e3 x of the round-off of its row values.
+inline constexpr double kLargeRowRhs = 1e6;
 
 /// Two hyperplanes of the location tree closer than this (max norm, normalised) are one.
 inline constexpr double kSamePlane = 1e-12;

@@ -499,6 +499,7 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
 
   MpqpSolution sol;
   sol.info.algorithm = settings.algorithm;
+  sol.info.max_normalised_rhs = sp.max_rhs;
   std::size_t n_lps = 0;
   // The one place the info record is filled.
   auto finish = [&](MpqpStatus status) {

@@ -78,6 +78,10 @@ struct MpqpInfo {
   /// region): below tol::kFineRegionRadius the law is certified before it counts as solved
   /// (confirm_fine_law, pwa/pwa_law.h).
   double min_normalised_radius = std::numeric_limits<double>::infinity();
+  /// The largest right-hand side of a unit constraint row over the normalised box
+  /// (ScaledMpqp::max_rhs): above tol::kLargeRowRhs the solver's absolute tolerances are near
+  /// its round-off, and the law is certified the same way.
+  double max_normalised_rhs = 0.0;
   /// Regions that failed that certificate (0 if it did not run); > 0 makes the law Incomplete.
   std::size_t kkt_failed_regions = 0;
 };

@@ -137,6 +137,7 @@ ScaledMpqp scale_mpqp(const MpQp& qp, const MpqpTolerances& tolerances) {
     s.G.row(r) = G.row(keep[static_cast<std::size_t>(r)]);
     s.S.row(r) = S.row(keep[static_cast<std::size_t>(r)]);
     s.w[r] = w[keep[static_cast<std::size_t>(r)]];
+    s.max_rhs = std::max(s.max_rhs, std::abs(s.w[r]) + s.S.row(r).lpNorm<1>());
   }
   s.Ghat = s.G * s.L_inv_t;
   s.qp = std::make_shared<const DenseQp>(s.H, s.G);

@@ -27,6 +27,9 @@ struct ScaledMpqp {
   /// Row r stands for these rows of the MpQp's G (ascending; the first is the representative).
   std::vector<std::vector<int>> original_rows;
   MpqpTolerances tol;  // the solver's tolerances (MpqpSettings::tolerances)
+  /// max_r |w_r| + |S_r|_1: the largest value a unit row's right-hand side takes on the box,
+  /// the magnitude at which the solver's absolute tolerances are applied.
+  double max_rhs = 0.0;
   /// solve_qp's factors of (H, G), built once by scale_mpqp for the QPs at step-out points
   /// (active_set_at); null in a ScaledMpqp built by hand (then solve_qp is called).
   std::shared_ptr<const DenseQp> qp;

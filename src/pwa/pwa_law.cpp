@@ -7,9 +7,9 @@
 namespace plcbc {
 
 void confirm_fine_law(PwaLaw& law, int threads) {
-  if (law.info.status != MpqpStatus::Solved ||
-      !(law.info.min_normalised_radius < tol::kFineRegionRadius))
-    return;
+  const bool fine = law.info.min_normalised_radius < tol::kFineRegionRadius;
+  const bool large = law.info.max_normalised_rhs > tol::kLargeRowRhs;
+  if (law.info.status != MpqpStatus::Solved || !(fine || large)) return;
   KktCertifySettings ks;
   ks.threads = threads;
   const KktCertificate c = certify_kkt(law, ks);

@@ -1,5 +1,6 @@
 #include "pwa/report_json.h"
 
+#include <cmath>
 #include <vector>
 
 #include "common/tolerances.h"
@@ -7,6 +8,11 @@
 namespace plcbc {
 
 namespace {
+
+/// JSON has no infinity: a value that is not finite (no region) is null.
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json states_json(const std::vector<Eigen::VectorXd>& xs) {
   nlohmann::json out = nlohmann::json::array();
@@ -58,6 +64,8 @@ nlohmann::json solve_info_json(const std::string& name, const MpqpInfo& info,
             {"uncovered", info.facets_uncovered},
             {"qp_failed", info.facets_qp_failed}}},
           {"kkt_failed_regions", info.kkt_failed_regions},
+          {"min_normalised_radius", finite_or_null(info.min_normalised_radius)},
+          {"max_normalised_rhs", info.max_normalised_rhs},
           {"output", output.empty() ? nlohmann::json(nullptr) : nlohmann::json(output)}};
 }
 

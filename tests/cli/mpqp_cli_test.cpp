@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli_run.h"
+#include "law_dir_test.h"
 #include "pwa/law_io.h"
 
 namespace plcbc {
@@ -215,6 +216,44 @@ TEST_F(MpqpCli, BoxTooWideForTheLawsDetailIsNeverCalledSolved) {
                     path("w4.json"))
                 .status,
             0);
+}
+
+TEST_F(MpqpCli, ABadlyScaledProblemIsNeverCalledSolved) {
+  // The double integrator with B scaled by s and the input bounds by 1/s: the same reachable
+  // set, but the condensed rows' right-hand sides grow as 1/s (tol::kLargeRowRhs). At s = 1e-12
+  // the solver's law failed 8 of 17 regions of verify --certify while reporting `solved`. Each
+  // solve must end incomplete (exit 3, naming the scale) or write a law that passes the
+  // certificate; s = 1e-3 is well within double and must be solved.
+  const std::string base = test::slurp(test::kDoubleIntegrator);
+  auto scaled = [&](double s) {
+    std::string text = base;
+    auto put = [&](const std::string& from, const std::string& to) {
+      text.replace(text.find(from), from.size(), to);
+    };
+    std::ostringstream b, lo, hi;
+    b << "B: [[" << s << "], [" << 0.5 * s << "]]";
+    lo << "u_min: [" << -1 / s << "]";
+    hi << "u_max: [" << 1 / s << "]";
+    put("B: [[1], [0.5]]", b.str());
+    put("u_min: [-1]", lo.str());
+    put("u_max: [1]", hi.str());
+    return text;
+  };
+  for (double s : {1e-3, 1e-9, 1e-12}) {
+    SCOPED_TRACE(s);
+    const std::string law = path("scaled.json");
+    fs::remove(law);
+    const CliRun r = run_cli("solve " + file("scaled.yaml", scaled(s)) + " -o " + law);
+    if (s == 1e-3) EXPECT_EQ(r.status, 0) << r.out;
+    if (r.status == 3) {
+      EXPECT_NE(r.out.find("tol::kLargeRowRhs"), std::string::npos) << r.out;
+      EXPECT_FALSE(fs::exists(law));
+      continue;
+    }
+    ASSERT_EQ(r.status, 0) << r.out;
+    const CliRun v = run_cli("verify " + law + " --certify --samples 2000");
+    EXPECT_EQ(v.status, 0) << v.out;
+  }
 }
 
 }  // namespace
