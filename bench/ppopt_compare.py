@@ -53,8 +53,10 @@ How PPOPT is run (nothing in PPOPT_DIR is changed; all of it happens in the chil
 Region counts are compared as sets of active sets (PPOPT's rows mapped back to the file's rows:
 PPOPT rescales rows and removes redundant ones; rows identical up to a positive factor count
 as one, as plcbc merges them). For a difference, every region found by one tool only is
-checked at its Chebyshev centre against an independent QP (cvxopt.solvers.qp, tight
-tolerances): which law gives z* there (docs/mpqp.md, "plcbc against PPOPT").
+checked at its Chebyshev centre c independently of both tools: the KKT conditions of its active
+set at c in exact rational arithmetic on the file's numbers (positive multipliers and slacks:
+the set is the optimal one at c, and an exact ball around c lies in its region), and which
+region of the other law holds c, with its error against that exact z*(c).
 """
 import argparse
 import json
@@ -458,16 +460,70 @@ def cheb_center(E, f):
     return (res.x[:-1], res.x[-1]) if res.status == 0 else (None, 0.0)
 
 
-def qp_at(prob, th):
-    from cvxopt import matrix, solvers
-    solvers.options.update(show_progress=False, abstol=1e-13, reltol=1e-13, feastol=1e-13,
-                           maxiters=200)
-    q = prob["f"] + prob["F"] @ th
-    h = prob["b"] + prob["B"] @ th
-    r = solvers.qp(matrix(prob["H"]), matrix(q), matrix(prob["A"]), matrix(h))
-    if r["status"] != "optimal":
+def _solve_exact(K, R):
+    """Gauss-Jordan elimination in rationals: K X = R."""
+    n = len(K)
+    M = [list(K[i]) + list(R[i]) for i in range(n)]
+    for c in range(n):
+        piv = next((r for r in range(c, n) if M[r][c] != 0), None)
+        if piv is None:
+            return None
+        M[c], M[piv] = M[piv], M[c]
+        pv = M[c][c]
+        M[c] = [v / pv for v in M[c]]
+        for r in range(n):
+            if r != c and M[r][c] != 0:
+                fac = M[r][c]
+                M[r] = [x - fac * y for x, y in zip(M[r], M[c])]
+    return [row[n:] for row in M]
+
+
+def exact_kkt(prob, S, th):
+    """The KKT point of active set S at parameter th, in exact rational arithmetic on the file's
+    doubles: (z, multipliers of S, slacks of every row), or None if S's KKT matrix is singular.
+    With H positive definite, S is THE optimal active set at th when its multipliers are > 0
+    and the other rows' slacks are > 0 (then z is z*(th) exactly)."""
+    from fractions import Fraction as Fr
+    H, f, F, A, b, B = (prob[k] for k in ("H", "f", "F", "A", "b", "B"))
+    n, k, nt = H.shape[0], len(S), B.shape[1]
+    q = [Fr(float(t)) for t in th]
+    K = [[Fr(float(H[i, j])) for j in range(n)] + [Fr(float(A[S[a], i])) for a in range(k)]
+         for i in range(n)] + \
+        [[Fr(float(A[S[a], j])) for j in range(n)] + [Fr(0)] * k for a in range(k)]
+    rhs = [[-Fr(float(f[i])) - sum(Fr(float(F[i, j])) * q[j] for j in range(nt))]
+           for i in range(n)] + \
+          [[Fr(float(b[S[a]])) + sum(Fr(float(B[S[a], j])) * q[j] for j in range(nt))]
+           for a in range(k)]
+    X = _solve_exact(K, rhs)
+    if X is None:
         return None
-    return np.array(r["x"]).ravel()
+    z, lam = [r[0] for r in X[:n]], [r[0] for r in X[n:]]
+    slack = [Fr(float(b[i])) + sum(Fr(float(B[i, j])) * q[j] for j in range(nt))
+             - sum(Fr(float(A[i, j])) * z[j] for j in range(n)) for i in range(len(b))]
+    return z, lam, slack
+
+
+def exact_inradius_bound(prob, S, th, canon):
+    """Exact distances from th to the hyperplanes of S's critical region (multipliers = 0,
+    inactive slacks = 0; both affine in th, gradients by exact differences), their minimum:
+    > 0 proves th interior to the region, with a ball of that radius (up to the norms' float)."""
+    from fractions import Fraction as Fr
+    base = exact_kkt(prob, S, th)
+    if base is None:
+        return None
+    inactive = [i for i in range(len(base[2])) if canon[i] not in S]
+    vals = list(base[1]) + [base[2][i] for i in inactive]
+    grads = []
+    for j in range(len(th)):
+        tj = np.array(th, float)
+        tj[j] += 1.0
+        kj = exact_kkt(prob, S, tj)
+        dj = Fr(float(tj[j])) - Fr(float(th[j]))
+        grads.append([(v1 - v0) / dj for v1, v0 in
+                      zip(list(kj[1]) + [kj[2][i] for i in inactive], vals)])
+    G = np.array([[float(g) for g in col] for col in grads]).T
+    v = np.array([float(x) for x in vals])
+    return float((v / np.maximum(np.linalg.norm(G, axis=1), 1e-300)).min())
 
 
 def law_at(regions, th, key_H, key_k, affine, tol=1e-9):
@@ -486,6 +542,8 @@ def ppopt_z(r, th):
 
 
 def diagnose(prob, canon, law, pp, only_plcbc, only_ppopt):
+    """For each region of one tool only: its Chebyshev centre c, the exact KKT check of its
+    active set at c (rational arithmetic), and what the other tool's law gives at c."""
     lines = []
     by_set_plcbc = {canonical_set(r["active_set"], canon): r for r in law["regions"]}
     by_set_pp = {canonical_set(r["rows"], canon): r for r in pp["regions"]}
@@ -500,17 +558,30 @@ def diagnose(prob, canon, law, pp, only_plcbc, only_ppopt):
             if th is None:
                 lines.append(f"  {tag} {list(s)}: no interior (Chebyshev LP failed)")
                 continue
-            z = qp_at(prob, th)
-            i1, z1 = law_at(law["regions"], th, "H", "k", plcbc_z)
-            i2, z2 = law_at(pp["regions"], th, "E", "f", ppopt_z)
-            nz = np.abs(z).max() if z is not None else 1.0
+            kkt = exact_kkt(prob, list(s), th)
+            if kkt is None:
+                lines.append(f"  {tag} {list(s)}: its KKT matrix is singular (LICQ fails)")
+                continue
+            z, lam, slack = kkt
+            inactive = [i for i in range(len(slack)) if canon[i] not in s]
+            ml = float(min(lam)) if lam else float("inf")
+            ms = float(min(slack[i] for i in inactive)) if inactive else float("inf")
+            optimal = ml > 0 and ms > 0 and all(slack[i] == 0 for i in s)
+            zx = np.array([float(v) for v in z])
+            ib = exact_inradius_bound(prob, list(s), th, canon) if optimal else None
+            i1, z1 = law_at(law["regions"], th, "H", "k", plcbc_z, tol=0.0)
+            i2, z2 = law_at(pp["regions"], th, "E", "f", ppopt_z, tol=0.0)
 
             def err(zz):
-                return "-" if zz is None or z is None else f"{np.abs(zz - z).max() / (1 + nz):.1e}"
-            lines.append(f"  {tag} {list(s)} (radius {rad:.2e}): independent QP at its centre "
-                         f"{'solved' if z is not None else 'FAILED'}; plcbc region "
-                         f"{i1 if i1 is not None else 'none'} err {err(z1)}; PPOPT region "
-                         f"{i2 if i2 is not None else 'none'} err {err(z2)}")
+                return "-" if zz is None else f"{np.abs(zz - zx).max():.1e}"
+            lines.append(
+                f"  {tag} {list(s)}: Chebyshev radius {rad:.2e} at c; exactly at c its min "
+                f"multiplier {ml:.2e}, min inactive slack {ms:.2e}: "
+                + (f"optimal there, a ball of radius {ib:.2e} in its region" if optimal
+                   else "NOT the optimal active set there")
+                + f"; |z*(c)| {np.abs(zx).max():.2g}; c in plcbc region "
+                f"{i1 if i1 is not None else 'none'} (err {err(z1)}), PPOPT region "
+                f"{i2 if i2 is not None else 'none'} (err {err(z2)})")
     return lines
 
 
@@ -604,6 +675,8 @@ def main():
     ap.add_argument("--repeat", type=int, default=3,
                     help="best of N runs of each tool (one run once a run takes over 10 s)")
     ap.add_argument("--workdir")
+    ap.add_argument("--reuse", action="store_true",
+                    help="take PPOPT's results already in --workdir instead of running it")
     ap.add_argument("--markdown", action="store_true", help="print the table as markdown")
     ap.add_argument("--self-test", action="store_true")
     ap.add_argument("--worker", nargs=3, metavar=("NPZ", "ALGO", "OUT"), help=argparse.SUPPRESS)
@@ -639,8 +712,12 @@ def main():
             pl_regions = f"{pl_regions} ({pl['status']})"
         counts, times, ratios = [], [], []
         for al in algos:
-            pp = run_ppopt(ppopt_dir, npz_path, al, os.path.join(work, f"{name}_{al}.json"),
-                           a.timeout, a.repeat)
+            pp_path = os.path.join(work, f"{name}_{al}.json")
+            if a.reuse and os.path.exists(pp_path):
+                with open(pp_path) as fh:
+                    pp = dict(json.load(fh), status="ok")
+            else:
+                pp = run_ppopt(ppopt_dir, npz_path, al, pp_path, a.timeout, a.repeat)
             print(f"# {name} {al}: PPOPT {pp['status']}", file=sys.stderr, flush=True)
             if pp["status"] != "ok":
                 counts.append(pp["status"])
