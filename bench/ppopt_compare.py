@@ -622,11 +622,15 @@ def build_case(case, plcbc, work):
 def run_plcbc(plcbc, yaml_path, law_path, timeout, repeat):
     best = None
     for _ in range(repeat):
+        cmd = [plcbc, "solve", yaml_path, "-o", law_path, "--json", "--threads", "1", "--quiet",
+               "--time-limit", str(timeout)]
         t0 = time.perf_counter()
-        out = subprocess.run([plcbc, "solve", yaml_path, "-o", law_path, "--json", "--threads",
-                              "1", "--quiet", "--time-limit", str(timeout)],
-                             capture_output=True, text=True)
+        out = subprocess.run(cmd, capture_output=True, text=True)
         wall = time.perf_counter() - t0
+        if out.returncode == 3:  # incomplete: written with its status, to compare it all the same
+            t0 = time.perf_counter()
+            out = subprocess.run(cmd + ["--allow-incomplete"], capture_output=True, text=True)
+            wall = time.perf_counter() - t0
         if out.returncode != 0:
             return dict(status=f"exit {out.returncode}: {out.stderr.strip()[:200]}", wall=wall)
         info = json.loads(out.stdout)
