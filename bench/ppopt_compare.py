@@ -140,8 +140,7 @@ def random_problem(seed, nz, m, nt, slack):
 # MPC problem -> condensed general mpQP (src/control/condense.cpp, row for row)
 
 def _num(v):
-    return float(v) if not isinstance(v, str) else float(v.replace("inf", "Infinity")
-                                                         if v.strip("+-") == "inf" else v)
+    return float(v)  # the law file writes infinite bounds as "inf" / "-inf"
 
 
 def condense(p):
