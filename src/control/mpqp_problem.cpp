@@ -58,24 +58,21 @@ void validate(const MpqpProblem& p) {
     fail("b", "must have " + std::to_string(m) + " entries (one per row of A), got " +
                   std::to_string(p.b.size()));
   require_size(p.B, m, nt, "B", "one row per row of A, one column per entry of theta_min");
+  // Every number finite and within kMaxProblemMagnitude, naming the field.
   for (auto [M, field] : {std::pair<const Eigen::MatrixXd*, const char*>{&p.H, "H"},
                           {&p.F, "F"},
                           {&p.A, "A"},
-                          {&p.B, "B"}})
+                          {&p.B, "B"}}) {
     require_finite(*M, field);
-  require_finite(p.f, "f");
-  require_finite(p.b, "b");
-  require_finite(p.theta_min, "theta_min");
-  require_finite(p.theta_max, "theta_max");
-  for (auto [M, field] : {std::pair<const Eigen::MatrixXd*, const char*>{&p.H, "H"},
-                          {&p.F, "F"},
-                          {&p.A, "A"},
-                          {&p.B, "B"}})
     require_magnitude(*M, field);
-  require_magnitude(p.f, "f");
-  require_magnitude(p.b, "b");
-  require_magnitude(p.theta_min, "theta_min");
-  require_magnitude(p.theta_max, "theta_max");
+  }
+  for (auto [v, field] : {std::pair<const Eigen::VectorXd*, const char*>{&p.f, "f"},
+                          {&p.b, "b"},
+                          {&p.theta_min, "theta_min"},
+                          {&p.theta_max, "theta_max"}}) {
+    require_finite(*v, field);
+    require_magnitude(*v, field);
+  }
   const double scale = std::max(1.0, p.H.cwiseAbs().maxCoeff());
   if ((p.H - p.H.transpose()).cwiseAbs().maxCoeff() > tol::kSymmetry * (1.0 + scale))
     fail("H", "must be symmetric");
