@@ -80,10 +80,18 @@ StateCsvReader::StateCsvReader(const std::string& path, int n) : path_(path), n_
 bool StateCsvReader::next_line(std::string& line) {
   line.clear();
   std::streambuf* buf = in_.rdbuf();
-  int c = buf->sbumpc();
+  // A read error of the file system (EIO: /proc/self/mem, a failing disk) is the file's fault.
+  const auto bump = [&] {
+    try {
+      return buf->sbumpc();
+    } catch (const std::ios_base::failure& e) {
+      throw InputError(path_ + ": cannot read: " + e.what());
+    }
+  };
+  int c = bump();
   if (c == std::char_traits<char>::eof()) return false;
   ++line_no_;
-  for (; c != std::char_traits<char>::eof() && c != '\n'; c = buf->sbumpc()) {
+  for (; c != std::char_traits<char>::eof() && c != '\n'; c = bump()) {
     line.push_back(static_cast<char>(c));
     if (line.size() > kMaxLineBytes)
       throw InputError(path_ + ":" + std::to_string(line_no_) + ": line longer than " +

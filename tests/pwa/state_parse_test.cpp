@@ -77,5 +77,18 @@ TEST_F(StateCsv, RefusesWhatIsNotARegularFileAndOverlongLines) {
             std::string::npos);
 }
 
+TEST_F(StateCsv, AReadErrorIsAnInputErrorNamingTheFile) {
+  // /proc/self/mem is a regular file whose reads at offset 0 fail with EIO.
+  StateCsvReader reader("/proc/self/mem", 2);
+  Eigen::VectorXd x;
+  try {
+    reader.next(x);
+    FAIL() << "read succeeded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/proc/self/mem: cannot read"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace plcbc
