@@ -17,4 +17,10 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A piece of the user's input quoted in a message: at most `max` characters (then "..."), so
+/// that a 200 KB token does not become a 200 KB message.
+inline std::string excerpt(const std::string& text, std::size_t max = 80) {
+  return text.size() <= max ? text : text.substr(0, max) + "...";
+}
+
 }  // namespace plcbc

@@ -30,7 +30,7 @@ MpqpProblem parse_mpqp_problem(const std::string& yaml_text, const std::string& 
       r.fail(key,
              "is a field of the MPC problem file; a general mpQP (kind: mpqp) has H, f, F, "
              "A, b, B, theta_min, theta_max, output");
-    if (!known.count(key)) throw InputError(origin + ": unknown field '" + key + "'");
+    if (!known.count(key)) throw InputError(origin + ": unknown field '" + excerpt(key) + "'");
   }
   const YAML::Node kind = r.required(root, "kind");
   if (!kind.IsScalar() || kind.Scalar() != "mpqp") r.fail("kind", "expected mpqp");

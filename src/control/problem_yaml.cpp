@@ -41,7 +41,7 @@ MpcProblem parse_problem(const std::string& yaml_text, const std::string& origin
       r.fail(key,
              "makes the problem a general mpQP (its parameter is no longer the state); "
              "this needs a regulator MPC problem");
-    if (!known.count(key)) throw InputError(origin + ": unknown field '" + key + "'");
+    if (!known.count(key)) throw InputError(origin + ": unknown field '" + excerpt(key) + "'");
   }
 
   MpcProblem p;
@@ -74,7 +74,7 @@ MpcProblem parse_problem(const std::string& yaml_text, const std::string& origin
     for (const auto& kv : box) {
       const std::string key = kv.first.as<std::string>();
       if (key != "min" && key != "max")
-        throw InputError(origin + ": unknown field 'parameter_box." + key + "'");
+        throw InputError(origin + ": unknown field 'parameter_box." + excerpt(key) + "'");
     }
     p.theta_min = r.vector(box["min"], "parameter_box.min");
     p.theta_max = r.vector(box["max"], "parameter_box.max");

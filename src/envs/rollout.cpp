@@ -154,7 +154,7 @@ Eigen::VectorXd parse_number_list(const std::string& text, const std::string& wh
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != tok.size()) throw InputError(what + ": '" + tok + "' is not a number");
+    if (used != tok.size()) throw InputError(what + ": '" + excerpt(tok) + "' is not a number");
     v.push_back(d);
   }
   if (v.empty()) throw InputError(what + ": no numbers given");

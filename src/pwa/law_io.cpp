@@ -68,7 +68,7 @@ void check_keys(const json& j, const std::set<std::string>& allowed, const std::
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!allowed.count(it.key()))
       throw InputError(origin + ": unknown field '" + (field.empty() ? "" : field + ".") +
-                       it.key() + "'");
+                       excerpt(it.key()) + "'");
 }
 
 int to_int(const json& j, const std::string& origin, const std::string& field) {

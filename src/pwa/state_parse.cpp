@@ -59,7 +59,7 @@ Eigen::VectorXd parse_state(const std::string& text, int n, const std::string& w
   for (int i = 0; i < n; ++i) {
     const std::string& p = parts[static_cast<std::size_t>(i)];
     if (!parse_number(p, x(i)))
-      throw InputError(where + ": component " + std::to_string(i + 1) + " ('" + p +
+      throw InputError(where + ": component " + std::to_string(i + 1) + " ('" + excerpt(p) +
                        "') is not a number");
     if (std::isnan(x(i)))
       throw InputError(where + ": component " + std::to_string(i + 1) + " is NaN");

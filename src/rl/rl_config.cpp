@@ -246,7 +246,7 @@ void apply_yaml(TrainConfig& cfg, const std::string& yaml_text, const std::strin
       const Field* hit = nullptr;
       for (const auto& f : table)
         if (section == f.section && key == f.key) hit = &f;
-      if (!hit) throw InputError(origin + ": unknown key '" + section + "." + key + "'");
+      if (!hit) throw InputError(origin + ": unknown key '" + excerpt(section + "." + key) + "'");
       set_field(*hit, kv.second, origin + ": " + section + "." + key);
     }
   }

@@ -109,6 +109,27 @@ TEST_F(HardeningCli, EveryNumericOptionRefusesANegativeNumber) {
   EXPECT_FALSE(fs::exists(path("never")));
 }
 
+TEST_F(HardeningCli, AHugeTokenIsQuotedShortInTheMessage) {
+  // A long key or number (up to 300,000 characters) is refused naming what it is, in a
+  // message of a line.
+  const std::string huge(300000, 'k');
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // (yaml-cpp itself refuses a plain key beyond 1,024 characters)
+      {"solve " + file("key.yaml", huge.substr(0, 1000) + ": 1\n") + " -o " + path("x.json"),
+       "unknown field"},
+      {"verify " + file("key.json", "{\"format\": \"plcbc-law\", \"" + huge + "\": 1}"),
+       "unknown field"},
+      {"rollout --env pendulum --actions " + file("actions.txt", huge + "\n"), "not a number"},
+      {"eval " + law_ + " --points " + file("points.csv", "1," + huge.substr(0, 60000) + "\n"),
+       "not a number"}};
+  for (const auto& [command, fragment] : cases) {
+    SCOPED_TRACE(command.substr(0, 40));
+    const CliRun r = run_cli(command);
+    expect_failure(r, 2, fragment);
+    EXPECT_LT(r.out.size(), 1000u);
+  }
+}
+
 TEST_F(HardeningCli, ADeviceOrAFifoIsNeverReplaced) {
   expect_failure(run_cli("solve " + kProblem + " -o /dev/null"), 2, "character device");
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
