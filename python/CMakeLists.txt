@@ -16,6 +16,8 @@ else()
 endif()
 target_link_libraries(_plcbc PRIVATE plcbc_empc plcbc_envs)
 target_include_directories(_plcbc PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# plcbc.train(variant=...) reads configs/rl/ of the source tree, as `plcbc train --variant` does.
+target_compile_definitions(_plcbc PRIVATE PLCBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(_plcbc PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/plcbc)
 configure_file(plcbc/__init__.py ${CMAKE_BINARY_DIR}/python/plcbc/__init__.py COPYONLY)
 install(TARGETS _plcbc LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/plcbc)

@@ -7,6 +7,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <limits>
 #include <memory>
@@ -57,7 +58,9 @@ class Law {
   const PwaLaw& law() const { return law_; }
 
   // (u of shape (k, m), region of shape (k,)); NaN and -1 outside (or, safe: the safe answer).
-  py::tuple evaluate(const py::object& X, bool safe) const {
+  // A C-contiguous float64 X is read in place; threads 0: every core.
+  py::tuple evaluate(const py::object& X, bool safe, int threads) const {
+    if (threads < 0) throw InputError("threads: expected >= 0 (0: every core), got " + std::to_string(threads));
     const int n = law_.nx(), m = law_.nu();
     const auto a = states_arg(X, n);
     const py::ssize_t k = a.shape(0);
@@ -70,6 +73,8 @@ class Law {
     {
       const py::gil_scoped_release release;
       const PointLocator& loc = locator();
+      tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+      arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, k, 256), [&](const auto& range) {
         Eigen::VectorXd xi(n);
         for (py::ssize_t i = range.begin(); i < range.end(); ++i) {
@@ -88,6 +93,7 @@ class Law {
           for (int j = 0; j < m; ++j)
             uo[i * m + j] = r == kOutside ? std::numeric_limits<double>::quiet_NaN() : ui(j);
         }
+      });
       });
     }
     return py::make_tuple(u, region);

@@ -16,6 +16,8 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "control/mpc_problem.h"
+#include "control/mpqp_problem.h"
+#include "control/problem_file.h"
 #include "control/problem_yaml.h"
 #include "envs/make_env.h"
 #include "envs/problem_yaml_export.h"
@@ -108,7 +110,40 @@ MpcProblem make_problem(const py::object& A, const py::object& B, const py::obje
   return p;
 }
 
-Law solve(const MpcProblem& problem, int threads, double time_limit) {
+// A general mpQP from numpy: f, F, B default to zero, output to every variable (as the file).
+MpqpProblem make_mpqp(const py::object& H, const py::object& A, const py::object& b,
+                      const py::object& theta_min, const py::object& theta_max,
+                      const py::object& f, const py::object& F, const py::object& B,
+                      const py::object& output, const std::string& name) {
+  MpqpProblem p;
+  p.name = name;
+  p.H = matrix_arg(H, "H", true);
+  p.A = matrix_arg(A, "A", false);
+  p.b = vector_arg(b, "b");
+  p.theta_min = vector_arg(theta_min, "theta_min");
+  p.theta_max = vector_arg(theta_max, "theta_max");
+  const Eigen::Index nz = p.H.rows(), nt = p.theta_min.size(), m = p.A.rows();
+  p.f = f.is_none() ? Eigen::VectorXd::Zero(nz) : vector_arg(f, "f");
+  p.F = F.is_none() ? Eigen::MatrixXd::Zero(nz, nt) : matrix_arg(F, "F", false);
+  p.B = B.is_none() ? Eigen::MatrixXd::Zero(m, nt) : matrix_arg(B, "B", false);
+  p.output = static_cast<int>(nz);
+  if (!output.is_none()) {
+    if (!py::isinstance<py::int_>(output) || py::isinstance<py::bool_>(output))
+      throw InputError("field 'output': expected an integer in 1..nz, got " +
+                       std::string(py::repr(output)));
+    p.output = output.cast<int>();
+  }
+  validate(p);
+  return p;
+}
+
+// The problem as Python sees it: a Problem (MPC) or an MpqpProblem (general mpQP).
+py::object problem_of(const ParametricProblem& p) {
+  if (const MpcProblem* mpc = p.mpc()) return py::cast(*mpc);
+  return py::cast(*p.general());
+}
+
+Law solve(const ParametricProblem& problem, int threads, double time_limit) {
   if (!(time_limit > 0) || !std::isfinite(time_limit))
     throw InputError("time_limit: expected a finite number of seconds > 0");
   MpqpSettings s;
@@ -188,17 +223,62 @@ PYBIND11_MODULE(_plcbc, m) {
       .def_readonly("theta_min", &MpcProblem::theta_min)
       .def_readonly("theta_max", &MpcProblem::theta_max)
       .def_property_readonly("nx", &MpcProblem::nx)
-      .def_property_readonly("nu", &MpcProblem::nu);
+      .def_property_readonly("nu", &MpcProblem::nu)
+      .def_property_readonly("kind", [](const MpcProblem&) { return "mpc"; });
+
+  py::class_<MpqpProblem>(
+      m, "MpqpProblem",
+      "A general mpQP: min 1/2 z'Hz + (f + F th)'z s.t. A z <= b + B th, theta_min <= th <= "
+      "theta_max; the law gives the first `output` entries of z*(th) (docs/mpqp.md)")
+      .def(py::init(&make_mpqp), py::arg("H"), py::arg("A"), py::arg("b"), py::arg("theta_min"),
+           py::arg("theta_max"), py::arg("f") = py::none(), py::arg("F") = py::none(),
+           py::arg("B") = py::none(), py::arg("output") = py::none(),
+           py::arg("name") = "problem")
+      .def_static("from_yaml",
+                  [](const std::string& path) {
+                    ParametricProblem p = load_problem_file(path);
+                    if (!p.general())
+                      throw InputError(path + ": an MPC problem file (kind: mpc, no tracking, "
+                                              "rate or soft_states): read it with "
+                                              "plcbc.Problem.from_yaml or plcbc.load_problem");
+                    return *p.general();
+                  },
+                  py::arg("path"),
+                  "Read a general mpQP file, or an MPC file with formulation keys (compiled)")
+      .def_readonly("name", &MpqpProblem::name)
+      .def_readonly("H", &MpqpProblem::H)
+      .def_readonly("f", &MpqpProblem::f)
+      .def_readonly("F", &MpqpProblem::F)
+      .def_readonly("A", &MpqpProblem::A)
+      .def_readonly("b", &MpqpProblem::b)
+      .def_readonly("B", &MpqpProblem::B)
+      .def_readonly("theta_min", &MpqpProblem::theta_min)
+      .def_readonly("theta_max", &MpqpProblem::theta_max)
+      .def_readonly("output", &MpqpProblem::output)
+      .def_property_readonly("n_vars", &MpqpProblem::n_vars)
+      .def_property_readonly("n_parameters", &MpqpProblem::n_parameters)
+      .def_property_readonly("n_constraints", &MpqpProblem::n_constraints)
+      .def_property_readonly("kind", [](const MpqpProblem&) { return "mpqp"; });
+
+  m.def("load_problem", [](const std::string& path) { return problem_of(load_problem_file(path)); },
+        py::arg("path"),
+        "Read a problem file of either kind: a Problem (kind: mpc) or an MpqpProblem (kind: "
+        "mpqp, or an MPC file with tracking, rate or soft_states, compiled)");
 
   py::class_<Law>(m, "Law", "An explicit law: critical regions with an affine input each")
       .def("__len__", &Law::size)
       .def_property_readonly("status", &Law::status)
       .def_property_readonly("info", &Law::info)
-      .def_property_readonly("problem", [](const Law& l) { return l.law().problem.require_mpc("Law.problem"); })
-      .def("evaluate", [](const Law& l, const py::object& X) { return l.evaluate(X, false); },
-           py::arg("X"), "(u, region) for states X (k, n); NaN and -1 outside every region")
-      .def("safe_evaluate", [](const Law& l, const py::object& X) { return l.evaluate(X, true); },
-           py::arg("X"), "(u, region) with the safe answer outside the domain (docs/pwa.md)")
+      .def_property_readonly("problem", [](const Law& l) { return problem_of(l.law().problem); },
+                             "The Problem or MpqpProblem the law solves")
+      .def("evaluate",
+           [](const Law& l, const py::object& X, int threads) { return l.evaluate(X, false, threads); },
+           py::arg("X"), py::arg("threads") = 0,
+           "(u, region) for states X (k, n); NaN and -1 outside every region")
+      .def("safe_evaluate",
+           [](const Law& l, const py::object& X, int threads) { return l.evaluate(X, true, threads); },
+           py::arg("X"), py::arg("threads") = 0,
+           "(u, region) with the safe answer outside the domain (docs/pwa.md)")
       .def("verify", &Law::verify, py::arg("samples") = 10000, py::arg("seed") = 1,
            py::arg("certify") = false, py::arg("threads") = 0,
            "The dict of `plcbc verify --json`")
@@ -216,8 +296,13 @@ PYBIND11_MODULE(_plcbc, m) {
            py::arg("path"), py::arg("prefix") = "plcbc")
       .def("regions", &Law::regions, "Each region's H, k (H x <= k), F, g (u0 = F x + g)");
 
-  m.def("solve", &solve, py::arg("problem"), py::arg("threads") = 0, py::arg("time_limit") = 600.0,
-        "Solve the problem explicitly (the GIL is released; Ctrl-C stops it)");
+  const char* solve_doc = "Solve the problem explicitly (the GIL is released; Ctrl-C stops it)";
+  m.def("solve",
+        [](const MpcProblem& p, int threads, double time_limit) { return solve(p, threads, time_limit); },
+        py::arg("problem"), py::arg("threads") = 0, py::arg("time_limit") = 600.0, solve_doc);
+  m.def("solve",
+        [](const MpqpProblem& p, int threads, double time_limit) { return solve(p, threads, time_limit); },
+        py::arg("problem"), py::arg("threads") = 0, py::arg("time_limit") = 600.0, solve_doc);
 
   py::class_<EnvHandle>(m, "_Env")
       .def(py::init<const std::string&, double, double>())
@@ -232,6 +317,7 @@ PYBIND11_MODULE(_plcbc, m) {
       .def("mpc_problem", [](const EnvHandle& e) { return e.env().mpc_problem(); })
       .def("action_from_mpc", [](const EnvHandle& e, const Eigen::VectorXd& u) { return e.env().action_from_mpc(u); });
   m.def("env_names", &env_names);
+  m.attr("source_dir") = PLCBC_SOURCE_DIR;
 #if PLCBC_WITH_TORCH
   add_learning(m);
 #endif
