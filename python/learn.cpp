@@ -15,6 +15,7 @@
 #include "law.h"
 #include "pwa/law_identity.h"
 #include "pwa/law_io.h"
+#include "rl/progress.h"
 #include "rl/train.h"
 
 namespace plcbc::py_pkg {
@@ -398,6 +399,9 @@ void add_learning(py::module_& m) {
                              [](const Clone& c) { return c.net()->parameter_count().total; });
   m.def("clone", [](const Law& law) { return Clone(build_clone(law.law())); }, py::arg("law"),
         "The exact PLCBC network of the law (no training)");
+  m.def("progress_header", &rl::progress_header, "progress.csv's header line");
+  m.def("read_progress", [](const std::string& path) { return rows_to_python(rl::read_progress_csv(path)); },
+        py::arg("path"), "The rows of a progress.csv, as plcbc.train returns them");
   m.def("train", &train, py::arg("env"), py::arg("algo"), py::arg("episodes"), py::arg("seed"),
         py::arg("out"), py::arg("problem") = py::none(), py::arg("law") = py::none(),
         py::arg("to_mpc_state") = py::none(), py::arg("config") = py::none(),

@@ -3,6 +3,8 @@
     import numpy as np, plcbc
     problem = plcbc.Problem(A, B, Q, R, horizon=8, x_min=..., x_max=..., u_min=..., u_max=...)
     law = plcbc.solve(problem)            # the explicit law (critical regions)
+    qp = plcbc.MpqpProblem(H, A, b, theta_min, theta_max, f=f, F=F, B=B)  # any mpQP
+    problem = plcbc.load_problem("p.yaml")  # a problem file of either kind
     u, region = law.evaluate(X)           # X of shape (k, n); NaN and -1 outside
     law.verify(certify=True)["passed"]    # the dict of `plcbc verify --json`
     law.export_c("law.h", prefix="ctl")   # C99 header
@@ -21,11 +23,11 @@ import os as _os
 import numpy as _np
 
 from . import _plcbc
-from ._plcbc import Law, Problem, env_names, solve  # noqa: F401
+from ._plcbc import Law, MpqpProblem, Problem, env_names, load_problem, solve  # noqa: F401
 from ._plcbc import _Env
 
-__all__ = ["Box", "Clone", "Env", "Law", "Problem", "clone", "env_names", "make_env", "solve",
-           "train"]
+__all__ = ["Box", "Clone", "Env", "Law", "MpqpProblem", "Problem", "clone", "env_names",
+           "load_problem", "make_env", "progress_array", "solve", "train"]
 Clone = getattr(_plcbc, "Clone", None)
 
 
@@ -135,8 +137,62 @@ def clone(law):
     return _plcbc.clone(law)
 
 
+# progress.csv's columns that hold real numbers (the others are counts; docs/rl.md).
+_FLOAT_COLUMNS = frozenset({"return", "eval_return", "seconds", "eval_violations"})
+
+
+def progress_array(rows):
+    """Progress rows as a numpy structured array with progress.csv's columns, in its order.
+
+    rows: plcbc.train's list of dicts, or the path of a progress.csv (read by the trainer's own
+    parser). Counts are int64, the rest float64; an empty cell (None: no evaluation that
+    episode) is NaN.
+    """
+    if not hasattr(_plcbc, "progress_header"):
+        raise RuntimeError("plcbc.progress_array: this plcbc was built without libtorch")
+    if isinstance(rows, (str, _os.PathLike)):
+        rows = _plcbc.read_progress(_os.fspath(rows))
+    columns = _plcbc.progress_header().split(",")
+    dtype = _np.dtype([(c, _np.float64 if c in _FLOAT_COLUMNS else _np.int64) for c in columns])
+    out = _np.empty(len(rows), dtype=dtype)
+    for i, row in enumerate(rows):
+        if not isinstance(row, dict) or set(row) != set(columns):
+            raise ValueError(f"rows[{i}]: expected a dict with progress.csv's columns {columns}")
+        out[i] = tuple(_np.nan if row[c] is None else row[c] for c in columns)
+    return out
+
+
+def _variant_configs(env, algo, variant):
+    """The files `plcbc train --env ENV --algo ALGO --variant NAME` applies: the per-env
+    configs/rl/ENV/ALGO.yaml (when there is one), then configs/rl/ENV/variants/NAME.yaml.
+    ENV is the env's `name` (a built-in env's), or given as variant="ENV/NAME"."""
+    if not isinstance(variant, str) or not variant:
+        raise ValueError(f"variant: expected a variant name, got {variant!r}")
+    env_name, _, name = variant.rpartition("/")
+    if not env_name:
+        env_name = getattr(env, "name", None)
+    if env_name not in env_names():
+        raise ValueError(
+            f"variant '{variant}': the variants are those of a built-in env "
+            f"({', '.join(env_names())}) and this env's name is {env_name!r}; "
+            f"name the env as variant='ENV/{name}'")
+    directory = _os.path.join(_plcbc.source_dir, "configs", "rl", env_name)
+    variants_dir = _os.path.join(directory, "variants")
+    known = sorted(f[:-5] for f in (_os.listdir(variants_dir) if _os.path.isdir(variants_dir)
+                                    else []) if f.endswith(".yaml"))
+    if name not in known:
+        raise ValueError(f"variant '{variant}': unknown variant of {env_name} "
+                         f"(configs/rl/{env_name}/variants/: {', '.join(known) or 'none'})")
+    files = []
+    per_env = _os.path.join(directory, f"{algo}.yaml")
+    if _os.path.isfile(per_env):
+        files.append(per_env)
+    files.append(_os.path.join(variants_dir, f"{name}.yaml"))
+    return files
+
+
 def train(env, algo, episodes, seed, out, problem=None, law=None, to_mpc_state=None, config=None,
-          resume=False, progress=False):
+          variant=None, resume=False, progress=False, as_array=False):
     """Train on a Python environment with the trainer of `plcbc train`; returns the progress rows.
 
     env: any object with Gymnasium's API: reset(seed=...) -> (obs, info), step(action) -> (obs,
@@ -154,12 +210,17 @@ def train(env, algo, episodes, seed, out, problem=None, law=None, to_mpc_state=N
     own count when its info has "violations" (an int), else the problem's state and input bounds
     that x and the action leave (by more than 1e-6).
     config: a YAML file of overrides (or a list of them), as `plcbc train --config`.
+    variant: a named variant as `plcbc train --variant NAME`: configs/rl/ENV/ALGO.yaml (when
+    present) and configs/rl/ENV/variants/NAME.yaml, applied before `config`. ENV is env.name
+    (a built-in env's), or given as "ENV/NAME" (e.g. "pendulum/plcbc-no-filter" for your own
+    copy of the pendulum). An unknown variant raises ValueError listing the env's variants.
     out: the run directory, laid out as `plcbc train --out` writes it (progress.csv,
     checkpoint.pt, final_episode.csv, ...); resume=True continues it (same checks as --resume).
     An exception raised by the env (or to_mpc_state) stops the training and is raised here; a
     step returning another arity than 5, or an observation holding NaN, raises ValueError. The
     run directory then resumes from its last checkpoint.
-    Returns a list of dicts, one per episode, with progress.csv's columns (None where empty).
+    Returns a list of dicts, one per episode, with progress.csv's columns (None where empty);
+    with as_array=True the numpy structured array of progress_array(rows).
     """
     if not hasattr(_plcbc, "train"):
         raise RuntimeError("plcbc.train: this plcbc was built without libtorch")
@@ -169,7 +230,9 @@ def train(env, algo, episodes, seed, out, problem=None, law=None, to_mpc_state=N
         raise ValueError(f"seed: expected an integer >= 0, got {seed!r}")
     if isinstance(config, (str, _os.PathLike)):
         config = [config]
-    if config is not None:
-        config = [_os.fspath(c) for c in config]
-    return _plcbc.train(env, str(algo), int(episodes), int(seed), _os.fspath(out), problem, law,
-                        to_mpc_state, config, bool(resume), bool(progress))
+    config = [_os.fspath(c) for c in config] if config is not None else []
+    if variant is not None:
+        config = _variant_configs(env, str(algo), variant) + config
+    rows = _plcbc.train(env, str(algo), int(episodes), int(seed), _os.fspath(out), problem, law,
+                        to_mpc_state, config or None, bool(resume), bool(progress))
+    return progress_array(rows) if as_array else rows

@@ -364,3 +364,65 @@ def test_dppo_runs_its_workers_on_copies_of_a_python_env(tmp_path, pendulum_law)
     with pytest.raises(ArithmeticError, match="worker episode with seed"):
         plcbc.train(FailsInTraining(50), "dppo", 8, 3, tmp_path / "c", law=pendulum_law,
                     config=config, to_mpc_state=pendulum_mpc_state)
+
+
+def test_progress_rows_as_a_structured_array(tmp_path, pendulum_law):
+    env = PyPendulum(max_episode_steps=20)
+    config = write_config(tmp_path, "train:\n  eval_every: 2\n  eval_episodes: 1\n")[1:]
+    table = plcbc.train(env, "mpc", 3, 0, tmp_path / "run", law=pendulum_law, config=config,
+                        to_mpc_state=lambda obs: env.mpc_state(), as_array=True)
+    with open(tmp_path / "run" / "progress.csv") as f:
+        reader = csv.DictReader(f)
+        csv_rows = list(reader)
+        header = reader.fieldnames
+    assert isinstance(table, np.ndarray) and table.dtype.names == tuple(header)
+    assert table.dtype["episode"] == np.int64 and table.dtype["return"] == np.float64
+    assert table.shape == (3,) and list(table["episode"]) == [0, 1, 2]
+    for row, cells in zip(table, csv_rows, strict=True):
+        for column in header:
+            if cells[column] == "":  # no evaluation due: NaN in the array
+                assert np.isnan(row[column]), column
+            else:
+                assert row[column] == float(cells[column]), column
+    assert np.isnan(table["eval_return"][1]) and not np.isnan(table["eval_return"][2])
+    from_csv = plcbc.progress_array(tmp_path / "run" / "progress.csv")
+    rows = plcbc.train(env, "mpc", 3, 0, tmp_path / "again", law=pendulum_law, config=config,
+                       to_mpc_state=lambda obs: env.mpc_state())
+    for column in header:
+        if column != "seconds":
+            np.testing.assert_array_equal(from_csv[column], table[column])
+            np.testing.assert_array_equal(plcbc.progress_array(rows)[column], table[column])
+    with pytest.raises(ValueError, match=r"rows\[0\]: expected a dict with progress.csv's"):
+        plcbc.progress_array([{"episode": 0}])
+
+
+def test_a_variant_applies_the_files_of_plcbc_train_variant(tmp_path, pendulum_law):
+    """variant="NAME" on the built-in env (its name is "pendulum") and "pendulum/NAME" on the
+    Python copy resolve to the config of `plcbc train --env pendulum --variant NAME`."""
+    overrides = write_config(tmp_path, "train:\n  eval_every: 5\n  eval_episodes: 1\n")[1]
+    subprocess.run([os.environ["PLCBC_BINARY"], "train", "--env", "pendulum", "--algo", "plcbc",
+                    "--episodes", "1", "--seed", "2", "--out", str(tmp_path / "cli"),
+                    "--variant", "plcbc-no-filter", "--config", overrides, "--quiet"],
+                   check=True, capture_output=True)
+    cli_config = (tmp_path / "cli" / "config.yaml").read_text()
+    assert "safety_filter: false" in cli_config and 'kl_reference: "previous"' in cli_config
+    builtin = plcbc.make_env("pendulum")
+    plcbc.train(builtin, "plcbc", 1, 2, tmp_path / "builtin", law=pendulum_law,
+                to_mpc_state=pendulum_mpc_state, variant="plcbc-no-filter", config=overrides)
+    assert (tmp_path / "builtin" / "config.yaml").read_text() == cli_config
+    env = PyPendulum()
+    plcbc.train(env, "plcbc", 1, 2, tmp_path / "copy", law=pendulum_law,
+                to_mpc_state=lambda obs: env.mpc_state(), variant="pendulum/plcbc-no-filter",
+                config=overrides)
+    assert (tmp_path / "copy" / "config.yaml").read_text() == cli_config
+    with pytest.raises(ValueError, match="variant 'no-such': unknown variant of pendulum "
+                                         r"\(configs/rl/pendulum/variants/: .*plcbc-no-filter"):
+        plcbc.train(builtin, "plcbc", 1, 2, tmp_path / "x", law=pendulum_law, variant="no-such")
+    with pytest.raises(ValueError, match="variant 'plcbc-no-filter': the variants are those of a "
+                                         "built-in env .* this env's name is None; name the env "
+                                         "as variant='ENV/plcbc-no-filter'"):
+        plcbc.train(env, "plcbc", 1, 2, tmp_path / "y", law=pendulum_law,
+                    variant="plcbc-no-filter")
+    with pytest.raises(ValueError, match="unknown variant of traffic"):
+        plcbc.train(env, "plcbc", 1, 2, tmp_path / "z", law=pendulum_law,
+                    variant="traffic/plcbc-no-filter")
