@@ -88,19 +88,27 @@ struct PyEnvShared {
   }
 };
 
-// A 1-D vector of `size` finite numbers from a Python value; InputError naming `what`.
-Eigen::VectorXd finite_vector(const py::handle& value, Eigen::Index size, const std::string& what) {
-  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+// A 1-D float64 array of `size` finite numbers from a Python value (the value itself when it
+// is one already); InputError naming `what` (and `detail`, when given).
+py::array_t<double, py::array::c_style | py::array::forcecast> finite_array(
+    const py::handle& value, Eigen::Index size, const char* what, const char* detail = "") {
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
   if (!a || a.size() != size)
-    throw InputError(what + ": expected " + std::to_string(size) + " numbers, got " +
-                     std::string(py::repr(value)));
-  Eigen::VectorXd v(size);
-  for (Eigen::Index i = 0; i < size; ++i) {
-    v(i) = a.data()[i];
-    if (std::isnan(v(i)))
-      throw InputError(what + ": component " + std::to_string(i) + " is NaN");
-  }
-  return v;
+    throw InputError(std::string(what) + detail + ": expected " + std::to_string(size) +
+                     " numbers, got " + std::string(py::repr(value)));
+  const double* d = a.data();
+  for (Eigen::Index i = 0; i < size; ++i)
+    if (std::isnan(d[i]))
+      throw InputError(std::string(what) + detail + ": component " + std::to_string(i) +
+                       " is NaN");
+  return a;
+}
+
+// finite_array's numbers as a vector.
+Eigen::VectorXd finite_vector(const py::handle& value, Eigen::Index size, const char* what,
+                              const char* detail = "") {
+  const auto a = finite_array(value, size, what, detail);
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), size);
 }
 
 /// The Env the trainer drives, calling the Python env's reset and step (with the GIL, per
@@ -208,15 +216,16 @@ class PyEnv : public Env {
     }
   }
 
-  // The observation and its MPC state (GIL held).
-  void observe(const py::handle& value, const std::string& what) {
-    obs_ = finite_vector(value, s_->obs_low.size(), what);
+  // The observation and its MPC state (GIL held). to_mpc_state gets the observation as a
+  // float64 array (the env's own when it is one).
+  void observe(const py::handle& value, const char* what) {
+    const auto obs = finite_array(value, s_->obs_low.size(), what);
+    obs_ = Eigen::Map<const Eigen::VectorXd>(obs.data(), obs.size());
     const int nx = s_->problem.nx();
     if (s_->to_mpc_state.is_none()) {
-      x_ = finite_vector(value, nx, what + " (the MPC state without to_mpc_state)");
+      x_ = finite_vector(obs, nx, what, " (the MPC state without to_mpc_state)");
     } else {
-      const py::object x = s_->to_mpc_state(py::array_t<double>(obs_.size(), obs_.data()));
-      x_ = finite_vector(x, nx, "to_mpc_state (the problem's state)");
+      x_ = finite_vector(s_->to_mpc_state(obs), nx, "to_mpc_state (the problem's state)");
     }
   }
 
