@@ -7,14 +7,19 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "control/mpc_formulation.h"
+#include "control/mpc_formulation_yaml.h"
 #include "control/mpc_problem.h"
 #include "control/mpqp_problem.h"
 #include "control/problem_file.h"
@@ -137,6 +142,53 @@ MpqpProblem make_mpqp(const py::object& H, const py::object& A, const py::object
   return p;
 }
 
+// A Python value (dicts, lists, arrays, numbers) as the YAML node the problem file would hold;
+// numbers keep 17 significant digits, infinities are .inf / -.inf.
+YAML::Node yaml_node(const py::handle& value, const std::string& field) {
+  if (py::isinstance<py::dict>(value)) {
+    YAML::Node node(YAML::NodeType::Map);
+    for (const auto& kv : py::reinterpret_borrow<py::dict>(value)) {
+      const std::string key = py::str(kv.first).cast<std::string>();
+      node[key] = yaml_node(kv.second, field + "." + key);
+    }
+    return node;
+  }
+  py::object v = py::reinterpret_borrow<py::object>(value);
+  if (py::isinstance<py::array>(v)) v = v.attr("tolist")();
+  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    YAML::Node node(YAML::NodeType::Sequence);
+    for (const py::handle item : v) node.push_back(yaml_node(item, field));
+    return node;
+  }
+  if (py::isinstance<py::bool_>(v) || !PyNumber_Check(v.ptr()) || py::isinstance<py::str>(v))
+    throw InputError("field '" + field + "': expected a number, a list or a dict, got " +
+                     std::string(py::repr(v)));
+  const double d = py::float_(v);
+  if (std::isinf(d)) return YAML::Node(d > 0 ? ".inf" : "-.inf");
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", d);
+  return YAML::Node(std::string(text));
+}
+
+// The MPC problem with the formulation keys of its file (docs/mpqp.md), compiled into a general
+// mpQP as load_problem_file does for a file holding them.
+MpqpProblem formulate(const MpcProblem& p, const py::object& tracking, const py::object& rate,
+                      const py::object& soft_states) {
+  YAML::Node root(YAML::NodeType::Map);
+  const std::pair<const char*, const py::object*> keys[] = {
+      {"tracking", &tracking}, {"rate", &rate}, {"soft_states", &soft_states}};
+  for (const auto& [key, value] : keys)
+    if (!value->is_none()) {
+      if (!py::isinstance<py::dict>(*value))
+        throw InputError(std::string("field '") + key + "': expected a dict of its keys (docs/mpqp.md)");
+      root[key] = yaml_node(*value, key);
+    }
+  if (root.size() == 0)
+    throw InputError("Problem.formulate: give tracking, rate or soft_states (docs/mpqp.md)");
+  const MpcFormulation form = parse_formulation(root, p, "Problem.formulate");
+  return compile_mpc(p, form);
+}
+
 // The problem as Python sees it: a Problem (MPC) or an MpqpProblem (general mpQP).
 py::object problem_of(const ParametricProblem& p) {
   if (const MpcProblem* mpc = p.mpc()) return py::cast(*mpc);
@@ -224,7 +276,11 @@ PYBIND11_MODULE(_plcbc, m) {
       .def_readonly("theta_max", &MpcProblem::theta_max)
       .def_property_readonly("nx", &MpcProblem::nx)
       .def_property_readonly("nu", &MpcProblem::nu)
-      .def_property_readonly("kind", [](const MpcProblem&) { return "mpc"; });
+      .def_property_readonly("kind", [](const MpcProblem&) { return "mpc"; })
+      .def("formulate", &formulate, py::kw_only(), py::arg("tracking") = py::none(),
+           py::arg("rate") = py::none(), py::arg("soft_states") = py::none(),
+           "The MPC with the problem file's formulation keys (dicts of their fields, "
+           "docs/mpqp.md), compiled into a general mpQP (an MpqpProblem)");
 
   py::class_<MpqpProblem>(
       m, "MpqpProblem",

@@ -201,3 +201,33 @@ def test_training_needs_an_mpc_law(tmp_path):
     with pytest.raises(ValueError if plcbc.Clone is not None else RuntimeError,
                        match="needs an MPC law" if plcbc.Clone is not None else "libtorch"):
         plcbc.train(env, "mpc", 1, 0, tmp_path / "run", law=plcbc.solve(factory()))
+
+
+def test_formulate_is_the_files_formulation_keys(tmp_path):
+    """Problem.formulate(tracking=..., rate=..., soft_states=...) compiles to the MpqpProblem
+    that load_problem reads from the MPC file holding the same keys."""
+    base = open(os.path.join(SOURCE, "configs", "double_integrator_n5.yaml")).read()
+    path = tmp_path / "formulated.yaml"
+    path.write_text(base + "tracking: {C: [[1, 0]], weight: 10, y_min: [-4], y_max: [.inf],"
+                    " reference_box: {min: [-1], max: [1]}}\n"
+                    "rate: {weight: 0.1, du_min: [-0.3], du_max: [0.3]}\n"
+                    "soft_states: {linear: 1000}\n")
+    from_file = plcbc.load_problem(str(path))
+    mpc = plcbc.load_problem(os.path.join(SOURCE, "configs", "double_integrator_n5.yaml"))
+    qp = mpc.formulate(tracking=dict(C=np.array([[1.0, 0.0]]), weight=10, y_min=[-4],
+                                     y_max=[np.inf], reference_box=dict(min=[-1], max=[1])),
+                       rate=dict(weight=0.1, du_min=np.array([-0.3]), du_max=[0.3]),
+                       soft_states=dict(linear=1000))
+    assert qp.n_vars == 5 + 1  # the inputs and the slack
+    for field in ("H", "f", "F", "A", "b", "B", "theta_min", "theta_max", "output"):
+        np.testing.assert_array_equal(getattr(qp, field), getattr(from_file, field), field)
+    with pytest.raises(ValueError, match=r"Problem.formulate: field 'rate.du_mx': unknown field"):
+        mpc.formulate(rate=dict(weight=0.1, du_mx=[0.3]))
+    with pytest.raises(ValueError, match=r"field 'rate.du_min'"):
+        mpc.formulate(rate=dict(weight=0.1, du_min=[-0.3, -0.3]))
+    with pytest.raises(ValueError, match=r"field 'tracking': expected a dict"):
+        mpc.formulate(tracking=[1])
+    with pytest.raises(ValueError, match=r"field 'soft_states.linear': expected a number"):
+        mpc.formulate(soft_states=dict(linear="much"))
+    with pytest.raises(ValueError, match="give tracking, rate or soft_states"):
+        mpc.formulate()
