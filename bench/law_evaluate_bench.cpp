@@ -23,7 +23,8 @@
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: law_evaluate_bench LAW STATES.f64 N [--threads T] [--repeats R]\n");
+    std::fprintf(stderr,
+                 "usage: law_evaluate_bench LAW STATES.f64 N [--threads T] [--repeats R]\n");
     return 2;
   }
   const plcbc::PwaLaw law = plcbc::load_law(argv[1]);
@@ -31,8 +32,10 @@ int main(int argc, char** argv) {
   int threads = 1, repeats = 3;
   for (int i = 4; i + 1 < argc; i += 2) {
     const std::string opt = argv[i];
-    if (opt == "--threads") threads = std::stoi(argv[i + 1]);
-    else if (opt == "--repeats") repeats = std::stoi(argv[i + 1]);
+    if (opt == "--threads")
+      threads = std::stoi(argv[i + 1]);
+    else if (opt == "--repeats")
+      repeats = std::stoi(argv[i + 1]);
   }
   if (n != law.nx()) {
     std::fprintf(stderr, "N = %d but the law's parameter has %d entries\n", n, law.nx());

@@ -60,7 +60,8 @@ class Law {
   // (u of shape (k, m), region of shape (k,)); NaN and -1 outside (or, safe: the safe answer).
   // A C-contiguous float64 X is read in place; threads 0: every core.
   py::tuple evaluate(const py::object& X, bool safe, int threads) const {
-    if (threads < 0) throw InputError("threads: expected >= 0 (0: every core), got " + std::to_string(threads));
+    if (threads < 0)
+      throw InputError("threads: expected >= 0 (0: every core), got " + std::to_string(threads));
     const int n = law_.nx(), m = law_.nu();
     const auto a = states_arg(X, n);
     const py::ssize_t k = a.shape(0);
@@ -75,25 +76,25 @@ class Law {
       const PointLocator& loc = locator();
       tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
       arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, k, 256), [&](const auto& range) {
-        Eigen::VectorXd xi(n);
-        for (py::ssize_t i = range.begin(); i < range.end(); ++i) {
-          for (int j = 0; j < n; ++j) xi(j) = x[i * n + j];
-          int r = kOutside;
-          Eigen::VectorXd ui;
-          if (xi.hasNaN()) {
-            r = kOutside;
-          } else if (safe) {
-            ui = safe_action(law_, loc, xi, Clip::OutsideOnly, &r);
-          } else {
-            r = loc.locate(xi);
-            if (r != kOutside) ui = region_u0(law_, r, xi);
+        tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, k, 256), [&](const auto& range) {
+          Eigen::VectorXd xi(n);
+          for (py::ssize_t i = range.begin(); i < range.end(); ++i) {
+            for (int j = 0; j < n; ++j) xi(j) = x[i * n + j];
+            int r = kOutside;
+            Eigen::VectorXd ui;
+            if (xi.hasNaN()) {
+              r = kOutside;
+            } else if (safe) {
+              ui = safe_action(law_, loc, xi, Clip::OutsideOnly, &r);
+            } else {
+              r = loc.locate(xi);
+              if (r != kOutside) ui = region_u0(law_, r, xi);
+            }
+            ro[i] = r;
+            for (int j = 0; j < m; ++j)
+              uo[i * m + j] = r == kOutside ? std::numeric_limits<double>::quiet_NaN() : ui(j);
           }
-          ro[i] = r;
-          for (int j = 0; j < m; ++j)
-            uo[i * m + j] = r == kOutside ? std::numeric_limits<double>::quiet_NaN() : ui(j);
-        }
-      });
+        });
       });
     }
     return py::make_tuple(u, region);

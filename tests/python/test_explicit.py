@@ -136,3 +136,16 @@ def test_regions_describe_the_law():
     for x, ri in zip(X, r):
         if ri >= 0:  # the region's inequalities hold there (tie rule: within 1e-9)
             assert np.all(regions[ri]["H"] @ x <= regions[ri]["k"] + 1e-9)
+
+
+def test_evaluate_on_one_thread_is_evaluate_on_every_core():
+    law = plcbc.solve(double_integrator())
+    X = states(5000, seed=2)
+    u, r = law.evaluate(X)
+    u1, r1 = law.evaluate(X, threads=1)
+    np.testing.assert_array_equal(r1, r)
+    np.testing.assert_array_equal(u1, u)  # the same arithmetic per state, whatever the thread
+    s, rs = law.safe_evaluate(X, threads=1)
+    np.testing.assert_array_equal(s, law.safe_evaluate(X)[0])
+    with pytest.raises(ValueError, match=r"threads: expected >= 0 \(0: every core\), got -1"):
+        law.evaluate(X, threads=-1)
