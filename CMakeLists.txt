@@ -12,6 +12,10 @@ option(PLCBC_WITH_TORCH "Build clone/ and rl/ (needs libtorch)" ON)
 option(PLCBC_BUILD_TESTS "Build GoogleTest tests" ON)
 option(PLCBC_BUILD_BENCH "Build the benchmarks of bench/ (each prints its figures)" ON)
 option(PLCBC_BUILD_PYTHON "Build the Python package (python/; needs python3-pybind11)" ON)
+# Off: `plcbc` has no MPI and refuses to run under mpirun (exit 2). On: `mpirun -np K plcbc
+# solve` splits the explicit solve over K ranks (docs/mpqp.md); not under mpirun, the same program
+# as without. scripts/setup.sh turns it on when OpenMPI is installed.
+option(PLCBC_WITH_MPI "Build plcbc solve to run on MPI ranks (needs an MPI: libopenmpi-dev)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -21,6 +25,13 @@ find_package(TBB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+if(PLCBC_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "PLCBC_WITH_MPI is ON but CMake's FindMPI found no MPI for C++: install "
+                        "libopenmpi-dev and openmpi-bin, or configure with -DPLCBC_WITH_MPI=OFF")
+  endif()
+endif()
 if(PLCBC_WITH_TORCH)
   # The learners' matrix products (src/rl/nn.cpp).
   pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
@@ -86,7 +97,16 @@ endif()
 # in milliseconds) and, with libtorch, `plcbc-learn` beside it for the learning commands, which
 # `plcbc` hands over to (apps/command.h, kLearnCommands). One file per subcommand. ---
 file(GLOB APP_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+# One of the two sides of apps/mpi_launch.h: MPI's, or the refusal under mpirun.
+if(PLCBC_WITH_MPI)
+  list(REMOVE_ITEM APP_SRC ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_launch_serial.cpp)
+else()
+  list(REMOVE_ITEM APP_SRC ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_launch_mpi.cpp)
+endif()
 add_executable(plcbc_cli ${APP_SRC})
+if(PLCBC_WITH_MPI)
+  target_link_libraries(plcbc_cli PRIVATE MPI::MPI_CXX)
+endif()
 set_target_properties(plcbc_cli PROPERTIES OUTPUT_NAME plcbc)
 target_link_libraries(plcbc_cli PRIVATE plcbc_empc plcbc_envs plcbc_experiments CLI11::CLI11)
 target_include_directories(plcbc_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,8 +1,11 @@
 // plcbc solve PROBLEM.yaml -o LAW.json [--algorithm A] [--threads T] [--time-limit S] [--region-limit R] [--json] [--allow-incomplete]
+// Under mpirun (a build with MPI, apps/mpi_launch.h) on the ranks together: rank 0 reads the
+// problem and broadcasts it, writes the law and prints.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <map>
@@ -12,12 +15,16 @@
 
 #include "apps/cli_limits.h"
 #include "apps/command.h"
+#include "apps/mpi_launch.h"
 #include "apps/progress.h"
 #include "common/errors.h"
+#include "common/peak_rss.h"
 #include "common/output_path.h"
 #include "common/tolerances.h"
 #include "control/problem_file.h"
 #include "mpqp/mpqp_solver.h"
+#include "mpqp/rank_group.h"
+#include "mpqp/rank_messages.h"
 #include "pwa/law_io.h"
 #include "pwa/report_json.h"
 
@@ -26,6 +33,7 @@ namespace {
 struct SolveArgs {
   std::string problem, out;
   plcbc::MpqpSettings settings;
+  bool algorithm_given = false;  // --algorithm on the command line
   bool json = false;
   bool allow_incomplete = false;
   plcbc::cli::ProgressFlags progress;
@@ -66,18 +74,68 @@ class Watchdog {
   std::thread thread_;
 };
 
+// On ranks: rank 0 checks the output, reads the problem and broadcasts it condensed; the
+// others receive it. Returns false on the ranks other than 0 when rank 0 failed (it throws
+// and reports; they end quietly, the run's exit status is rank 0's).
+bool load_on_ranks(const SolveArgs& a, const plcbc::RankGroup& ranks,
+                   plcbc::ParametricProblem& problem, plcbc::MpQp& qp) {
+  std::string bytes;  // the condensed problem; empty: rank 0 failed
+  std::exception_ptr failure;
+  if (ranks.rank() == 0) {
+    try {
+      plcbc::require_distinct(a.out, a.problem, "the problem file");
+      plcbc::output_target(a.out);
+      problem = plcbc::load_problem_file(a.problem);
+      qp = problem.mpqp();
+      bytes = plcbc::write_mpqp(qp);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  }
+  ranks.broadcast(bytes);
+  if (failure) std::rethrow_exception(failure);
+  if (bytes.empty()) return false;
+  if (ranks.rank() != 0) {
+    try {
+      qp = plcbc::read_mpqp(bytes);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: rank %d: %s\n", ranks.rank(), e.what());
+      plcbc::cli::abort_ranks(1);  // rank 0 is already in the solve
+    }
+  }
+  return true;
+}
+
 void run_solve(const SolveArgs& a) {
   const Clock::time_point t0 = Clock::now();
-  plcbc::require_distinct(a.out, a.problem, "the problem file");
-  plcbc::output_target(a.out);  // refuse a device, FIFO or directory before solving
+  const plcbc::RankGroup* ranks = plcbc::cli::rank_group();
+  const bool root = !ranks || ranks->rank() == 0;
+  if (!ranks) {
+    plcbc::require_distinct(a.out, a.problem, "the problem file");
+    plcbc::output_target(a.out);  // refuse a device, FIFO or directory before solving
+  }
+  plcbc::MpqpSettings base = a.settings;
+  if (ranks && ranks->size() > 1) {
+    // Only the combinatorial explorer splits over ranks; it finds the same region set.
+    if (a.algorithm_given && base.algorithm != plcbc::MpqpAlgorithm::Combinatorial)
+      throw plcbc::InputError(std::string("--algorithm ") + plcbc::to_string(base.algorithm) +
+                              " runs in one process; under mpirun only 'combinatorial' (the "
+                              "default there) splits over the ranks");
+    base.algorithm = plcbc::MpqpAlgorithm::Combinatorial;
+    base.ranks = ranks;
+  }
   plcbc::MpqpSolution sol;
   plcbc::ParametricProblem problem;
   {
     const Watchdog watchdog(a.problem, a.settings.time_limit_s);
-    problem = plcbc::load_problem_file(a.problem);
-    const plcbc::MpQp qp = problem.mpqp();
-    plcbc::MpqpSettings settings =
-        a.settings;  // the solver's limit counts from the command's start
+    plcbc::MpQp qp;
+    if (ranks) {
+      if (!load_on_ranks(a, *ranks, problem, qp)) return;
+    } else {
+      problem = plcbc::load_problem_file(a.problem);
+      qp = problem.mpqp();
+    }
+    plcbc::MpqpSettings settings = base;  // the solver's limit counts from the command's start
     settings.time_limit_s -= std::chrono::duration<double>(Clock::now() - t0).count();
     plcbc::cli::Progress progress(a.progress);
     if (progress.enabled())
@@ -86,8 +144,25 @@ void run_solve(const SolveArgs& a) {
                         std::to_string(std::lround(regions / std::max(seconds, 1e-9))) +
                         " regions/s, " + plcbc::cli::format_duration(seconds));
       };
-    sol = plcbc::solve_mpqp(qp, settings);
+    if (!ranks) {
+      sol = plcbc::solve_mpqp(qp, settings);
+    } else {
+      // A failure on one rank leaves the others waiting in the solve: it ends them all.
+      try {
+        sol = plcbc::solve_mpqp(qp, settings);
+      } catch (const std::exception& e) {
+        // stderr itself: the other ranks' std::cerr is silent (apps/mpi_launch.h).
+        std::fprintf(stderr, "error: %s: rank %d of %d: %s; no law written\n", a.problem.c_str(),
+                     ranks->rank(), ranks->size(), e.what());
+        plcbc::cli::abort_ranks(1);
+      }
+      if (ranks->size() == 1) {
+        sol.info.regions_per_rank = {sol.regions.size()};
+        sol.info.peak_rss_mb_per_rank = {plcbc::peak_rss_mb()};
+      }
+    }
   }
+  if (!root) return;  // rank 0 has the law; the exit status is decided there
   plcbc::PwaLaw law{problem, std::move(sol.regions), sol.info};
   plcbc::confirm_fine_law(law, a.settings.threads);
   const plcbc::MpqpInfo& info = law.info;
@@ -138,6 +213,8 @@ void run_solve(const SolveArgs& a) {
       return;
   }
   plcbc::save_law(law, a.out);
+  if (!law.info.peak_rss_mb_per_rank.empty())  // rank 0's peak includes writing the law
+    law.info.peak_rss_mb_per_rank[0] = plcbc::peak_rss_mb();
   if (a.json) {
     std::cout << plcbc::solve_info_json(problem.name(), info, a.out).dump() << "\n";
   } else {
@@ -163,10 +240,12 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
       {"combinatorial", plcbc::MpqpAlgorithm::Combinatorial},
       {"facet_ldp", plcbc::MpqpAlgorithm::FacetLdp},
       {"reference", plcbc::MpqpAlgorithm::Reference}};
-  s->add_option("--algorithm", args->settings.algorithm,
-                "Explorer: facet_ldp, combinatorial or reference (docs/mpqp.md; default " +
-                    std::string(plcbc::to_string(plcbc::MpqpSettings{}.algorithm)) + ")")
-      ->transform(CLI::CheckedTransformer(algorithms));
+  CLI::Option* algorithm =
+      s->add_option("--algorithm", args->settings.algorithm,
+                    "Explorer: facet_ldp, combinatorial or reference (docs/mpqp.md; default " +
+                        std::string(plcbc::to_string(plcbc::MpqpSettings{}.algorithm)) +
+                        ", under mpirun combinatorial)")
+          ->transform(CLI::CheckedTransformer(algorithms));
   s->add_option("--threads", args->settings.threads, "Worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024));
   s->add_option("--time-limit", args->settings.time_limit_s,
@@ -179,7 +258,10 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   s->add_flag("--allow-incomplete", args->allow_incomplete,
               "Write the law even if some facets lead to no region (status 'incomplete'; "
               "otherwise exit 3 and no law)");
-  s->callback([args] { run_solve(*args); });
+  s->callback([args, algorithm] {
+    args->algorithm_given = algorithm->count() > 0;
+    run_solve(*args);
+  });
 });
 
 }  // namespace

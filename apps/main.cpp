@@ -9,6 +9,7 @@
 #include <string>
 
 #include "apps/command.h"
+#include "apps/mpi_launch.h"
 
 namespace {
 
@@ -38,10 +39,12 @@ int become_learn_program(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  plcbc::cli::MpiLaunch mpi(argc, argv);  // under mpirun: the ranks of `plcbc solve`
+  if (mpi.refused()) return mpi.refused();
   if (argc >= 2 && is_learn_command(argv[1])) return become_learn_program(argv);
   // Listed in --help beside the explicit-MPC commands; never parsed here.
-  return plcbc::cli::run(argc, argv, [](CLI::App& root) {
+  return mpi.finish(plcbc::cli::run(argc, argv, [](CLI::App& root) {
     for (const plcbc::cli::LearnCommand& c : plcbc::cli::kLearnCommands)
       root.add_subcommand(c.name, c.description)->allow_extras()->prefix_command();
-  });
+  }));
 }

@@ -45,6 +45,14 @@ class ActiveSetBits {
     return out;
   }
 
+  /// The bitmask, 64 rows a word (a message between ranks); from_words is its inverse.
+  const std::vector<std::uint64_t>& words() const { return words_; }
+  static ActiveSetBits from_words(const std::uint64_t* first, std::size_t n) {
+    ActiveSetBits b;
+    b.words_.assign(first, first + n);
+    return b;
+  }
+
   bool operator==(const ActiveSetBits& o) const { return words_ == o.words_; }
   /// A fixed total order (word by word), for a canonical exploration order.
   bool operator<(const ActiveSetBits& o) const { return words_ < o.words_; }

@@ -120,8 +120,13 @@ Candidate classify_candidate(const ScaledMpqp& sp, const std::vector<int>& activ
 
 CombinatorialExplorer::CombinatorialExplorer(const ScaledMpqp& sp, const MpqpSettings& settings,
                                              std::function<bool()> out_of_time,
-                                             tbb::task_arena& arena)
-    : sp_(sp), settings_(settings), out_of_time_(std::move(out_of_time)), arena_(arena) {
+                                             tbb::task_arena& arena, const RankGroup* group)
+    : sp_(sp),
+      settings_(settings),
+      out_of_time_(std::move(out_of_time)),
+      arena_(arena),
+      group_(group && group->size() > 1 ? group : nullptr) {
+  if (group_) outbox_.resize(static_cast<std::size_t>(group_->size()));
   const Eigen::Index nc = sp.n_rows();
   opposite_.resize(static_cast<std::size_t>(nc));
   movable_.assign(static_cast<std::size_t>(nc), 0);
@@ -139,9 +144,12 @@ CombinatorialExplorer::CombinatorialExplorer(const ScaledMpqp& sp, const MpqpSet
 MpqpStatus CombinatorialExplorer::run(const std::vector<std::vector<int>>& starts) {
   std::vector<ActiveSetBits> level;
   for (const std::vector<int>& s : starts) visit(ActiveSetBits(sp_.n_rows(), s), level);
+  if (group_) exchange(level);
   std::sort(level.begin(), level.end());
-  while (!level.empty()) {
-    if (out_of_time_()) return MpqpStatus::TimeLimit;
+  // With ranks, every decision to go on or stop is taken by all of them together.
+  auto any_rank = [this](bool v) { return group_ ? group_->any(v) : v; };
+  while (any_rank(!level.empty())) {
+    if (any_rank(out_of_time_())) return MpqpStatus::TimeLimit;
     n_explored += level.size();
     std::vector<std::vector<int>> rows(level.size());
     std::vector<Candidate> verdicts(level.size());
@@ -176,7 +184,11 @@ MpqpStatus CombinatorialExplorer::run(const std::vector<std::vector<int>>& start
           break;
       }
     }
-    if (regions_.size() > settings_.region_limit) {
+    if (group_) {
+      exchange(next);
+      // Over the limit: stop (no law is written; the regions are not truncated across ranks).
+      if (group_->total(regions_.size()) > settings_.region_limit) return MpqpStatus::RegionLimit;
+    } else if (regions_.size() > settings_.region_limit) {
       regions_.resize(settings_.region_limit);
       return MpqpStatus::RegionLimit;
     }
@@ -187,7 +199,38 @@ MpqpStatus CombinatorialExplorer::run(const std::vector<std::vector<int>>& start
 }
 
 void CombinatorialExplorer::visit(const ActiveSetBits& b, std::vector<ActiveSetBits>& queue) {
+  if (group_) {
+    const int owner = owner_of(b, group_->size());
+    if (owner != group_->rank()) {
+      outbox_[static_cast<std::size_t>(owner)].push_back(b);
+      return;
+    }
+  }
   if (explored_.insert(b).second) queue.push_back(b);
+}
+
+void CombinatorialExplorer::exchange(std::vector<ActiveSetBits>& queue) {
+  const std::size_t words = static_cast<std::size_t>((sp_.n_rows() + 63) / 64);
+  std::vector<std::vector<std::uint64_t>> out(outbox_.size());
+  std::uint64_t bytes = 0;
+  for (std::size_t r = 0; r < outbox_.size(); ++r) {
+    std::vector<ActiveSetBits>& sets = outbox_[r];
+    std::sort(sets.begin(), sets.end());  // a set reached twice here is sent once
+    sets.erase(std::unique(sets.begin(), sets.end()), sets.end());
+    out[r].reserve(sets.size() * words);
+    for (const ActiveSetBits& b : sets) out[r].insert(out[r].end(), b.words().begin(), b.words().end());
+    bytes += out[r].size() * sizeof(std::uint64_t);
+    sets.clear();
+    sets.shrink_to_fit();
+  }
+  sent_bytes_per_level.push_back(bytes);
+  const std::vector<std::vector<std::uint64_t>> in = group_->exchange(out);
+  for (const std::vector<std::uint64_t>& from : in) {
+    for (std::size_t k = 0; k + words <= from.size(); k += words) {
+      const ActiveSetBits b = ActiveSetBits::from_words(from.data() + k, words);
+      if (explored_.insert(b).second) queue.push_back(b);
+    }
+  }
 }
 
 void CombinatorialExplorer::subsets(const ActiveSetBits& b, const std::vector<int>& rows,

@@ -8,6 +8,7 @@
 
 #include "mpqp/active_set_bits.h"
 #include "mpqp/mpqp_solver.h"
+#include "mpqp/rank_group.h"
 #include "mpqp/scaled_mpqp.h"
 
 
@@ -44,21 +45,33 @@ Candidate classify_candidate(const ScaledMpqp& sp, const std::vector<int>& activ
 /// parallel in `arena` and merged in order, and the next level is sorted, so the result is the
 /// same for any thread count. run() may be called again with more starting sets: the sets
 /// explored before are remembered.
+/// With a RankGroup of K > 1 ranks, each set belongs to rank owner_of(set, K): a rank classifies
+/// the sets of the level it owns, remembers only its own explored sets and keeps only its own
+/// regions; the sets it reaches that another rank owns are sent to that rank at the end of the
+/// level (one exchange per level), which drops those it has explored. The levels are the same
+/// sets as in one process, so the regions of all ranks together are one process's regions.
 class CombinatorialExplorer {
  public:
   CombinatorialExplorer(const ScaledMpqp& sp, const MpqpSettings& settings,
-                        std::function<bool()> out_of_time, tbb::task_arena& arena);
+                        std::function<bool()> out_of_time, tbb::task_arena& arena,
+                        const RankGroup* group = nullptr);
 
   /// Explores from those of `starts` not explored yet; Solved (nothing left), TimeLimit or
   /// RegionLimit.
   MpqpStatus run(const std::vector<std::vector<int>>& starts);
 
-  /// Active sets of the regions found (ascending rows), in discovery order.
+  /// Active sets of the regions found (ascending rows), in discovery order (with a RankGroup:
+  /// those this rank owns).
   const std::vector<std::vector<int>>& regions() const { return regions_; }
   std::size_t n_explored = 0, n_ldps = 0, n_dependent = 0, n_empty = 0, n_redirected = 0;
+  /// With a RankGroup: the bytes of active sets this rank sent to others, per level (each
+  /// run() appends its levels).
+  std::vector<std::uint64_t> sent_bytes_per_level;
 
  private:
   void visit(const ActiveSetBits& b, std::vector<ActiveSetBits>& queue);
+  /// Sends the sets queued for other ranks and visits those received into `queue`.
+  void exchange(std::vector<ActiveSetBits>& queue);
   void subsets(const ActiveSetBits& b, const std::vector<int>& rows,
                std::vector<ActiveSetBits>& queue);
   void supersets(const ActiveSetBits& b, const std::vector<int>& rows,
@@ -68,6 +81,8 @@ class CombinatorialExplorer {
   const MpqpSettings& settings_;
   std::function<bool()> out_of_time_;
   tbb::task_arena& arena_;
+  const RankGroup* group_;                        // null or one rank: every set is this rank's
+  std::vector<std::vector<ActiveSetBits>> outbox_;  // per rank: sets it owns, found here
   std::vector<std::vector<int>> opposite_;  // per row: rows with the opposite G (dependent pair)
   std::vector<char> movable_;               // G_i != 0 (a pure parameter row is never active)
   std::unordered_set<ActiveSetBits, ActiveSetBitsHash> explored_;

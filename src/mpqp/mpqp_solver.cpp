@@ -8,20 +8,27 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
 #include <utility>
 
+#include "common/errors.h"
+#include "common/peak_rss.h"
 #include "common/tolerances.h"
 #include "mpqp/combinatorial_explorer.h"
 #include "mpqp/cover_check.h"
+#include "mpqp/distributed_cover_check.h"
 #include "mpqp/lp.h"
 #include "mpqp/neighbours.h"
 #include "mpqp/polytope.h"
+#include "mpqp/rank_group.h"
+#include "mpqp/rank_messages.h"
 #include "mpqp/region_builder.h"
 #include "mpqp/scaled_mpqp.h"
+#include "mpqp/sets_hash.h"
 
 namespace plcbc {
 
@@ -412,29 +419,58 @@ class Explorer {
   std::vector<double> probe_steps_;  // repair(): probes q + step a_f
 };
 
+// The ranks of settings.ranks if more than one, else null (this process alone).
+const RankGroup* split_over(const MpqpSettings& settings) {
+  return settings.ranks && settings.ranks->size() > 1 ? settings.ranks : nullptr;
+}
+
+// Sums info's candidate and facet counts over the ranks (every rank gets the totals).
+void sum_counts(const RankGroup& group, MpqpInfo& info) {
+  std::size_t* fields[] = {&info.n_ldps,          &info.n_explored,        &info.n_dependent,
+                           &info.n_lower_dimensional, &info.n_empty,       &info.n_redirected,
+                           &info.facets,          &info.facets_box,        &info.facets_infeasible,
+                           &info.facets_crossed,  &info.facets_uncovered,  &info.facets_qp_failed};
+  std::vector<std::uint64_t> v;
+  for (std::size_t* f : fields) v.push_back(*f);
+  v = group.sum(v);
+  for (std::size_t i = 0; i < v.size(); ++i) *fields[i] = static_cast<std::size_t>(v[i]);
+}
+
 // The combinatorial explorer from the seeds; its regions built (facets by LDP) and their facets
 // checked by the facet rule (cover_check.h); the optimal sets found across uncovered facets
 // are explored in turn until no new region appears. Returns the status; fills info.
+// On ranks (split_over): each rank builds and checks the regions it owns, every step is taken
+// by all ranks together, rank 0 finds the seed, and info's counts are the totals.
 MpqpStatus solve_combinatorial(const ScaledMpqp& sp, const MpqpSettings& settings,
                                const lp::ChebyshevBall& ball, Clock::time_point t0,
                                tbb::task_arena& arena, std::vector<ThetaRegion>& found,
                                MpqpInfo& info, std::size_t& n_lps) {
+  const RankGroup* group = split_over(settings);
+  auto all_regions = [group](std::size_t mine) { return group ? group->total(mine) : mine; };
   CombinatorialExplorer explorer(
-      sp, settings, [&] { return seconds_since(t0) > settings.time_limit_s; }, arena);
+      sp, settings, [&] { return seconds_since(t0) > settings.time_limit_s; }, arena, group);
   MpqpStatus status = MpqpStatus::Infeasible;  // until a full-dimensional region is found
-  for (int k = 0; k < kSeedTries && explorer.regions().empty(); ++k) {
+  for (int k = 0; k < kSeedTries && all_regions(explorer.regions().size()) == 0; ++k) {
     ActiveSet start;
-    if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
-    status = explorer.run({start});
+    if (!group) {
+      if (active_set_at(sp, seed_point(ball, k), start) != QpAt::Optimal) continue;
+      status = explorer.run({start});
+    } else {
+      const bool found_seed = group->any(
+          group->rank() == 0 && active_set_at(sp, seed_point(ball, k), start) == QpAt::Optimal);
+      if (!found_seed) continue;
+      status = explorer.run(group->rank() == 0 ? std::vector<ActiveSet>{start}
+                                               : std::vector<ActiveSet>{});
+    }
     if (status != MpqpStatus::Solved) break;
   }
-  if (explorer.regions().empty() && status == MpqpStatus::Solved) {
+  if (all_regions(explorer.regions().size()) == 0 && status == MpqpStatus::Solved) {
     status = MpqpStatus::Infeasible;
   }
   RegionIndex index;
   std::vector<std::vector<FacetReport>> reports;
   std::size_t built_upto = 0;
-  while (!explorer.regions().empty()) {
+  while (all_regions(explorer.regions().size()) > 0) {
     const std::vector<std::vector<int>>& sets = explorer.regions();
     std::vector<BuildResult> built(sets.size() - built_upto);
     arena.execute([&] {
@@ -456,19 +492,23 @@ MpqpStatus solve_combinatorial(const ScaledMpqp& sp, const MpqpSettings& setting
       found.push_back(std::move(b.region));
     }
     if (status != MpqpStatus::Solved) break;
-    reports.assign(found.size(), {});
-    arena.execute([&] {
-      tbb::parallel_for(std::size_t{0}, found.size(), [&](std::size_t r) {
-        reports[r] = check_facets(sp, found, index, r);
+    if (group) {
+      reports = check_facets_on_ranks(sp, found, index, *group, arena);
+    } else {
+      reports.assign(found.size(), {});
+      arena.execute([&] {
+        tbb::parallel_for(std::size_t{0}, found.size(), [&](std::size_t r) {
+          reports[r] = check_facets(sp, found, index, r);
+        });
       });
-    });
+    }
     std::vector<std::vector<int>> across;
     for (const auto& list : reports) {
       for (const FacetReport& rep : list) across.insert(across.end(), rep.across.begin(), rep.across.end());
     }
-    const std::size_t before = explorer.regions().size();
-    if (!across.empty()) status = explorer.run(across);
-    if (explorer.regions().size() == before) break;  // nothing new: the check stands
+    const std::size_t before = all_regions(explorer.regions().size());
+    if (group || !across.empty()) status = explorer.run(across);
+    if (all_regions(explorer.regions().size()) == before) break;  // nothing new: the check stands
   }
   info.n_explored = explorer.n_explored;
   info.n_ldps += explorer.n_ldps;
@@ -485,8 +525,47 @@ MpqpStatus solve_combinatorial(const ScaledMpqp& sp, const MpqpSettings& setting
       info.facets_qp_failed += rep.kind == FacetCover::QpFailed;
     }
   }
+  if (group) {
+    sum_counts(*group, info);
+    info.sent_bytes_per_level = group->sum(explorer.sent_bytes_per_level);
+  }
   if (status == MpqpStatus::Solved && info.facets_uncovered > 0) status = MpqpStatus::Incomplete;
   return status;
+}
+
+// On ranks: every rank's regions to rank 0, which sorts them into sol (the others keep none);
+// the law's counts, hash and per-rank figures into every rank's info.
+void gather_law(const RankGroup& group, MpqpSolution& sol) {
+  const std::size_t mine = sol.regions.size();
+  std::string bytes;
+  for (const CriticalRegion& r : sol.regions) append_region(bytes, r);
+  sol.regions.clear();
+  sol.regions.shrink_to_fit();
+  std::vector<std::string> parts = group.gather(bytes);
+  bytes.clear();
+  bytes.shrink_to_fit();
+  for (std::string& part : parts) {
+    read_regions(part, sol.regions);
+    part.clear();
+    part.shrink_to_fit();
+  }
+  std::sort(
+      sol.regions.begin(), sol.regions.end(),
+      [](const CriticalRegion& a, const CriticalRegion& b) { return a.active_set < b.active_set; });
+  MpqpInfo& info = sol.info;
+  info.ranks = group.size();
+  info.regions_per_rank.clear();
+  for (double v : group.all_values(static_cast<double>(mine)))
+    info.regions_per_rank.push_back(static_cast<std::size_t>(v));
+  std::string hash(sizeof info.sets_hash, '\0');
+  if (group.rank() == 0) {
+    info.sets_hash = sets_hash(sol.regions);
+    std::memcpy(hash.data(), &info.sets_hash, sizeof info.sets_hash);
+  }
+  group.broadcast(hash);
+  std::memcpy(&info.sets_hash, hash.data(), sizeof info.sets_hash);
+  info.exchanged_bytes = group.total(group.bytes_sent());
+  info.peak_rss_mb_per_rank = group.all_values(peak_rss_mb());
 }
 
 }  // namespace
@@ -497,20 +576,38 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
   const int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
   tbb::task_arena arena(threads);
 
+  const RankGroup* group = split_over(settings);
+  if (group && settings.algorithm != MpqpAlgorithm::Combinatorial) {
+    throw InputError(std::string("the ") + to_string(settings.algorithm) +
+                     " explorer runs in one process; on several ranks only the combinatorial "
+                     "explorer does");
+  }
   MpqpSolution sol;
   sol.info.algorithm = settings.algorithm;
   std::size_t n_lps = 0;
   // The one place the info record is filled.
   auto finish = [&](MpqpStatus status) {
     sol.info.status = status;
-    sol.info.n_regions = sol.regions.size();
     sol.info.n_lps = n_lps;
+    if (group) {
+      sol.info.n_lps = static_cast<std::size_t>(group->total(n_lps));
+      gather_law(*group, sol);
+      std::size_t all = 0;
+      for (std::size_t c : sol.info.regions_per_rank) all += c;
+      sol.info.n_regions = all;
+    } else {
+      sol.info.n_regions = sol.regions.size();
+      sol.info.sets_hash = sets_hash(sol.regions);
+    }
     sol.info.threads = threads;
     sol.info.solve_time_s = seconds_since(t0);
     return sol;
   };
 
-  const lp::ChebyshevBall ball = feasible_parameter_ball(sp, n_lps);
+  // On ranks: rank 0's ball (only rank 0 seeds the exploration from its centre).
+  lp::ChebyshevBall ball;
+  if (!group || group->rank() == 0) ball = feasible_parameter_ball(sp, n_lps);
+  if (group) ball.feasible = group->all_values(ball.feasible ? 1.0 : 0.0)[0] > 0;
   if (!ball.feasible) return finish(MpqpStatus::EmptyParameterSet);
 
   std::vector<ThetaRegion> combinatorial_regions;
@@ -542,6 +639,10 @@ MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings) {
   std::vector<ThetaRegion>& found = explorer ? explorer->regions() : combinatorial_regions;
   for (const ThetaRegion& t : found)
     sol.info.min_normalised_radius = std::min(sol.info.min_normalised_radius, t.radius);
+  if (group) {
+    for (double r : group->all_values(sol.info.min_normalised_radius))
+      sol.info.min_normalised_radius = std::min(sol.info.min_normalised_radius, r);
+  }
   sol.regions.resize(found.size());
   std::vector<std::size_t> lps(found.size(), 0);
   arena.execute([&] {

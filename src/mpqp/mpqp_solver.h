@@ -1,5 +1,6 @@
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -11,6 +12,8 @@
 #include "mpqp/solver_tolerances.h"
 
 namespace plcbc {
+
+class RankGroup;  // mpqp/rank_group.h
 
 /// The explorer behind solve_mpqp (docs/mpqp.md).
 ///  Combinatorial: active sets that differ by one row, each tested by one least-distance
@@ -41,6 +44,11 @@ struct MpqpSettings {
   /// Called after each level of the exploration with the regions found so far and the seconds
   /// since the start (a progress display); empty: not called. Runs on the calling thread.
   std::function<void(std::size_t regions, double seconds)> on_level;
+  /// The ranks the solve is split over (docs/mpqp.md, "Running under MPI"); null or one rank:
+  /// this process alone. More than one: the combinatorial explorer only (another algorithm
+  /// throws InputError), every rank calls solve_mpqp with the same problem and settings, and
+  /// rank 0 receives the law.
+  const RankGroup* ranks = nullptr;
 };
 
 /// Solved: the exploration ended and every facet of every region is either on the border of the
@@ -80,10 +88,20 @@ struct MpqpInfo {
   double min_normalised_radius = std::numeric_limits<double>::infinity();
   /// Regions that failed that certificate (0 if it did not run); > 0 makes the law Incomplete.
   std::size_t kkt_failed_regions = 0;
+  /// FNV-1a of the sorted active sets (mpqp/sets_hash.h): equal for equal region sets.
+  std::uint64_t sets_hash = 0;
+  /// Solved on more than one rank (MpqpSettings::ranks); otherwise 1 and empty.
+  int ranks = 1;
+  std::vector<std::size_t> regions_per_rank;       // the regions each rank built; sum n_regions
+  std::vector<double> peak_rss_mb_per_rank;        // each rank's peak memory at the end
+  std::vector<std::uint64_t> sent_bytes_per_level; // active sets exchanged, all ranks together
+  std::uint64_t exchanged_bytes = 0;  // everything exchanged (sets, facet checks), all ranks
 };
 
 struct MpqpSolution {
-  std::vector<CriticalRegion> regions;  // in a canonical order (sorted by active set)
+  /// In a canonical order (sorted by active set). On more than one rank: on rank 0 only (the
+  /// other ranks' solutions have the info, with the same status and counts, and no regions).
+  std::vector<CriticalRegion> regions;
   MpqpInfo info;
 };
 

@@ -1,5 +1,6 @@
 #include "pwa/report_json.h"
 
+#include <cstdio>
 #include <vector>
 
 #include "common/tolerances.h"
@@ -36,7 +37,9 @@ nlohmann::json kkt_json(const KktCertificate& k) {
 
 nlohmann::json solve_info_json(const std::string& name, const MpqpInfo& info,
                                const std::string& output) {
-  return {{"problem", name},
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(info.sets_hash));
+  nlohmann::json j = {{"problem", name},
           {"regions", info.n_regions},
           {"seconds", info.solve_time_s},
           {"status", to_string(info.status)},
@@ -58,7 +61,16 @@ nlohmann::json solve_info_json(const std::string& name, const MpqpInfo& info,
             {"uncovered", info.facets_uncovered},
             {"qp_failed", info.facets_qp_failed}}},
           {"kkt_failed_regions", info.kkt_failed_regions},
+          {"sets_hash", hash},
           {"output", output.empty() ? nlohmann::json(nullptr) : nlohmann::json(output)}};
+  if (!info.regions_per_rank.empty()) {  // solved under mpirun
+    j["ranks"] = info.regions_per_rank.size();
+    j["regions_per_rank"] = info.regions_per_rank;
+    j["peak_rss_mb_per_rank"] = info.peak_rss_mb_per_rank;
+    j["exchanged_bytes"] = info.exchanged_bytes;
+    j["sent_bytes_per_level"] = info.sent_bytes_per_level;
+  }
+  return j;
 }
 
 nlohmann::json certificate_json(const std::string& law_name, std::size_t regions,

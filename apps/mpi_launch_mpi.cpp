@@ -1,0 +1,169 @@
+// The build with MPI: `plcbc solve` started by mpirun runs on MPI_COMM_WORLD's ranks.
+#include <mpi.h>
+
+#include <climits>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "apps/mpi_launch.h"
+#include "common/mpi_environment.h"
+
+namespace plcbc::cli {
+namespace {
+
+int as_count(std::size_t n) {
+  if (n > static_cast<std::size_t>(INT_MAX))
+    throw std::runtime_error("a message between ranks exceeds MPI's 2^31-element count");
+  return static_cast<int>(n);
+}
+
+// Displacements of consecutive blocks of the given counts.
+std::vector<int> offsets(const std::vector<int>& counts) {
+  std::vector<int> out(counts.size(), 0);
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    out[i] = as_count(at);
+    at += static_cast<std::size_t>(counts[i]);
+  }
+  as_count(at);
+  return out;
+}
+
+class MpiRankGroup final : public RankGroup {
+ public:
+  MpiRankGroup() {
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  std::uint64_t bytes_sent() const override { return sent_; }
+
+  std::vector<std::vector<std::uint64_t>> exchange(
+      const std::vector<std::vector<std::uint64_t>>& out) const override {
+    const std::size_t k = static_cast<std::size_t>(size_);
+    std::vector<int> send_counts(k), recv_counts(k);
+    std::vector<std::uint64_t> send;
+    for (std::size_t r = 0; r < k; ++r) {
+      send_counts[r] = as_count(out[r].size());
+      send.insert(send.end(), out[r].begin(), out[r].end());
+      if (static_cast<int>(r) != rank_) sent_ += out[r].size() * sizeof(std::uint64_t);
+    }
+    MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    const std::vector<int> send_at = offsets(send_counts), recv_at = offsets(recv_counts);
+    std::size_t total = 0;
+    for (int c : recv_counts) total += static_cast<std::size_t>(c);
+    std::vector<std::uint64_t> recv(total);
+    MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), MPI_UINT64_T, recv.data(),
+                  recv_counts.data(), recv_at.data(), MPI_UINT64_T, MPI_COMM_WORLD);
+    std::vector<std::vector<std::uint64_t>> in(k);
+    for (std::size_t r = 0; r < k; ++r) {
+      in[r].assign(recv.begin() + recv_at[r], recv.begin() + recv_at[r] + recv_counts[r]);
+    }
+    return in;
+  }
+
+  std::vector<std::uint64_t> sum(const std::vector<std::uint64_t>& v) const override {
+    std::vector<std::uint64_t> out(v.size());
+    MPI_Allreduce(v.data(), out.data(), as_count(v.size()), MPI_UINT64_T, MPI_SUM,
+                  MPI_COMM_WORLD);
+    return out;
+  }
+
+  std::vector<double> all_values(double v) const override {
+    std::vector<double> out(static_cast<std::size_t>(size_));
+    MPI_Allgather(&v, 1, MPI_DOUBLE, out.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
+    return out;
+  }
+
+  std::vector<std::string> gather(const std::string& mine) const override {
+    const int n = as_count(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(size_), 0);
+    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::vector<int> at;
+    std::string all;
+    if (rank_ == 0) {
+      at = offsets(counts);
+      all.resize(static_cast<std::size_t>(at.back()) + static_cast<std::size_t>(counts.back()));
+    } else {
+      sent_ += mine.size();
+    }
+    MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), counts.data(), at.data(), MPI_CHAR, 0,
+                MPI_COMM_WORLD);
+    std::vector<std::string> parts;
+    if (rank_ != 0) return parts;
+    for (std::size_t r = 0; r < counts.size(); ++r) {
+      parts.push_back(all.substr(static_cast<std::size_t>(at[r]), static_cast<std::size_t>(counts[r])));
+    }
+    return parts;
+  }
+
+  void broadcast(std::string& bytes) const override {
+    std::uint64_t n = bytes.size();
+    MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    bytes.resize(static_cast<std::size_t>(n));
+    MPI_Bcast(bytes.data(), as_count(bytes.size()), MPI_CHAR, 0, MPI_COMM_WORLD);
+    if (rank_ == 0) sent_ += bytes.size() * static_cast<std::size_t>(size_ - 1);
+  }
+
+ private:
+  int rank_ = 0, size_ = 1;
+  mutable std::uint64_t sent_ = 0;
+};
+
+std::unique_ptr<MpiRankGroup> g_group;
+
+}  // namespace
+
+MpiLaunch::MpiLaunch(int& argc, char**& argv) {
+  if (!started_by_mpirun()) return;
+  if (argc < 2 || std::strcmp(argv[1], "solve") != 0) {
+    if (launcher_rank() == 0) {
+      std::cerr << "error: under mpirun only 'plcbc solve' runs (on the ranks together); run '"
+                << (argc >= 2 ? argv[1] : "plcbc") << "' without mpirun\n";
+    }
+    refused_ = 2;
+    return;
+  }
+  int provided = 0;
+  // MPI is called from the main thread only; TBB's workers never call it.
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  initialised_ = true;
+  g_group = std::make_unique<MpiRankGroup>();
+  if (g_group->rank() != 0) {
+    // The others would repeat rank 0's messages (usage, bad input, status); a failure of their
+    // own they print to stderr directly.
+    std::cout.rdbuf(nullptr);
+    std::cerr.rdbuf(nullptr);
+  }
+}
+
+MpiLaunch::~MpiLaunch() {
+  if (!initialised_) return;
+  g_group.reset();
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+int MpiLaunch::finish(int status) {
+  if (!initialised_) return status;
+  int all = status;
+  MPI_Allreduce(&status, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  g_group.reset();
+  MPI_Finalize();
+  return all;
+}
+
+const RankGroup* rank_group() { return g_group.get(); }
+
+void abort_ranks(int status) {
+  if (g_group) MPI_Abort(MPI_COMM_WORLD, status);
+  std::exit(status);
+}
+
+}  // namespace plcbc::cli

@@ -1,0 +1,28 @@
+#pragma once
+#include <cstdlib>
+#include <functional>
+
+namespace plcbc {
+
+/// True if the environment says this process was started by mpirun or mpiexec: OpenMPI sets
+/// OMPI_COMM_WORLD_SIZE, PMIx launchers (OpenMPI 4 and 5, Slurm's srun --mpi=pmix) PMIX_RANK,
+/// MPICH's Hydra PMI_RANK. `getenv` is std::getenv, or a stand-in in the tests.
+inline bool started_by_mpirun(const std::function<const char*(const char*)>& getenv =
+                                  [](const char* name) { return std::getenv(name); }) {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"}) {
+    if (getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+/// This process's rank as the launcher set it (0 if it set none): which one of the ranks
+/// prints a message that all of them would.
+inline int launcher_rank(const std::function<const char*(const char*)>& getenv =
+                             [](const char* name) { return std::getenv(name); }) {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
+    if (const char* v = getenv(name)) return std::atoi(v);
+  }
+  return 0;
+}
+
+}  // namespace plcbc
