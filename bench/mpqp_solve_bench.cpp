@@ -8,8 +8,6 @@
 // best_cpu_s is the process CPU time of the best run (all threads): on a shared machine it is
 // the figure to compare with the one-core target (mass_spring_2m_n4: ~2,300 regions
 // in under 7 s).
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -20,30 +18,14 @@
 #include <vector>
 
 #include "bench/cpu_time.h"
+#include "common/peak_rss.h"
 #include "control/condense.h"
 #include "control/problem_yaml.h"
 #include "mpqp/mpqp_solver.h"
+#include "mpqp/sets_hash.h"
 
 namespace {
 double cpu_seconds() { return plcbc::bench::process_cpu_seconds(); }
-// FNV-1a over the regions' active sets (sorted by the solver), with a separator per region.
-std::uint64_t hash_of_sets(const plcbc::MpqpSolution& sol) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](std::uint64_t v) {
-    h ^= v;
-    h *= 1099511628211ull;
-  };
-  for (const plcbc::CriticalRegion& r : sol.regions) {
-    for (int i : r.active_set) mix(static_cast<std::uint64_t>(i) + 1);
-    mix(0);
-  }
-  return h;
-}
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in kB on Linux
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,7 +75,7 @@ int main(int argc, char** argv) {
         best_cpu = std::min(best_cpu, cpu_seconds() - cpu0);
         best = std::min(best, sol.info.solve_time_s);
         info = sol.info;
-        sets_hash = hash_of_sets(sol);
+        sets_hash = plcbc::sets_hash(sol.regions);
       }
       std::printf(
           "%s,%s,%d,%d,%d,%d,%d,%d,%s,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.6f,%.6f,%.1f,%016llx\n",
@@ -101,7 +83,7 @@ int main(int argc, char** argv) {
           qp.horizon, qp.n_vars(), qp.n_constraints(), info.threads,
           plcbc::to_string(info.status), info.n_regions, info.n_lps, info.n_ldps, info.n_explored,
           info.n_dependent, info.n_lower_dimensional, info.facets, info.facets_uncovered, best,
-          best_cpu, peak_rss_mb(), static_cast<unsigned long long>(sets_hash));
+          best_cpu, plcbc::peak_rss_mb(), static_cast<unsigned long long>(sets_hash));
       std::fflush(stdout);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: %s\n", path.c_str(), e.what());

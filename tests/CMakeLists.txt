@@ -31,6 +31,28 @@ foreach(folder common control mpqp pwa envs experiments cli)
   plcbc_add_test_folder(${folder})
 endforeach()
 plcbc_add_test(test_rl_config rl ${PLCBC_RL_CONFIG_TESTS})
+
+# plcbc under mpirun: with MPI, the solve on 2 and 3 ranks against one process (tests/mpi/);
+# without, the refusal (exit 2), when an mpirun is installed to try it with.
+if(PLCBC_WITH_MPI)
+  add_executable(serial_launch_probe mpi/serial_launch_probe.cpp
+                                     ${PROJECT_SOURCE_DIR}/apps/mpi_launch_serial.cpp)
+  target_include_directories(serial_launch_probe PRIVATE ${PROJECT_SOURCE_DIR}
+                                                         ${PROJECT_SOURCE_DIR}/src)
+  plcbc_add_test(test_mpi mpi ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_solve_test.cpp)
+  target_compile_definitions(test_mpi PRIVATE PLCBC_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                                              PLCBC_SERIAL_PROBE="$<TARGET_FILE:serial_launch_probe>")
+  add_dependencies(test_mpi serial_launch_probe)
+else()
+  find_program(PLCBC_MPIRUN NAMES mpirun mpiexec)
+  if(PLCBC_MPIRUN)
+    add_test(NAME mpi.refused_without_mpi
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/refused_under_mpirun.sh ${PLCBC_MPIRUN}
+                     $<TARGET_FILE:plcbc_cli> solve ${PROJECT_SOURCE_DIR}/configs/pendulum_n3.yaml
+                     -o ${CMAKE_CURRENT_BINARY_DIR}/refused_without_mpi.bin)
+    set_tests_properties(mpi.refused_without_mpi PROPERTIES LABELS mpi)
+  endif()
+endif()
 if(PLCBC_WITH_TORCH)
   foreach(folder clone rl)
     plcbc_add_test_folder(${folder})
