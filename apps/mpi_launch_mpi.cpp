@@ -42,9 +42,11 @@ class MpiRankGroup final : public RankGroup {
   int rank() const override { return rank_; }
   int size() const override { return size_; }
   std::uint64_t bytes_sent() const override { return sent_; }
+  double seconds_in_calls() const override { return seconds_; }
 
   std::vector<std::vector<std::uint64_t>> exchange(
       const std::vector<std::vector<std::uint64_t>>& out) const override {
+    const Timed timed(seconds_);
     const std::size_t k = static_cast<std::size_t>(size_);
     std::vector<int> send_counts(k), recv_counts(k);
     std::vector<std::uint64_t> send;
@@ -68,6 +70,7 @@ class MpiRankGroup final : public RankGroup {
   }
 
   std::vector<std::uint64_t> sum(const std::vector<std::uint64_t>& v) const override {
+    const Timed timed(seconds_);
     std::vector<std::uint64_t> out(v.size());
     MPI_Allreduce(v.data(), out.data(), as_count(v.size()), MPI_UINT64_T, MPI_SUM,
                   MPI_COMM_WORLD);
@@ -75,12 +78,14 @@ class MpiRankGroup final : public RankGroup {
   }
 
   std::vector<double> all_values(double v) const override {
+    const Timed timed(seconds_);
     std::vector<double> out(static_cast<std::size_t>(size_));
     MPI_Allgather(&v, 1, MPI_DOUBLE, out.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
     return out;
   }
 
   std::vector<std::string> gather(const std::string& mine) const override {
+    const Timed timed(seconds_);
     const int n = as_count(mine.size());
     std::vector<int> counts(static_cast<std::size_t>(size_), 0);
     MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -103,6 +108,7 @@ class MpiRankGroup final : public RankGroup {
   }
 
   void broadcast(std::string& bytes) const override {
+    const Timed timed(seconds_);
     std::uint64_t n = bytes.size();
     MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
     bytes.resize(static_cast<std::size_t>(n));
@@ -111,8 +117,20 @@ class MpiRankGroup final : public RankGroup {
   }
 
  private:
+  // Adds the time from its construction to its end to seconds_.
+  class Timed {
+   public:
+    explicit Timed(double& total) : total_(total), t0_(MPI_Wtime()) {}
+    ~Timed() { total_ += MPI_Wtime() - t0_; }
+
+   private:
+    double& total_;
+    double t0_;
+  };
+
   int rank_ = 0, size_ = 1;
   mutable std::uint64_t sent_ = 0;
+  mutable double seconds_ = 0.0;
 };
 
 std::unique_ptr<MpiRankGroup> g_group;

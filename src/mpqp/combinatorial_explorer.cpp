@@ -144,7 +144,10 @@ CombinatorialExplorer::CombinatorialExplorer(const ScaledMpqp& sp, const MpqpSet
 MpqpStatus CombinatorialExplorer::run(const std::vector<std::vector<int>>& starts) {
   std::vector<ActiveSetBits> level;
   for (const std::vector<int>& s : starts) visit(ActiveSetBits(sp_.n_rows(), s), level);
-  if (group_) exchange(level);
+  if (group_) {
+    explored_per_level.push_back(0);
+    exchange(level);
+  }
   std::sort(level.begin(), level.end());
   // With ranks, every decision to go on or stop is taken by all of them together.
   auto any_rank = [this](bool v) { return group_ ? group_->any(v) : v; };
@@ -185,6 +188,7 @@ MpqpStatus CombinatorialExplorer::run(const std::vector<std::vector<int>>& start
       }
     }
     if (group_) {
+      explored_per_level.push_back(level.size());
       exchange(next);
       // Over the limit: stop (no law is written; the regions are not truncated across ranks).
       if (group_->total(regions_.size()) > settings_.region_limit) return MpqpStatus::RegionLimit;

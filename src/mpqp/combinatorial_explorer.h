@@ -64,9 +64,10 @@ class CombinatorialExplorer {
   /// those this rank owns).
   const std::vector<std::vector<int>>& regions() const { return regions_; }
   std::size_t n_explored = 0, n_ldps = 0, n_dependent = 0, n_empty = 0, n_redirected = 0;
-  /// With a RankGroup: the bytes of active sets this rank sent to others, per level (each
-  /// run() appends its levels).
-  std::vector<std::uint64_t> sent_bytes_per_level;
+  /// With a RankGroup, per exchange (the starting sets', then one after each level; each run()
+  /// appends its own): the bytes of active sets this rank sent to others, and the candidates
+  /// of the level it classified before (0 for the starting sets).
+  std::vector<std::uint64_t> sent_bytes_per_level, explored_per_level;
 
  private:
   void visit(const ActiveSetBits& b, std::vector<ActiveSetBits>& queue);

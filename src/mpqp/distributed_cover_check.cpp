@@ -109,6 +109,9 @@ std::vector<char> holds_on_ranks(const ScaledMpqp& sp, const std::vector<HoldsQu
   return out;
 }
 
+// Regions checked per round of questions (about 25 facets each, a few hundred bytes a facet).
+constexpr std::size_t kRegionsPerBatch = 4096;
+
 // Where one facet's check stands.
 struct FacetState {
   std::size_t region;
@@ -121,13 +124,16 @@ struct FacetState {
 
 }  // namespace
 
-std::vector<std::vector<FacetReport>> check_facets_on_ranks(
-    const ScaledMpqp& sp, const std::vector<ThetaRegion>& regions, const RegionIndex& index,
-    const RankGroup& group, tbb::task_arena& arena) {
-  std::vector<std::vector<FacetReport>> reports(regions.size());
+namespace {
+
+// The check of regions [first, last) into reports (collective: every rank calls it as often).
+void check_batch(const ScaledMpqp& sp, const std::vector<ThetaRegion>& regions,
+                 const RegionIndex& index, const RankGroup& group, tbb::task_arena& arena,
+                 std::size_t first, std::size_t last,
+                 std::vector<std::vector<FacetReport>>& reports) {
   std::vector<FacetState> open;  // the facets that are neither box rows nor end at the box
   std::vector<HoldsQuery> guesses;
-  for (std::size_t r = 0; r < regions.size(); ++r) {
+  for (std::size_t r = first; r < last; ++r) {
     const ThetaRegion& reg = regions[r];
     reports[r].resize(static_cast<std::size_t>(reg.A.rows()));
     for (Eigen::Index f = 0; f < reg.A.rows(); ++f) {
@@ -217,6 +223,25 @@ std::vector<std::vector<FacetReport>> check_facets_on_ranks(
     reports[s.region][static_cast<std::size_t>(s.facet)].kind =
         s.at_p == QpAt::Failure && s.at_near != QpAt::Optimal ? FacetCover::QpFailed
                                                                : FacetCover::Uncovered;
+  }
+}
+
+}  // namespace
+
+std::vector<std::vector<FacetReport>> check_facets_on_ranks(
+    const ScaledMpqp& sp, const std::vector<ThetaRegion>& regions, const RegionIndex& index,
+    const RankGroup& group, tbb::task_arena& arena) {
+  std::vector<std::vector<FacetReport>> reports(regions.size());
+  // In batches of regions, so that the facets' points and questions in flight stay bounded;
+  // every rank takes as many batches as the rank with the most regions.
+  double most = 0;
+  for (double n : group.all_values(static_cast<double>(regions.size()))) most = std::max(most, n);
+  const std::size_t batches =
+      (static_cast<std::size_t>(most) + kRegionsPerBatch - 1) / kRegionsPerBatch;
+  for (std::size_t b = 0; b < batches; ++b) {
+    const std::size_t first = std::min(regions.size(), b * kRegionsPerBatch);
+    const std::size_t last = std::min(regions.size(), first + kRegionsPerBatch);
+    check_batch(sp, regions, index, group, arena, first, last, reports);
   }
   return reports;
 }

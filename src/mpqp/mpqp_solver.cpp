@@ -528,6 +528,7 @@ MpqpStatus solve_combinatorial(const ScaledMpqp& sp, const MpqpSettings& setting
   if (group) {
     sum_counts(*group, info);
     info.sent_bytes_per_level = group->sum(explorer.sent_bytes_per_level);
+    info.explored_per_level = group->sum(explorer.explored_per_level);
   }
   if (status == MpqpStatus::Solved && info.facets_uncovered > 0) status = MpqpStatus::Incomplete;
   return status;
@@ -566,6 +567,7 @@ void gather_law(const RankGroup& group, MpqpSolution& sol) {
   std::memcpy(&info.sets_hash, hash.data(), sizeof info.sets_hash);
   info.exchanged_bytes = group.total(group.bytes_sent());
   info.peak_rss_mb_per_rank = group.all_values(peak_rss_mb());
+  info.mpi_seconds_per_rank = group.all_values(group.seconds_in_calls());
 }
 
 }  // namespace

@@ -94,8 +94,11 @@ struct MpqpInfo {
   int ranks = 1;
   std::vector<std::size_t> regions_per_rank;       // the regions each rank built; sum n_regions
   std::vector<double> peak_rss_mb_per_rank;        // each rank's peak memory at the end
-  std::vector<std::uint64_t> sent_bytes_per_level; // active sets exchanged, all ranks together
+  /// Per exchange of the explorer (the starting sets', then one after each level), all ranks
+  /// together: the bytes of active sets sent, and the candidates classified before it.
+  std::vector<std::uint64_t> sent_bytes_per_level, explored_per_level;
   std::uint64_t exchanged_bytes = 0;  // everything exchanged (sets, facet checks), all ranks
+  std::vector<double> mpi_seconds_per_rank;  // in the ranks' calls: data moved, waiting
 };
 
 struct MpqpSolution {

@@ -19,8 +19,11 @@ class RankGroup {
   /// Sends out[j] to rank j (out.size() == size()); returns what each rank sent here, by rank.
   virtual std::vector<std::vector<std::uint64_t>> exchange(
       const std::vector<std::vector<std::uint64_t>>& out) const = 0;
-  /// The bytes this rank has sent through exchange() so far.
+  /// The bytes this rank has sent to the others so far.
   virtual std::uint64_t bytes_sent() const = 0;
+  /// The seconds this rank has spent in these calls so far: moving the data and waiting for
+  /// the slowest rank to reach the call.
+  virtual double seconds_in_calls() const = 0;
   /// Element-wise sum over the ranks, on every rank.
   virtual std::vector<std::uint64_t> sum(const std::vector<std::uint64_t>& v) const = 0;
   /// Every rank's value, by rank, on every rank.

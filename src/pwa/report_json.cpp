@@ -68,7 +68,9 @@ nlohmann::json solve_info_json(const std::string& name, const MpqpInfo& info,
     j["regions_per_rank"] = info.regions_per_rank;
     j["peak_rss_mb_per_rank"] = info.peak_rss_mb_per_rank;
     j["exchanged_bytes"] = info.exchanged_bytes;
+    j["mpi_seconds_per_rank"] = info.mpi_seconds_per_rank;
     j["sent_bytes_per_level"] = info.sent_bytes_per_level;
+    j["explored_per_level"] = info.explored_per_level;
   }
   return j;
 }
