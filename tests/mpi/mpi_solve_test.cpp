@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "pwa/law_io.h"
 
@@ -64,11 +65,12 @@ TEST_P(MpiSolve, SameRegionSetAndLawAsOneProcessOnTwoAndThreeRanks) {
   ASSERT_EQ(j1["status"], "solved");
   ASSERT_EQ(jc["sets_hash"], j1["sets_hash"]);
   const plcbc::PwaLaw reference = plcbc::load_law(path("comb.bin"));
-  for (int ranks : {2, 3}) {
-    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+  // 2 and 3 ranks of one thread each, and 2 ranks of 2 threads.
+  for (const auto& [ranks, threads] : {std::pair{2, 1}, std::pair{3, 1}, std::pair{2, 2}}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads");
     const std::string law = path("ranks" + std::to_string(ranks) + ".bin");
     const Outcome r = run(mpirun(ranks) + PLCBC_BINARY + " solve " + problem + " -o " + law +
-                      " --json --threads 1 2>/dev/null");
+                          " --json --threads " + std::to_string(threads) + " 2>/dev/null");
     ASSERT_EQ(r.status, 0) << r.out;
     // Printed once, by rank 0: one JSON object.
     const nlohmann::json j = nlohmann::json::parse(r.out);
