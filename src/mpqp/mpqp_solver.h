@@ -86,6 +86,10 @@ struct MpqpInfo {
   /// region): below tol::kFineRegionRadius the law is certified before it counts as solved
   /// (confirm_fine_law, pwa/pwa_law.h).
   double min_normalised_radius = std::numeric_limits<double>::infinity();
+  /// The largest right-hand side of a unit constraint row over the normalised box
+  /// (ScaledMpqp::max_rhs): above tol::kLargeRowRhs the solver's absolute tolerances are near
+  /// its round-off, and the law is certified the same way.
+  double max_normalised_rhs = 0.0;
   /// Regions that failed that certificate (0 if it did not run); > 0 makes the law Incomplete.
   std::size_t kkt_failed_regions = 0;
   /// FNV-1a of the sorted active sets (mpqp/sets_hash.h): equal for equal region sets.
@@ -110,6 +114,8 @@ struct MpqpSolution {
 
 /// Finds every full-dimensional critical region of `qp` inside its parameter box by exploring
 /// neighbouring active sets. The region set and order are identical for any thread count.
+/// This is the solver alone: a law's callers use solve_law (pwa/pwa_law.h), which also
+/// KKT-certifies a Solved law finer than the solver resolves before it counts as solved.
 MpqpSolution solve_mpqp(const MpQp& qp, const MpqpSettings& settings = {});
 
 }  // namespace plcbc

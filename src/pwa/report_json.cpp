@@ -1,5 +1,6 @@
 #include "pwa/report_json.h"
 
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -8,6 +9,11 @@
 namespace plcbc {
 
 namespace {
+
+/// JSON has no infinity: a value that is not finite (no region) is null.
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json states_json(const std::vector<Eigen::VectorXd>& xs) {
   nlohmann::json out = nlohmann::json::array();
@@ -61,6 +67,8 @@ nlohmann::json solve_info_json(const std::string& name, const MpqpInfo& info,
             {"uncovered", info.facets_uncovered},
             {"qp_failed", info.facets_qp_failed}}},
           {"kkt_failed_regions", info.kkt_failed_regions},
+          {"min_normalised_radius", finite_or_null(info.min_normalised_radius)},
+          {"max_normalised_rhs", info.max_normalised_rhs},
           {"sets_hash", hash},
           {"output", output.empty() ? nlohmann::json(nullptr) : nlohmann::json(output)}};
   if (!info.regions_per_rank.empty()) {  // solved under mpirun
