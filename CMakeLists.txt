@@ -14,7 +14,7 @@ option(PLCBC_BUILD_BENCH "Build the benchmarks of bench/ (each prints its figure
 option(PLCBC_BUILD_PYTHON "Build the Python package (python/; needs python3-pybind11)" ON)
 # Off: `plcbc` has no MPI and refuses to run under mpirun (exit 2). On: `mpirun -np K plcbc
 # solve` splits the explicit solve over K ranks (docs/mpqp.md); not under mpirun, the same program
-# as without. scripts/setup.sh turns it on when OpenMPI is installed.
+# as without. scripts/setup.sh installs OpenMPI and turns it on.
 option(PLCBC_WITH_MPI "Build plcbc solve to run on MPI ranks (needs an MPI: libopenmpi-dev)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
