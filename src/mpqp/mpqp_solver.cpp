@@ -326,9 +326,9 @@ class Explorer {
     return MpqpStatus::Solved;
   }
 
-  // Checks every facet not yet known to be crossed: the region its link names must hold the
-  // step-out point p and touch the facet at its point q (a region thinner than the step, met
-  // in neither way, leaves q outside). A facet that fails is probed once more just across q
+  // Checks every facet not yet known to be crossed: regions of the law must cover the segment
+  // from its point q to its step-out point p (segment_covered; a region thinner than the step,
+  // met in no way, leaves a gap at q). A facet that fails is probed once more just across q
   // (q + tol::kMinFacetStep a_f): the set optimal there, if new, is returned for exploration;
   // the facet counts as crossed when that set's region holds the probe point.
   std::vector<int> repair() {
@@ -339,7 +339,7 @@ class Explorer {
         if (link < 0 || crossed_[r][f]) continue;
         const ThetaRegion& reg = regions_[r];
         const Eigen::VectorXd& q = reg.facet_points[f];
-        if (holds(link, step_out_point(reg, static_cast<int>(f), sp_.tol)) && holds(link, q)) {
+        if (segment_covered(r, f, next)) {
           crossed_[r][f] = 1;
           continue;
         }
@@ -367,6 +367,62 @@ class Explorer {
     }
     std::sort(next.begin(), next.end(), [&](int a, int b) { return sets_[a] < sets_[b]; });
     return next;
+  }
+
+  // True if regions of the law cover the segment from the point q of facet f of region r to
+  // its step-out point p: the region of its link (the set optimal at p) alone, or with the
+  // textbook neighbour's (the region's set with the facet's row dropped or added), or with
+  // those of the QP's sets in the gaps left between (fill_segment): a facet shared by two or
+  // more regions across, the first thinner than the step at q. A set met in a gap that is not
+  // yet known is queued into `next` (when thin regions are searched for) and the facet is
+  // checked again after its exploration.
+  bool segment_covered(std::size_t r, std::size_t f, std::vector<int>& next) {
+    const ThetaRegion& reg = regions_[r];
+    const Eigen::VectorXd& q = reg.facet_points[f];
+    const Eigen::VectorXd p = step_out_point(reg, static_cast<int>(f), sp_.tol);
+    std::vector<SegmentPart> parts;
+    add_part(links_[r][f], q, p, parts);
+    if (covers_segment(parts)) return true;
+    ActiveSet guess = reg.active;
+    const RowTag tag = reg.tags[f];
+    if (tag.kind == RowKind::Dual) {
+      guess.erase(std::find(guess.begin(), guess.end(), tag.index));
+    } else {
+      guess.insert(std::upper_bound(guess.begin(), guess.end(), tag.index), tag.index);
+    }
+    if (const auto it = ids_.find(guess); it != ids_.end()) add_part(it->second, q, p, parts);
+    if (covers_segment(parts)) return true;
+    const SegmentPartOf part_of = [&](const ActiveSet& set) -> std::optional<SegmentPart> {
+      int id = -1;
+      if (settings_.search_thin_regions) {
+        id = intern(set, next);
+      } else if (const auto it = ids_.find(set); it != ids_.end()) {
+        id = it->second;
+      }
+      std::vector<SegmentPart> one;
+      if (id >= 0) add_part(id, q, p, one);
+      if (one.empty()) return std::nullopt;
+      return one.front();
+    };
+    return fill_segment(sp_, q, p, parts, part_of);
+  }
+
+  // Appends the part of the segment [q, p] in the region that set `id` names (following
+  // redirects), if it names one.
+  void add_part(int id, const Eigen::VectorXd& q, const Eigen::VectorXd& p,
+                std::vector<SegmentPart>& parts) const {
+    for (std::size_t hops = 0; hops <= outcomes_.size(); ++hops) {
+      const Outcome& o = outcomes_[static_cast<std::size_t>(id)];
+      if (o.status == BuildStatus::Redirect) {
+        id = o.redirect;
+        continue;
+      }
+      if (o.status == BuildStatus::Ok) {
+        parts.push_back(
+            segment_part(regions_[static_cast<std::size_t>(o.region)], q, p, sp_.tol.containment));
+      }
+      return;
+    }
   }
 
   // True if the region that set `id` names (following redirects) holds x.

@@ -51,6 +51,52 @@ Eigen::VectorXd step_out_point(const ThetaRegion& reg, int f, const MpqpToleranc
   return q + eps * reg.A.row(f).transpose();
 }
 
+SegmentPart segment_part(const ThetaRegion& region, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd& p, double containment) {
+  const Eigen::VectorXd at_q = region.A * q - region.b;
+  const Eigen::VectorXd rate = region.A * (p - q);  // row values at t: at_q + t rate
+  SegmentPart part{0.0, 1.0};
+  for (Eigen::Index i = 0; i < at_q.size(); ++i) {
+    const double room = containment - at_q[i];  // t rate_i <= room
+    if (rate[i] > 0.0) {
+      part.hi = std::min(part.hi, room / rate[i]);
+    } else if (rate[i] < 0.0) {
+      part.lo = std::max(part.lo, room / rate[i]);
+    } else if (room < 0.0) {
+      return SegmentPart{};
+    }
+  }
+  return part;
+}
+
+std::optional<std::pair<double, double>> first_gap(std::vector<SegmentPart> parts) {
+  std::sort(parts.begin(), parts.end(),
+            [](const SegmentPart& a, const SegmentPart& b) { return a.lo < b.lo; });
+  double reached = 0.0;  // [0, reached] is covered (once a part starts at 0)
+  for (const SegmentPart& s : parts) {
+    if (s.lo > s.hi) continue;
+    if (s.lo > reached) return std::make_pair(reached, s.lo);
+    reached = std::max(reached, s.hi);
+    if (reached >= 1.0) return std::nullopt;
+  }
+  return std::make_pair(reached, 1.0);
+}
+
+bool fill_segment(const ScaledMpqp& sp, const Eigen::VectorXd& q, const Eigen::VectorXd& p,
+                  std::vector<SegmentPart>& parts, const SegmentPartOf& part_of) {
+  for (int k = 0; k < kSegmentProbes; ++k) {
+    const auto gap = first_gap(parts);
+    if (!gap) return true;
+    const double t = 0.5 * (gap->first + gap->second);
+    std::vector<int> set;
+    if (active_set_at(sp, q + t * (p - q), set) != QpAt::Optimal) return false;
+    const std::optional<SegmentPart> part = part_of(set);
+    if (!part || part->lo > t || part->hi < t) return false;
+    parts.push_back(*part);
+  }
+  return covers_segment(parts);
+}
+
 std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion& reg,
                                         const ActiveMaps* own) {
   const Eigen::Index nf = reg.A.rows();

@@ -1,5 +1,8 @@
 #pragma once
 #include <Eigen/Dense>
+#include <functional>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "mpqp/region_builder.h"
@@ -28,6 +31,33 @@ struct FacetCrossing {
 /// p = q + eps * a_f for facet f with its relative-interior point q: eps = t.facet_step,
 /// capped at half of q's slack to the other facets, at least t.min_facet_step.
 Eigen::VectorXd step_out_point(const ThetaRegion& region, int facet, const MpqpTolerances& t);
+
+/// The part of the segment from q to p inside {theta : A theta <= b + containment}, as the
+/// interval of t in [0, 1] with q + t (p - q) in it (lo > hi: none).
+struct SegmentPart {
+  double lo = 1.0, hi = 0.0;
+};
+SegmentPart segment_part(const ThetaRegion& region, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd& p, double containment);
+/// The first stretch of the segment [0, 1] that no part covers, as (from, to); none if the
+/// parts cover it all. Each part is widened by the containment tolerance, so two regions that
+/// meet on the segment overlap there: a gap is a stretch outside every region.
+std::optional<std::pair<double, double>> first_gap(std::vector<SegmentPart> parts);
+inline bool covers_segment(const std::vector<SegmentPart>& parts) { return !first_gap(parts); }
+
+/// The part of the segment in the region of the law that an active set names; none if it
+/// names no region of the law.
+using SegmentPartOf = std::function<std::optional<SegmentPart>(const std::vector<int>& set)>;
+/// Fills the gaps of `parts` (on the segment from q to p) with the regions of the law that the
+/// QP's optimal sets name at the gaps' midpoints, one gap after another, at most
+/// kSegmentProbes QPs. True if the segment ends covered; false when a midpoint's set names no
+/// region of the law (part_of sees that set), that region misses the midpoint, or the QP
+/// there fails.
+bool fill_segment(const ScaledMpqp& sp, const Eigen::VectorXd& q, const Eigen::VectorXd& p,
+                  std::vector<SegmentPart>& parts, const SegmentPartOf& part_of);
+/// A segment from a facet point to its step-out point (1e-6) crosses few regions: at most 3 on
+/// the random general mpQPs of the tests (a facet shared by 3 regions across).
+inline constexpr int kSegmentProbes = 8;
 
 /// One crossing per row of region.A. For a non-box facet the neighbour is the optimal active
 /// set at p: the textbook guess if its KKT conditions hold there, otherwise the QP's (solve_qp)

@@ -7,13 +7,15 @@
 #include <string>
 
 #include "brute_force_oracle.h"
+#include "common/tolerances.h"
 #include "control/condense.h"
 #include "control/problem_yaml.h"
 #include "cross_check.h"
-#include "shared_facet_problem.h"
 #include "mpqp/mpqp_solver.h"
+#include "mpqp/neighbours.h"
 #include "mpqp/polytope.h"
 #include "sampling_check.h"
+#include "shared_facet_problem.h"
 
 namespace plcbc {
 namespace {
@@ -115,6 +117,36 @@ TEST(MpqpCompleteness, SolverTolerancesAreSettings) {
   const MpqpSolution small_step = testing::solve_cross_checked(qp, s);
   EXPECT_EQ(small_step.info.status, MpqpStatus::Solved);
   EXPECT_EQ(small_step.regions.size(), 3u);
+}
+
+TEST(MpqpCompleteness, SegmentAcrossAFacetIsCoveredOnlyWithoutAGap) {
+  // The facet rule's segment from q = 0 to p = 1e-6 (the facet step) in one parameter, against
+  // intervals [lo, hi] of theta as regions. Each region is widened by the containment
+  // tolerance (1e-9), so two regions that meet overlap and a gap must be wider than 2e-9.
+  auto interval = [](double lo, double hi) {
+    ThetaRegion t;
+    t.A = (Eigen::MatrixXd(2, 1) << 1, -1).finished();
+    t.b = Eigen::Vector2d(hi, -lo);
+    return t;
+  };
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(1), p = Eigen::VectorXd::Constant(1, 1e-6);
+  const double c = tol::kContainment;
+  auto covered = [&](std::initializer_list<std::pair<double, double>> regions) {
+    std::vector<SegmentPart> parts;
+    for (const auto& [lo, hi] : regions) parts.push_back(segment_part(interval(lo, hi), q, p, c));
+    return covers_segment(parts);
+  };
+  EXPECT_TRUE(covered({{0.0, 1.0}}));                        // one region holds q and p
+  EXPECT_TRUE(covered({{0.5e-6, 1.0}, {-1.0, 0.5e-6}}));     // two meet between (any order)
+  EXPECT_TRUE(covered({{0.0, 5e-9}, {5e-9 + 1e-9, 1.0}}));   // a gap of round-off
+  EXPECT_FALSE(covered({{0.0, 5e-9}, {5e-9 + 1e-8, 1.0}}));  // a gap of 1e-8
+  EXPECT_FALSE(covered({{0.0, 0.5e-6}}));                    // p outside
+  EXPECT_FALSE(covered({{1e-8, 1.0}}));                      // q outside
+  EXPECT_FALSE(covered({{0.0, 0.2e-6}, {0.3e-6, 0.6e-6}, {0.5e-6, 1.0}}));
+  EXPECT_TRUE(covered({{0.0, 0.3e-6}, {0.3e-6, 0.6e-6}, {0.5e-6, 1.0}}));
+  EXPECT_FALSE(covered({}));
+  EXPECT_FALSE(segment_part(interval(2e-6, 3e-6), q, p, c).lo <=
+               segment_part(interval(2e-6, 3e-6), q, p, c).hi);  // misses the segment
 }
 
 // Regions of the law as a set of active sets.
