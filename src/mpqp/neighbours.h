@@ -55,8 +55,9 @@ using SegmentPartOf = std::function<std::optional<SegmentPart>(const std::vector
 /// there fails.
 bool fill_segment(const ScaledMpqp& sp, const Eigen::VectorXd& q, const Eigen::VectorXd& p,
                   std::vector<SegmentPart>& parts, const SegmentPartOf& part_of);
-/// A segment from a facet point to its step-out point (1e-6) crosses few regions: at most 3 on
-/// the random general mpQPs of the tests (a facet shared by 3 regions across).
+/// A segment from a facet point to its step-out point (1e-6) crosses few regions: a facet of
+/// random_problem(1, 10, 30, 4, 1.0) (tests/mpqp/general_mpqp_random_test.cpp) has 3 on it,
+/// the most met; the cap only bounds the QPs spent on a facet that is not covered.
 inline constexpr int kSegmentProbes = 8;
 
 /// One crossing per row of region.A. For a non-box facet the neighbour is the optimal active
