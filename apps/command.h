@@ -32,6 +32,7 @@ inline constexpr LearnCommand kLearnCommands[] = {
     {"verify-clone", "Check a cloned network against its law at sampled states (exit 1 if not)"},
     {"train", "Train a policy with RL and log DIR/progress.csv"},
     {"bench", "Speed measurements (bench rl: RL updates per second)"},
+    {"deploy", "Write a finished PLCBC run's evaluation policy as a C99 header"},
 };
 /// The description of learning command `name` (which must be in kLearnCommands).
 const char* learn_description(const std::string& name);

@@ -58,6 +58,9 @@ class Agent {
   virtual int64_t updates() const = 0;
   virtual void save(torch::serialize::OutputArchive& ar) const = 0;
   virtual void load(torch::serialize::InputArchive& ar) = 0;
+  /// The off-policy learner behind act() (ddpg, td3, sp-ddpg, plcbc), else nullptr: what
+  /// `plcbc deploy` reads the trained actor from.
+  virtual OffPolicy* off_policy() { return nullptr; }
 
  protected:
   /// The policy's own deterministic env action (before the filter).

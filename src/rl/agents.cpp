@@ -100,6 +100,7 @@ class OffPolicyAgent : public Agent {
   int64_t updates() const override { return a_.critic_updates; }
   void save(torch::serialize::OutputArchive& ar) const override { rl::save(ar, a_); }
   void load(torch::serialize::InputArchive& ar) override { rl::load(ar, a_); }
+  OffPolicy* off_policy() override { return &a_; }
 
  protected:
   Eigen::VectorXd policy_action(const Env& env, const Eigen::VectorXd& obs) override {

@@ -68,8 +68,8 @@ struct Checkpoint {
   std::vector<ProgressRow> rows;
 };
 
-/// What makes a run the run it is besides its config: compared on --resume (DIR/run.yaml) and
-/// stored in each checkpoint.
+}  // namespace
+
 std::string run_identity(const Env& env, const TrainOptions& opts,
                          const std::optional<PwaLaw>& law) {
   std::ostringstream s;
@@ -83,8 +83,6 @@ std::string run_identity(const Env& env, const TrainOptions& opts,
   return s.str();
 }
 
-/// Throws InputError naming the first field where `stored` (the text of `stored_origin`)
-/// and `now` differ.
 void require_same(const std::string& stored, const std::string& now,
                   const std::string& stored_origin, const std::string& now_what) {
   const FieldDifference d = first_difference(stored, now);
@@ -93,6 +91,8 @@ void require_same(const std::string& stored, const std::string& now,
                      " in the run, but " + d.second + " from " + now_what +
                      " (resume with the options and config the run was started with)");
 }
+
+namespace {
 
 void save_checkpoint(const std::string& path, const Agent& agent, const Checkpoint& c,
                      const std::string& config, const std::string& identity) {
@@ -151,6 +151,11 @@ Checkpoint load_checkpoint(const std::string& path, Agent& agent, const std::str
 }
 
 }  // namespace
+
+int64_t load_run_checkpoint(const std::string& path, Agent& agent, const std::string& config,
+                            const std::string& identity) {
+  return load_checkpoint(path, agent, config, identity).episode;
+}
 
 TrainResult run_training(const Env& env, const TrainOptions& opts) {
   if (opts.episodes < 0) throw InputError("--episodes must be >= 0");

@@ -66,4 +66,21 @@ struct EvalResult {
 /// The checkpoint path of a run directory.
 std::string checkpoint_path(const std::string& out_dir);
 
+/// What makes a run the run it is besides its config (the text of DIR/run.yaml): compared on
+/// --resume and stored in each checkpoint.
+std::string run_identity(const Env& env, const TrainOptions& opts,
+                         const std::optional<PwaLaw>& law);
+
+/// Throws InputError naming the first field where `stored` (the text of `stored_origin`)
+/// and `now` differ.
+void require_same(const std::string& stored, const std::string& now,
+                  const std::string& stored_origin, const std::string& now_what);
+
+class Agent;
+/// Loads the checkpoint at `path` into `agent` after the checks --resume makes (checksum, its
+/// config and run record against `config` and `identity`, its counters against its progress
+/// rows); returns its episode count. InputError naming the file otherwise.
+int64_t load_run_checkpoint(const std::string& path, Agent& agent, const std::string& config,
+                            const std::string& identity);
+
 }  // namespace plcbc::rl

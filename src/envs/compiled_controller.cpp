@@ -1,0 +1,129 @@
+#include "envs/compiled_controller.h"
+
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <vector>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace plcbc {
+
+namespace {
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// Runs argv (argv[0] looked up in PATH) with stderr into `log`; its exit status, or -1.
+int run_program(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_adddup2(&fa, 2, 1);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string first_lines(const std::string& text, int n) {
+  std::istringstream in(text);
+  std::string line, out;
+  for (int i = 0; i < n && std::getline(in, line); ++i) out += "\n  " + line;
+  return out;
+}
+
+}  // namespace
+
+CompiledController::CompiledController(const std::string& header) {
+  const std::string text = read_file(header);
+  std::smatch m;
+  static const std::regex control_re(
+      R"(static inline int ([A-Za-z_][A-Za-z0-9_]*)_control\(const double \*obs, double \*u\))");
+  if (!std::regex_search(text, m, control_re))
+    throw InputError(header + ": not a plcbc deploy header (no PREFIX_control(const double "
+                     "*obs, double *u))");
+  prefix_ = m[1];
+  std::string tmpl = (fs::temp_directory_path() / "plcbc_header_XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) throw std::runtime_error("rollout: cannot create a temp directory");
+  dir_ = tmpl;
+  const std::string P = prefix_, U = upper(prefix_);
+  const fs::path wrapper = fs::path(dir_) / "controller.c", so = fs::path(dir_) / "controller.so",
+                 log = fs::path(dir_) / "cc.log";
+  {
+    std::ofstream w(wrapper);
+    w << "#include \"" << fs::absolute(header).string() << "\"\n"
+      << "int plcbc_deployed_control(const double *obs, double *u);\n"
+      << "int plcbc_deployed_control_state(const double *obs, const double *x, double *u);\n"
+      << "int plcbc_deployed_dims(int which);\n"
+      << "int plcbc_deployed_control(const double *obs, double *u) { return " << P
+      << "_control(obs, u); }\n"
+      << "int plcbc_deployed_control_state(const double *obs, const double *x, double *u) {\n"
+      << "  return " << P << "_control_state(obs, x, u);\n}\n"
+      << "int plcbc_deployed_dims(int which) {\n"
+      << "  return which == 0 ? " << U << "_OBS_DIM : which == 1 ? " << U << "_X_DIM : which == 2 ? "
+      << U << "_U_DIM : " << U << "_RUN_FILTER && !" << U << "_HAS_FILTER;\n}\n";
+  }
+  const int rc = run_program({"cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-fPIC",
+                              "-shared", "-o", so.string(), wrapper.string(), "-lm"},
+                             log.string());
+  if (rc != 0) {
+    const std::string why = fs::exists(log) ? read_file(log.string()) : "";
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+    throw InputError(header + ": does not compile with cc -std=c99 -O2 -Wall -Wextra -Werror" +
+                     (rc < 0 ? std::string(" (cannot run cc)") : first_lines(why, 6)));
+  }
+  handle_ = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle_) {
+    const std::string why = dlerror();
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+    throw std::runtime_error("rollout: dlopen of the compiled header failed: " + why);
+  }
+  control_ = reinterpret_cast<int (*)(const double*, double*)>(
+      dlsym(handle_, "plcbc_deployed_control"));
+  control_state_ = reinterpret_cast<int (*)(const double*, const double*, double*)>(
+      dlsym(handle_, "plcbc_deployed_control_state"));
+  auto dims = reinterpret_cast<int (*)(int)>(dlsym(handle_, "plcbc_deployed_dims"));
+  if (!control_ || !control_state_ || !dims) {
+    dlclose(handle_);
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+    throw std::logic_error("rollout: the compiled wrapper lacks its entry points");
+  }
+  obs_dim_ = dims(0);
+  x_dim_ = dims(1);
+  u_dim_ = dims(2);
+  filter_missing_ = dims(3) != 0;
+}
+
+CompiledController::~CompiledController() {
+  if (handle_) dlclose(handle_);
+  std::error_code ec;
+  if (!dir_.empty()) fs::remove_all(dir_, ec);
+}
+
+}  // namespace plcbc
