@@ -1,9 +1,13 @@
 // plcbc rollout --env pendulum|quadcopter|traffic
-//   [--init "x1,x2,..."] (--actions FILE | --policy mpc|zero [--law LAW.json | --problem P.yaml])
+//   [--init "x1,x2,..."] (--actions FILE | --policy mpc|zero [--law LAW.json | --problem P.yaml]
+//                         | --policy header:CONTROLLER.h | --policy run:RUN_DIR)
 //   [--seed S] [--steps N] [--mass-error EPS] [--demand-noise SIGMA] [--out TRAJ.csv] [--json]
 // plcbc rollout --env NAME --write-problem FILE   (the env's MPC problem as a YAML file)
+// (--policy run:DIR runs in plcbc-learn: apps/learn/cmd_rollout_run.cpp.)
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "apps/cli_limits.h"
 #include "apps/command.h"
@@ -11,11 +15,34 @@
 #include "common/errors.h"
 #include "common/output_path.h"
 #include "control/problem_yaml.h"
+#include "envs/compiled_controller.h"
 #include "envs/make_env.h"
 #include "envs/problem_yaml_export.h"
 #include "envs/rollout.h"
 
 namespace {
+
+constexpr const char* kHeader = "header:";
+
+/// The `plcbc deploy` header compiled and loaded, as an env policy: its PREFIX_control_state on
+/// the env's observation and MPC state (what the trainer's policy reads), or with
+/// `from_observation` its PREFIX_control on the observation alone.
+plcbc::StepPolicy header_policy(const plcbc::CompiledController& c, const plcbc::Env& env,
+                                bool from_observation, const std::string& header) {
+  if (c.obs_dim() != env.observation_low().size() || c.x_dim() != env.mpc_parameter().size() ||
+      c.u_dim() != env.mpc_problem().nu())
+    throw plcbc::InputError(header + ": its sizes (obs " + std::to_string(c.obs_dim()) + ", x " +
+                            std::to_string(c.x_dim()) + ", u " + std::to_string(c.u_dim()) +
+                            ") are not the " + env.name() + " env's");
+  return [&c, from_observation](const plcbc::Env& e, const Eigen::VectorXd& obs) {
+    const Eigen::VectorXd x = e.mpc_parameter();
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(c.u_dim());
+    const int r = from_observation ? c.control(obs.data(), u.data())
+                                   : c.control_state(obs.data(), x.data(), u.data());
+    if (r < 0) throw std::runtime_error("rollout: the header returned -1 at a finite state");
+    return e.action_from_mpc(u);
+  };
+}
 
 struct RolloutArgs {
   std::string env, init, actions, policy, law, problem, out, write_problem;
@@ -45,17 +72,31 @@ void run_rollout(const RolloutArgs& a) {
   if (a.actions.empty() == a.policy.empty()) {
     throw plcbc::InputError("rollout: give exactly one of --actions FILE or --policy mpc|zero");
   }
+  const bool header = a.policy.rfind(kHeader, 0) == 0;
+  if (a.policy != "mpc" && a.policy != "zero" && !header && !a.policy.empty())
+    throw plcbc::InputError("rollout: unknown --policy '" + a.policy +
+                            "' (mpc, zero, header:FILE, run:DIR)");
   if ((!a.law.empty() || !a.problem.empty()) && a.policy != "mpc") {
     throw plcbc::InputError("rollout: --law and --problem need --policy mpc");
   }
   if (!a.law.empty() && !a.problem.empty()) {
     throw plcbc::InputError("rollout: give at most one of --law and --problem");
   }
-  env->reset(a.seed);
-  if (!a.init.empty()) env->reset_to(plcbc::parse_number_list(a.init, "--init"));
+  Eigen::VectorXd first = env->reset(a.seed);
+  if (!a.init.empty()) first = env->reset_to(plcbc::parse_number_list(a.init, "--init"));
+  const std::unique_ptr<plcbc::Env> start = env->clone();
 
   plcbc::RolloutResult result;
-  if (!a.actions.empty()) {
+  std::optional<plcbc::RolloutResult> from_obs;  // header: PREFIX_control on the observation
+  std::unique_ptr<plcbc::CompiledController> compiled;
+  if (header) {
+    const std::string file = a.policy.substr(std::string(kHeader).size());
+    compiled = std::make_unique<plcbc::CompiledController>(file);
+    result = plcbc::run_episode(*env, first, header_policy(*compiled, *env, false, file), {},
+                                true, a.steps);
+    from_obs = plcbc::run_episode(*start, first, header_policy(*compiled, *start, true, file),
+                                  {}, true, a.steps);
+  } else if (!a.actions.empty()) {
     result = plcbc::run_actions(*env, plcbc::read_actions(a.actions));
   } else {
     const plcbc::EnvPolicy policy =
@@ -68,7 +109,8 @@ void run_rollout(const RolloutArgs& a) {
   }
   if (!a.out.empty()) plcbc::write_file_atomic(a.out, plcbc::rollout_csv(*env, result));
 
-  const std::string policy = !a.actions.empty()   ? "actions"
+  const std::string policy = header               ? "header"
+                             : !a.actions.empty() ? "actions"
                              : !a.law.empty()     ? "explicit-law"
                              : !a.problem.empty() ? "mpc-of-problem"
                                                   : a.policy;
@@ -79,6 +121,12 @@ void run_rollout(const RolloutArgs& a) {
                         {"steps", result.steps()},
                         {"return", result.total_reward},
                         {"violations", result.total_violations}};
+    if (header) {
+      j["header"] = a.policy.substr(std::string(kHeader).size());
+      j["return_from_observation"] = from_obs->total_reward;
+      j["filter"] = compiled->filter_missing() ? "not in the header (the run applied one)"
+                                               : "none";
+    }
     if (a.env == "quadcopter") j["mass_error"] = a.options.mass_error;
     if (a.env == "traffic") j["demand_noise"] = a.options.demand_noise;
     const auto names = env->info_names();
@@ -93,6 +141,12 @@ void run_rollout(const RolloutArgs& a) {
     std::cout << a.env << " (" << policy << ", seed " << a.seed << "): " << result.steps()
               << " steps, return " << result.total_reward << ", " << result.total_violations
               << " constraint violations" << (a.out.empty() ? "" : " -> " + a.out) << "\n";
+    if (header)
+      std::cout << "  from the observation alone (PREFIX_control): return "
+                << from_obs->total_reward
+                << (compiled->filter_missing() ? "; the run's safety filter is not in the header"
+                                               : "")
+                << "\n";
   }
 }
 
@@ -103,8 +157,9 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   s->add_option("--init", args->init,
                 "Initial true state, comma-separated (pendulum: theta,thetadot)");
   s->add_option("--actions", args->actions, "File of actions, one per line");
-  s->add_option("--policy", args->policy, "mpc (implicit MPC) | zero (MPC input 0)")
-      ->check(CLI::IsMember({"mpc", "zero"}));
+  s->add_option("--policy", args->policy,
+                "mpc (implicit MPC) | zero (MPC input 0) | header:FILE (a plcbc deploy header, "
+                "compiled with cc) | run:DIR (a finished run's evaluation policy)");
   s->add_option("--law", args->law, "Use this explicit law (LAW.json) for --policy mpc");
   s->add_option("--problem", args->problem,
                 "For --policy mpc: the implicit MPC of this problem file (the env's sizes), e.g. "

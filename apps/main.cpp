@@ -37,8 +37,18 @@ int become_learn_program(char** argv) {
 
 }  // namespace
 
+// `rollout --policy run:DIR` loads a run's checkpoint (libtorch): plcbc-learn runs it.
+bool is_run_rollout(int argc, char** argv) {
+  if (std::strcmp(argv[1], "rollout") != 0) return false;
+  for (int i = 2; i < argc; ++i)
+    if (std::strncmp(argv[i], "run:", 4) == 0 || std::strncmp(argv[i], "--policy=run:", 13) == 0)
+      return true;
+  return false;
+}
+
 int main(int argc, char** argv) {
-  if (argc >= 2 && is_learn_command(argv[1])) return become_learn_program(argv);
+  if (argc >= 2 && (is_learn_command(argv[1]) || is_run_rollout(argc, argv)))
+    return become_learn_program(argv);
   // Listed in --help beside the explicit-MPC commands; never parsed here.
   return plcbc::cli::run(argc, argv, [](CLI::App& root) {
     for (const plcbc::cli::LearnCommand& c : plcbc::cli::kLearnCommands)
