@@ -1,5 +1,6 @@
 // plcbc deploy RUN_DIR -o controller.h [--prefix P] [--law LAW] [--json]: a finished PLCBC run's
-// evaluation policy as a C99 header, with its fine-tuned laws as a law file beside it.
+// evaluation policy as a C99 header, with its fine-tuned laws as a law file beside it and the
+// per-region report of what still holds (NAME.report.json).
 #include <torch/torch.h>
 
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include "common/errors.h"
 #include "common/output_path.h"
 #include "pwa/law_io.h"
+#include "pwa/retuned_law_report.h"
 #include "rl/deploy.h"
 #include "rl/finished_run.h"
 
@@ -30,14 +32,17 @@ std::string beside(const std::string& header, const std::string& suffix) {
 void run_deploy(const DeployArgs& a) {
   torch::set_num_threads(1);
   const std::string law_out = beside(a.out, ".law.json");
-  for (const std::string& out : {a.out, law_out})
+  const std::string report_out = beside(a.out, ".report.json");
+  for (const std::string& out : {a.out, law_out, report_out})
     for (const char* f : {"checkpoint.pt", "config.yaml", "run.yaml", "progress.csv"})
       plcbc::require_distinct(out, (std::filesystem::path(a.run) / f).string(), f);
   if (!a.law.empty()) plcbc::require_distinct(law_out, a.law, "the law file");
   const plcbc::rl::FinishedRun run = plcbc::rl::load_finished_run(a.run, a.law);
   const plcbc::rl::DeployedPolicy p = plcbc::rl::deployed_policy(run);
   const std::string header = plcbc::rl::deploy_header(p, a.prefix, a.run);
+  const plcbc::RetunedLawReport report = plcbc::retuned_law_report(*run.law, p.law);
   plcbc::save_law(p.law, law_out);
+  plcbc::write_file_atomic(report_out, plcbc::to_json(report, true).dump(1) + "\n");
   plcbc::write_file_atomic(a.out, header);
   const std::string filter = !p.safety_filter ? "none" : "not exported";
   if (a.json) {
@@ -55,12 +60,19 @@ void run_deploy(const DeployArgs& a) {
                         {"residual", p.residual ? nlohmann::json(p.residual->sizes)
                                                 : nlohmann::json(nullptr)},
                         {"filter", filter},
-                        {"bytes", header.size()}};
+                        {"bytes", header.size()},
+                        {"report_file", report_out},
+                        {"report", plcbc::to_json(report, false)}};
     std::cout << j.dump() << "\n";
   } else {
     std::cout << a.run << " -> " << a.out << " (" << p.law.regions.size() << " regions"
               << (p.residual ? ", residual h" : "") << "; safety filter: " << filter << ") and "
-              << law_out << "\n";
+              << law_out << "\n"
+              << "  per region (LP over each region, " << report_out << "): unclipped u0 within "
+              << "the input bounds in " << report.u_within << " of " << report.regions.size()
+              << ", x+ = A x + B u0 within the state bounds in " << report.x_within
+              << "; largest change from the MPC |dF| " << report.max_dF << ", |dg| "
+              << report.max_dg << "\n";
   }
 }
 

@@ -58,6 +58,13 @@ TEST(DeployCli, HeaderAndRunGiveTheSameReturnAndTheLawFileIsAnOrdinaryLaw) {
   EXPECT_EQ(j["law_file"], d / "pend.law.json");
   EXPECT_EQ(j["residual"], nlohmann::json::array({3, 16, 16, 1}));  // (x, base) -> 16 -> 16 -> h
   EXPECT_EQ(j["bytes"], fs::file_size(d / "pend.h"));
+  // The per-region report: its summary in --json, every region beside the header.
+  EXPECT_EQ(j["report"]["regions"], 15);
+  EXPECT_EQ(j["report"]["lp_failures"], 0);
+  std::ifstream report_file(d / "pend.report.json");
+  const auto report = nlohmann::json::parse(report_file);
+  ASSERT_EQ(report["per_region"].size(), 15u);
+  EXPECT_EQ(report["u_within"], j["report"]["u_within"]);
 
   // Every law command accepts the fine-tuned law file (verify judges it against the MPC: it
   // is not the MPC's optimum, so verify may fail it, but it reads and checks it).

@@ -18,6 +18,7 @@
 #include "envs/make_env.h"
 #include "pwa/law_io.h"
 #include "pwa/locate.h"
+#include "pwa/retuned_law_report.h"
 #include "rl/evaluate.h"
 #include "rl/finished_run.h"
 #include "rl/region_actor.h"
@@ -211,6 +212,38 @@ TEST(Deploy, TheLawFileIsAnOrdinaryLawWithTheTrainedU0) {
     EXPECT_EQ(back.regions[r].g.head(1), ra.bias(static_cast<int64_t>(r)));
     EXPECT_EQ(back.regions[r].H, run.law->regions[r].H);  // the MPC's regions
   }
+}
+
+TEST(Deploy, TheRegionReportBoundsEveryAppliedUnclippedInput) {
+  TempDir dir("deploy_report");
+  train(dir, kNoResidual);
+  FinishedRun run = load_finished_run(dir.str());
+  const DeployedPolicy p = deployed_policy(run);
+  // The MPC itself keeps its input bounds and its next state within the speed bound in every
+  // region (its constraints at k = 0 and k = 1).
+  const RetunedLawReport mpc = retuned_law_report(*run.law, *run.law);
+  EXPECT_EQ(mpc.u_within, 15);
+  EXPECT_EQ(mpc.x_within, 15);
+  EXPECT_EQ(mpc.max_dF, 0.0);
+  // The trained law: the LP range of each region holds every sampled state's unclipped u0.
+  const RetunedLawReport rep = retuned_law_report(*run.law, p.law);
+  ASSERT_EQ(rep.lp_failures, 0);
+  EXPECT_GT(rep.max_dF, 0.0);
+  auto env = run.env->clone();
+  int checked = 0;
+  for (const Eigen::Vector2d& s : states()) {
+    env->reset_to(s);
+    const Eigen::VectorXd x = env->mpc_parameter();
+    const int r = locate_sequential(p.law, x);
+    if (r < 0) continue;
+    const double u = region_u0(p.law, r, x)[0];
+    const RetunedRegion& g = rep.regions[static_cast<std::size_t>(r)];
+    EXPECT_LE(u, g.u_high(0) + 1e-9);
+    EXPECT_GE(u, g.u_low(0) - 1e-9);
+    if (g.u_within) EXPECT_LE(std::fabs(u), 2.0 + 1e-9);  // the pendulum's torque bound
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000);
 }
 
 std::string input_error(const std::function<void()>& f) {
