@@ -137,6 +137,13 @@ inline constexpr double kFineRegionRadius = 1e-8;
 /// absolute tolerances (1e-9) are then within 1e3 x of the round-off of its row values.
 inline constexpr double kLargeRowRhs = 1e6;
 
+/// The deployed header against the trainer's evaluation action, affine part: the same products
+/// summed in another order (C loop vs Eigen) differ by a few ulps of |F x|, far below this.
+inline constexpr double kDeployAffine = 1e-9;
+/// With the residual h (float32 in both): its sums in another order differ by float round-off,
+/// a few 1e-7 relative through two hidden layers; actions of order 1 stay within this.
+inline constexpr double kDeployFloat = 1e-5;
+
 /// Two hyperplanes of the location tree closer than this (max norm, normalised) are one.
 inline constexpr double kSamePlane = 1e-12;
 
