@@ -48,12 +48,7 @@ std::vector<FacetReport> check_facets(const ScaledMpqp& sp,
     const Eigen::VectorXd p = step_out_point(reg, static_cast<int>(f), sp.tol);
     if (p.cwiseAbs().maxCoeff() > 1.0) continue;  // Box: the facet ends at the box
     const Eigen::VectorXd& q = reg.facet_points[static_cast<std::size_t>(f)];
-    std::vector<int> guess = reg.active;
-    if (tag.kind == RowKind::Dual) {
-      guess.erase(std::find(guess.begin(), guess.end(), tag.index));
-    } else {
-      guess.insert(std::upper_bound(guess.begin(), guess.end(), tag.index), tag.index);
-    }
+    const std::vector<int> guess = textbook_neighbour(reg, static_cast<int>(f));
     rep.kind = FacetCover::Crossed;
     // Crossed when regions of the law cover the segment from q to p: the textbook neighbour's
     // alone, or with that of the QP's set at p, or with those of the QP's sets in the gaps

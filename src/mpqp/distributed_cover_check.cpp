@@ -142,12 +142,7 @@ void check_batch(const ScaledMpqp& sp, const std::vector<ThetaRegion>& regions,
       Eigen::VectorXd p = step_out_point(reg, static_cast<int>(f), sp.tol);
       if (p.cwiseAbs().maxCoeff() > 1.0) continue;
       const Eigen::VectorXd& q = reg.facet_points[static_cast<std::size_t>(f)];
-      std::vector<int> guess = reg.active;
-      if (tag.kind == RowKind::Dual) {
-        guess.erase(std::find(guess.begin(), guess.end(), tag.index));
-      } else {
-        guess.insert(std::upper_bound(guess.begin(), guess.end(), tag.index), tag.index);
-      }
+      std::vector<int> guess = textbook_neighbour(reg, static_cast<int>(f));
       reports[r][static_cast<std::size_t>(f)].kind = FacetCover::Crossed;
       guesses.push_back({std::move(guess), {p, q}});
       FacetState s;

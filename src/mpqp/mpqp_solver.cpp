@@ -390,13 +390,7 @@ class Explorer {
     std::vector<SegmentPart> parts;
     add_part(links_[r][f], q, p, parts);
     if (covers_segment(parts)) return true;
-    ActiveSet guess = reg.active;
-    const RowTag tag = reg.tags[f];
-    if (tag.kind == RowKind::Dual) {
-      guess.erase(std::find(guess.begin(), guess.end(), tag.index));
-    } else {
-      guess.insert(std::upper_bound(guess.begin(), guess.end(), tag.index), tag.index);
-    }
+    const ActiveSet guess = textbook_neighbour(reg, static_cast<int>(f));
     if (const auto it = ids_.find(guess); it != ids_.end()) add_part(it->second, q, p, parts);
     if (covers_segment(parts)) return true;
     const SegmentPartOf part_of = [&](const ActiveSet& set) -> std::optional<SegmentPart> {

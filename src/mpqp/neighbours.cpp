@@ -51,6 +51,16 @@ Eigen::VectorXd step_out_point(const ThetaRegion& reg, int f, const MpqpToleranc
   return q + eps * reg.A.row(f).transpose();
 }
 
+std::vector<int> textbook_neighbour(const ThetaRegion& reg, int f) {
+  const RowTag tag = reg.tags[static_cast<std::size_t>(f)];
+  std::vector<int> set = reg.active;
+  if (tag.kind == RowKind::Dual)
+    set.erase(std::find(set.begin(), set.end(), tag.index));
+  else
+    set.insert(std::upper_bound(set.begin(), set.end(), tag.index), tag.index);
+  return set;
+}
+
 SegmentPart segment_part(const ThetaRegion& region, const Eigen::VectorXd& q,
                          const Eigen::VectorXd& p, double containment) {
   const Eigen::VectorXd at_q = region.A * q - region.b;
@@ -110,12 +120,7 @@ std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion&
       c.kind = CrossingKind::OutsideBox;
       continue;
     }
-    std::vector<int> guess = reg.active;
-    if (tag.kind == RowKind::Dual) {
-      guess.erase(std::find(guess.begin(), guess.end(), tag.index));
-    } else {
-      guess.insert(std::upper_bound(guess.begin(), guess.end(), tag.index), tag.index);
-    }
+    std::vector<int> guess = textbook_neighbour(reg, static_cast<int>(f));
     if (kkt_at(sp, guess, p).optimal) {
       c.kind = CrossingKind::Neighbour;
       c.active = std::move(guess);

@@ -32,6 +32,10 @@ struct FacetCrossing {
 /// capped at half of q's slack to the other facets, at least t.min_facet_step.
 Eigen::VectorXd step_out_point(const ThetaRegion& region, int facet, const MpqpTolerances& t);
 
+/// The textbook neighbour across non-box facet f: the region's active set with the facet's row
+/// dropped (a multiplier's facet, RowKind::Dual) or added (a constraint's), ascending.
+std::vector<int> textbook_neighbour(const ThetaRegion& region, int facet);
+
 /// The part of the segment from q to p inside {theta : A theta <= b + containment}, as the
 /// interval of t in [0, 1] with q + t (p - q) in it (lo > hi: none).
 struct SegmentPart {
