@@ -12,15 +12,19 @@ struct CliRun {
   std::string out;
 };
 
-/// `plcbc ARGS` with stdout captured and stderr sent where `stderr_redirect` says.
-inline CliRun run_cli_with(const std::string& args, const std::string& stderr_redirect) {
-  const std::string cmd = std::string(PLCBC_BINARY) + " " + args + " " + stderr_redirect;
+/// A shell command with stdout captured: its exit status (-1 if it did not exit) and output.
+inline CliRun run_command(const std::string& cmd) {
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
   while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
   const int st = pclose(pipe);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+/// `plcbc ARGS` with stdout captured and stderr sent where `stderr_redirect` says.
+inline CliRun run_cli_with(const std::string& args, const std::string& stderr_redirect) {
+  return run_command(std::string(PLCBC_BINARY) + " " + args + " " + stderr_redirect);
 }
 
 /// Runs `plcbc ARGS`; stdout is captured, stderr too unless `with_stderr` is false (for

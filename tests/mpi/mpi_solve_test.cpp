@@ -12,23 +12,13 @@
 #include <string>
 #include <utility>
 
+#include "../cli/cli_run.h"
 #include "pwa/law_io.h"
 
 namespace {
 
-struct Outcome {
-  int status;
-  std::string out;
-};
-
-Outcome run(const std::string& cmd) {
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int st = pclose(pipe);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+using Outcome = plcbc::test::CliRun;
+using plcbc::test::run_command;
 
 std::string mpirun(int ranks) {
   // CI runs as root, which OpenMPI refuses unless told (the user's own setting wins).
@@ -55,11 +45,12 @@ class MpiSolve : public ::testing::TestWithParam<const char*> {
 TEST_P(MpiSolve, SameRegionSetAndLawAsOneProcessOnTwoAndThreeRanks) {
   const std::string problem = config(GetParam());
   // The reference: one process, the default explorer (facet_ldp) and the one the ranks run.
-  const Outcome one = run(std::string(PLCBC_BINARY) + " solve " + problem + " -o " +
-                      path("one.bin") + " --json --threads 1 2>/dev/null");
+  const Outcome one = run_command(std::string(PLCBC_BINARY) + " solve " + problem + " -o " +
+                                  path("one.bin") + " --json --threads 1 2>/dev/null");
   ASSERT_EQ(one.status, 0) << one.out;
-  const Outcome comb = run(std::string(PLCBC_BINARY) + " solve " + problem + " -o " +
-                       path("comb.bin") + " --json --threads 1 --algorithm combinatorial 2>/dev/null");
+  const Outcome comb =
+      run_command(std::string(PLCBC_BINARY) + " solve " + problem + " -o " + path("comb.bin") +
+                  " --json --threads 1 --algorithm combinatorial 2>/dev/null");
   ASSERT_EQ(comb.status, 0) << comb.out;
   const nlohmann::json j1 = nlohmann::json::parse(one.out), jc = nlohmann::json::parse(comb.out);
   ASSERT_EQ(j1["status"], "solved");
@@ -69,8 +60,9 @@ TEST_P(MpiSolve, SameRegionSetAndLawAsOneProcessOnTwoAndThreeRanks) {
   for (const auto& [ranks, threads] : {std::pair{2, 1}, std::pair{3, 1}, std::pair{2, 2}}) {
     SCOPED_TRACE(std::to_string(ranks) + " ranks x " + std::to_string(threads) + " threads");
     const std::string law = path("ranks" + std::to_string(ranks) + ".bin");
-    const Outcome r = run(mpirun(ranks) + PLCBC_BINARY + " solve " + problem + " -o " + law +
-                          " --json --threads " + std::to_string(threads) + " 2>/dev/null");
+    const Outcome r =
+        run_command(mpirun(ranks) + PLCBC_BINARY + " solve " + problem + " -o " + law +
+                    " --json --threads " + std::to_string(threads) + " 2>/dev/null");
     ASSERT_EQ(r.status, 0) << r.out;
     // Printed once, by rank 0: one JSON object.
     const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -115,8 +107,9 @@ std::string refused_law() {
 }
 
 TEST(MpiSolveRefusals, AnotherExplorerOnRanksIsAUsageErrorSaidOnce) {
-  const Outcome r = run(mpirun(2) + PLCBC_BINARY + " solve " + config("double_integrator_n5") +
-                    " -o " + refused_law() + " --algorithm facet_ldp 2>&1");
+  const Outcome r =
+      run_command(mpirun(2) + PLCBC_BINARY + " solve " + config("double_integrator_n5") + " -o " +
+                  refused_law() + " --algorithm facet_ldp 2>&1");
   EXPECT_EQ(r.status, 2) << r.out;
   const std::string said = "under mpirun only 'combinatorial'";
   ASSERT_NE(r.out.find(said), std::string::npos) << r.out;
@@ -125,8 +118,8 @@ TEST(MpiSolveRefusals, AnotherExplorerOnRanksIsAUsageErrorSaidOnce) {
 }
 
 TEST(MpiSolveRefusals, AMissingProblemFileIsBadInputSaidOnceByRankZero) {
-  const Outcome r = run(mpirun(2) + PLCBC_BINARY + " solve /nonexistent/problem.yaml -o " +
-                    "/tmp/plcbc_mpi_missing.bin 2>&1");
+  const Outcome r = run_command(mpirun(2) + PLCBC_BINARY + " solve /nonexistent/problem.yaml -o " +
+                                "/tmp/plcbc_mpi_missing.bin 2>&1");
   EXPECT_EQ(r.status, 2) << r.out;
   const std::string said = "/nonexistent/problem.yaml";
   ASSERT_NE(r.out.find(said), std::string::npos) << r.out;
@@ -134,18 +127,18 @@ TEST(MpiSolveRefusals, AMissingProblemFileIsBadInputSaidOnceByRankZero) {
 }
 
 TEST(MpiSolveRefusals, OtherCommandsDoNotRunUnderMpirun) {
-  const Outcome r = run(mpirun(2) + PLCBC_BINARY + " verify law.bin 2>&1");
+  const Outcome r = run_command(mpirun(2) + PLCBC_BINARY + " verify law.bin 2>&1");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("only 'plcbc solve' runs"), std::string::npos) << r.out;
 }
 
 TEST(MpiSolveRefusals, AProgramBuiltWithoutMpiSaysSoUnderMpirun) {
   // The serial side of apps/mpi_launch.h, which plcbc is in a build without MPI.
-  const Outcome r = run(mpirun(2) + PLCBC_SERIAL_PROBE + " 2>&1");
+  const Outcome r = run_command(mpirun(2) + PLCBC_SERIAL_PROBE + " 2>&1");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("built without MPI"), std::string::npos) << r.out;
   // Not under mpirun it runs.
-  EXPECT_EQ(run(std::string(PLCBC_SERIAL_PROBE) + " 2>&1").status, 0);
+  EXPECT_EQ(run_command(std::string(PLCBC_SERIAL_PROBE) + " 2>&1").status, 0);
 }
 
 }  // namespace
