@@ -38,12 +38,16 @@ int become_learn_program(char** argv) {
 
 }  // namespace
 
-// `rollout --policy run:DIR` loads a run's checkpoint (libtorch): plcbc-learn runs it.
+// `rollout --policy run:DIR` loads a run's checkpoint (libtorch): plcbc-learn runs it. Only
+// --policy's own value counts, so another option's `run:...` value (a file name) stays here.
 bool is_run_rollout(int argc, char** argv) {
   if (std::strcmp(argv[1], "rollout") != 0) return false;
-  for (int i = 2; i < argc; ++i)
-    if (std::strncmp(argv[i], "run:", 4) == 0 || std::strncmp(argv[i], "--policy=run:", 13) == 0)
+  for (int i = 2; i < argc; ++i) {
+    const bool policy_value = std::strcmp(argv[i - 1], "--policy") == 0;
+    if ((policy_value && std::strncmp(argv[i], "run:", 4) == 0) ||
+        std::strncmp(argv[i], "--policy=run:", 13) == 0)
       return true;
+  }
   return false;
 }
 

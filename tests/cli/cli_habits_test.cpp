@@ -74,6 +74,15 @@ TEST_F(CliHabits, LearningCommandsRunBehindPlcbc) {
 #endif
 }
 
+// Only --policy run:DIR goes to plcbc-learn; a file named run:... for another option does not.
+TEST_F(CliHabits, AFileNamedRunColonIsNotTakenForARunPolicy) {
+  const CliRun r = test::run_command("cd '" + dir_.string() + "' && " + PLCBC_BINARY +
+                                      " rollout --env pendulum --policy zero --steps 3"
+                                      " --out run:trajectory.csv 2>&1");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "run:trajectory.csv")) << r.out;
+}
+
 #ifdef PLCBC_WITH_TORCH
 TEST_F(CliHabits, ReproduceJsonIsOneObjectWithTheStudy) {
   // The pendulum study at 1 seed and 2 episodes: every learner's run, then one JSON object.
