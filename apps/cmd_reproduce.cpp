@@ -3,12 +3,16 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/mpi_launch.h"
 #include "apps/progress.h"
 #include "common/atomic_file.h"
+#include "common/errors.h"
 #include "common/run_lock.h"
 #include "experiments/report.h"
 #include "experiments/run_queue.h"
@@ -50,6 +54,20 @@ nlohmann::json study_json(const plcbc::exp::StudyResult& r) {
 void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
   namespace fs = std::filesystem;
   using namespace plcbc::exp;
+  // Under mpirun, rank 0 runs the queue below and every other rank runs what it hands out;
+  // they take nothing from the command line but the run each is handed.
+  const std::unique_ptr<QueueLink> link = plcbc::cli::queue_link();
+  if (link && link->rank() != 0) {
+    const int signal = serve_runs(*link, self_executable());
+    if (signal != 0) plcbc::cli::set_exit_status(128 + signal);
+    return;
+  }
+  std::optional<RankRunners> ranks;  // stops the other ranks however this ends
+  if (link) ranks.emplace(*link);
+  if (ranks && a.jobs > 1)
+    throw plcbc::InputError("--jobs " + std::to_string(a.jobs) +
+                            ": under mpirun every rank runs one run at a time; start more ranks "
+                            "(mpirun -np K) to run more at once");
   const std::vector<StudySpec> studies = make_studies(a.experiment, a.seeds, a.episodes);
   const plcbc::DirLock lock(a.out, "reproduce");  // one reproduce per DIR (runs lock their own)
   const std::string runs_dir = (fs::path(a.out) / "runs").string();
@@ -61,17 +79,19 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
       if (!dup) runs.push_back(r);
     }
   }
-  const int jobs =
-      a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = ranks ? 1 : a.jobs > 0 ? a.jobs : cores;  // runs of this process at a time
   const std::vector<std::string> extended = reconcile_budgets(runs, runs_dir);
-  prepare_laws(runs, a.out, jobs);
+  prepare_laws(runs, a.out, ranks ? cores : jobs);  // the other ranks wait meanwhile
   if (!a.json)
     for (const auto& r : extended)
       std::cout << "run " << r << " is done with fewer episodes than the study's; resuming it"
                 << std::endl;
   if (!a.json)
-    std::cout << "reproduce " << a.experiment << ": " << runs.size() << " runs, " << jobs
-              << " at a time, in " << runs_dir << std::endl;
+    std::cout << "reproduce " << a.experiment << ": " << runs.size() << " runs, "
+              << (ranks ? std::to_string(ranks->ranks()) + " at a time (one on each rank)"
+                        : std::to_string(jobs) + " at a time")
+              << ", in " << runs_dir << std::endl;
   plcbc::cli::Progress progress(a.progress);
   const auto start = std::chrono::steady_clock::now();
   const QueueResult q = run_all(
@@ -83,7 +103,8 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
                     << (ok ? " done" : " FAILED (see " + runs_dir + "/" + name + "/train.log)")
                     << std::endl;
         progress.update_count("reproduce", ended, total, "runs done", start);
-      });
+      },
+      ranks ? &*ranks : nullptr);
   progress.clear();
   if (!a.json)
     std::cout << q.finished << " runs finished, " << q.skipped << " already done, "
@@ -146,7 +167,8 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
       ->check(CLI::Range(1, 1000));
   s->add_option("--episodes", args->episodes, "Override the paper's episode count M")
       ->check(CLI::Range(1, 1'000'000));
-  s->add_option("--jobs", args->jobs, "Runs in parallel (default: all cores)")
+  s->add_option("--jobs", args->jobs,
+                "Runs in parallel (default: all cores; under mpirun one on each rank)")
       ->check(CLI::Range(1, 1024));
   s->add_option("--out", args->out, "Output directory")->required();
   s->add_flag("--json", args->json,

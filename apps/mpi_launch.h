@@ -1,12 +1,15 @@
 #pragma once
+#include <memory>
+
+#include "experiments/rank_queue.h"
 #include "mpqp/rank_group.h"
 
 namespace plcbc::cli {
 
 /// The MPI side of one plcbc process: apps/mpi_launch_mpi.cpp in a build with MPI
 /// (PLCBC_WITH_MPI), apps/mpi_launch_serial.cpp without. A process not started by mpirun
-/// (common/mpi_environment.h) is left alone by both. Started by mpirun, `plcbc solve` runs on
-/// the ranks in the MPI build; any other command, or any command in the build without MPI, is
+/// (common/mpi_environment.h) is left alone by both. Started by mpirun, `plcbc solve` and
+/// `plcbc reproduce` run on the ranks in the MPI build; any other command, or any command in the build without MPI, is
 /// refused with a message and exit status 2 (every rank would run the whole command alone).
 /// On the ranks other than 0, std::cout and std::cerr are silent (they would repeat rank 0's
 /// messages); a failure of their own is printed to stderr directly, with the rank.
@@ -30,6 +33,10 @@ class MpiLaunch {
 /// The ranks of this run; null when the process was not started by mpirun (or the build has
 /// no MPI).
 const RankGroup* rank_group();
+
+/// The ranks of this run as the messages of a shared run queue (`plcbc reproduce`); null when
+/// the process was not started by mpirun (or the build has no MPI).
+std::unique_ptr<exp::QueueLink> queue_link();
 
 /// Ends every rank now with `status` (a failure on one rank in the middle of the solve, where
 /// the others wait for it). Without ranks: std::exit.

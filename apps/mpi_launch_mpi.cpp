@@ -1,4 +1,5 @@
-// The build with MPI: `plcbc solve` started by mpirun runs on MPI_COMM_WORLD's ranks.
+// The build with MPI: `plcbc solve` and `plcbc reproduce` started by mpirun run on
+// MPI_COMM_WORLD's ranks.
 #include <mpi.h>
 
 #include <climits>
@@ -6,8 +7,10 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "apps/mpi_launch.h"
 #include "common/mpi_environment.h"
@@ -133,15 +136,51 @@ class MpiRankGroup final : public RankGroup {
   mutable double seconds_ = 0.0;
 };
 
+// Point-to-point messages of `plcbc reproduce`'s run queue (the solve's collectives do not
+// use tags; this one keeps the queue's messages apart from anything else).
+class MpiQueueLink final : public exp::QueueLink {
+ public:
+  MpiQueueLink() {
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  void send(int to, const std::string& message) override {
+    MPI_Send(message.data(), as_count(message.size()), MPI_CHAR, to, kTag, MPI_COMM_WORLD);
+  }
+  std::optional<std::pair<int, std::string>> receive() override {
+    int arrived = 0;
+    MPI_Status st;
+    MPI_Iprobe(MPI_ANY_SOURCE, kTag, MPI_COMM_WORLD, &arrived, &st);
+    if (!arrived) return std::nullopt;
+    int n = 0;
+    MPI_Get_count(&st, MPI_CHAR, &n);
+    std::string message(static_cast<std::size_t>(n), '\0');
+    MPI_Recv(message.data(), n, MPI_CHAR, st.MPI_SOURCE, kTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return std::pair{st.MPI_SOURCE, std::move(message)};
+  }
+
+ private:
+  static constexpr int kTag = 1;
+  int rank_ = 0, size_ = 1;
+};
+
 std::unique_ptr<MpiRankGroup> g_group;
+
+// The commands that run on the ranks together.
+bool runs_on_ranks(const char* command) {
+  return std::strcmp(command, "solve") == 0 || std::strcmp(command, "reproduce") == 0;
+}
 
 }  // namespace
 
 MpiLaunch::MpiLaunch(int& argc, char**& argv) {
   if (!started_by_mpirun()) return;
-  if (argc < 2 || std::strcmp(argv[1], "solve") != 0) {
+  if (argc < 2 || !runs_on_ranks(argv[1])) {
     if (launcher_rank() == 0) {
-      std::cerr << "error: under mpirun only 'plcbc solve' runs (on the ranks together); run '"
+      std::cerr << "error: under mpirun only 'plcbc solve' and 'plcbc reproduce' run (on the "
+                   "ranks together); run '"
                 << (argc >= 2 ? argv[1] : "plcbc") << "' without mpirun\n";
     }
     refused_ = 2;
@@ -178,6 +217,11 @@ int MpiLaunch::finish(int status) {
 }
 
 const RankGroup* rank_group() { return g_group.get(); }
+
+std::unique_ptr<exp::QueueLink> queue_link() {
+  if (!g_group) return nullptr;
+  return std::make_unique<MpiQueueLink>();
+}
 
 void abort_ranks(int status) {
   if (g_group) MPI_Abort(MPI_COMM_WORLD, status);

@@ -23,6 +23,8 @@ int MpiLaunch::finish(int status) { return status; }
 
 const RankGroup* rank_group() { return nullptr; }
 
+std::unique_ptr<exp::QueueLink> queue_link() { return nullptr; }
+
 void abort_ranks(int status) { std::exit(status); }
 
 }  // namespace plcbc::cli

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 
 namespace plcbc {
@@ -23,6 +24,16 @@ inline int launcher_rank(const std::function<const char*(const char*)>& getenv =
     if (const char* v = getenv(name)) return std::atoi(v);
   }
   return 0;
+}
+
+/// True if `entry` ("NAME=value", as in environ) is one of the variables a launcher sets for
+/// its ranks: OMPI_*, PMIX_*, PMI_* (every name started_by_mpirun looks for is among them). A
+/// process that a rank starts without them runs as a plain serial process.
+inline bool is_launcher_variable(const char* entry) {
+  for (const char* prefix : {"OMPI_", "PMIX_", "PMI_"}) {
+    if (std::strncmp(entry, prefix, std::strlen(prefix)) == 0) return true;
+  }
+  return false;
 }
 
 }  // namespace plcbc

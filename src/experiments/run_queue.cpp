@@ -1,15 +1,9 @@
 #include "experiments/run_queue.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
-#include <csignal>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -17,72 +11,11 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "experiments/run_process.h"
 #include "rl/progress.h"
-
-extern char** environ;
 
 namespace plcbc::exp {
 namespace fs = std::filesystem;
-namespace {
-
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void note_stop_signal(int sig) { g_stop_signal = sig; }
-
-/// SIGINT and SIGTERM set g_stop_signal while the queue runs (the previous handlers come back
-/// afterwards), so the queue can stop its children instead of leaving them running.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = note_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    ::sigaction(SIGINT, &sa, &old_int_);
-    ::sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopSignals() {
-    ::sigaction(SIGINT, &old_int_, nullptr);
-    ::sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {
-  }, old_term_{};
-};
-
-pid_t spawn_run(const RunSpec& r, const fs::path& dir, const std::string& binary) {
-  fs::create_directories(dir);
-  std::vector<std::string> args = {binary,       "train",
-                                   "--env",      r.env,
-                                   "--algo",     r.algo,
-                                   "--episodes", std::to_string(r.episodes),
-                                   "--seed",     std::to_string(r.seed),
-                                   "--out",      dir.string()};
-  if (r.env == "quadcopter") {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", r.mass_error);
-    args.insert(args.end(), {"--mass-error", buf});
-  }
-  if (!r.law_path.empty()) args.insert(args.end(), {"--law", r.law_path});
-  if (!r.variant.empty()) args.insert(args.end(), {"--variant", r.variant});
-  args.push_back("--resume");  // continues a started run (checked against its run.yaml), else fresh
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  const std::string log = (dir / "train.log").string();
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, binary.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw InputError("cannot start '" + binary + "' for run " + dir.string());
-  return pid;
-}
-
-}  // namespace
 
 std::size_t recorded_episodes(const std::string& run_dir) {
   const fs::path csv = fs::path(run_dir) / "progress.csv";
@@ -115,7 +48,8 @@ std::vector<std::string> reconcile_budgets(const std::vector<RunSpec>& runs,
 std::string self_executable() { return fs::read_symlink("/proc/self/exe").string(); }
 
 QueueResult run_all(const std::vector<RunSpec>& runs, const std::string& runs_dir,
-                    const std::string& plcbc_binary, int jobs, const RunEnded& on_ended) {
+                    const std::string& plcbc_binary, int jobs, const RunEnded& on_ended,
+                    RankRunners* ranks) {
   QueueResult res;
   std::vector<const RunSpec*> todo;
   for (const RunSpec& r : runs) {
@@ -125,54 +59,78 @@ QueueResult run_all(const std::vector<RunSpec>& runs, const std::string& runs_di
       todo.push_back(&r);
     }
   }
-  std::map<pid_t, const RunSpec*> running;
-  std::size_t next = 0;
   const std::size_t total = todo.size();
-  const StopSignals signals;
-  while (next < total || !running.empty()) {
-    if (g_stop_signal != 0) {
-      // Stop the children (their last checkpoints stay: a rerun resumes them) and report.
-      res.stopped_by_signal = g_stop_signal;
-      for (const auto& kv : running) ::kill(kv.first, SIGTERM);
-      for (const auto& kv : running) {
-        int st = 0;
-        while (::waitpid(kv.first, &st, 0) < 0 && errno == EINTR) {
-        }
-        res.stopped.push_back(kv.second->dir_name());
-      }
-      return res;
-    }
-    while (next < total && static_cast<int>(running.size()) < std::max(1, jobs)) {
-      const RunSpec* r = todo[next++];
-      running[spawn_run(*r, fs::path(runs_dir) / r->dir_name(), plcbc_binary)] = r;
-    }
-    int status = 0;
-    // Polled so that a signal arriving just before the wait is not missed.
-    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-    if (pid == 0 || (pid < 0 && errno == EINTR)) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      continue;
-    }
-    if (pid < 0) break;
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const RunSpec* r = it->second;
-    running.erase(it);
-    const fs::path dir = fs::path(runs_dir) / r->dir_name();
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+  // A run has ended, here or on a rank: DONE if train exited 0 (written here, once), and told.
+  auto ended = [&](const std::string& name, bool ok) {
+    const fs::path dir = fs::path(runs_dir) / name;
+    if (ok) {
       write_file_atomic((dir / "DONE").string(), "ok\n");
       ++res.finished;
     } else {
-      res.failed.push_back(r->dir_name());
+      res.failed.push_back(name);
     }
-    const bool ok = res.failed.empty() || res.failed.back() != r->dir_name();
-    const std::size_t ended = static_cast<std::size_t>(res.finished) + res.failed.size();
+    const std::size_t count = static_cast<std::size_t>(res.finished) + res.failed.size();
     if (on_ended)
-      on_ended(r->dir_name(), ok, ended, total);
+      on_ended(name, ok, count, total);
     else
-      std::cout << "[" << ended << "/" << total << "] " << r->dir_name()
+      std::cout << "[" << count << "/" << total << "] " << name
                 << (ok ? " done" : " FAILED (see " + (dir / "train.log").string() + ")")
                 << std::endl;
+  };
+  std::map<pid_t, const RunSpec*> running;  // this process's children
+  std::size_t next = 0;
+  const StopSignals signals;
+  int signal_on_a_rank = 0;
+  for (;;) {
+    const int signal = StopSignals::received() != 0 ? StopSignals::received() : signal_on_a_rank;
+    if (signal != 0 && res.stopped_by_signal == 0) {
+      // Stop the children (their last checkpoints stay: a rerun resumes them), then the ranks.
+      res.stopped_by_signal = signal;
+      for (const auto& kv : running) {
+        stop_run(kv.first);
+        res.stopped.push_back(kv.second->dir_name());
+      }
+      running.clear();
+      if (ranks) ranks->stop();
+    }
+    if (res.stopped_by_signal == 0) {
+      while (next < total && static_cast<int>(running.size()) < std::max(1, jobs)) {
+        const RunSpec* r = todo[next++];
+        running[start_run(*r, (fs::path(runs_dir) / r->dir_name()).string(), plcbc_binary)] = r;
+      }
+      for (int rank = ranks ? ranks->idle() : -1; next < total && rank > 0; rank = ranks->idle())
+        ranks->start(rank, *todo[next++], runs_dir);
+    }
+    if (ranks && next == total && running.empty() && !ranks->busy()) ranks->stop();
+    if (running.empty() && (!ranks || ranks->all_stopped()) &&
+        (next == total || res.stopped_by_signal != 0))
+      break;
+    bool heard = false;
+    if (ranks) {
+      if (const auto rep = ranks->poll()) {
+        heard = true;
+        if (!rep->stopped) {
+          ended(rep->run, rep->ok);
+        } else {
+          if (!rep->run.empty()) res.stopped.push_back(rep->run);
+          if (rep->signal != 0 && signal_on_a_rank == 0) signal_on_a_rank = rep->signal;
+        }
+      }
+    }
+    int status = 0;
+    // Polled so that a signal arriving just before the wait is not missed.
+    const pid_t pid = running.empty() ? 0 : ::waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      heard = true;
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;
+      const std::string name = it->second->dir_name();
+      running.erase(it);
+      ended(name, exited_cleanly(status));
+    } else if (pid < 0 && errno != EINTR) {
+      break;
+    }
+    if (!heard) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   return res;
 }

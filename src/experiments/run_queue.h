@@ -3,12 +3,14 @@
 #include <string>
 #include <vector>
 
+#include "experiments/rank_queue.h"
 #include "experiments/study.h"
 
 namespace plcbc::exp {
 
 /// Runs `plcbc train` for every run not yet finished, `jobs` at a time, each as its own
-/// process (one torch thread each: parallelism is across runs, as the guide recommends).
+/// process (run_process.h; one torch thread each: parallelism is across runs, as the guide
+/// recommends).
 /// A run directory holds progress.csv, the run's checkpoints, train.log and, once the run
 /// exits cleanly, DONE. Every run is started with `--resume` (a started run continues, a new
 /// one starts fresh) and a DONE run is skipped, so an interrupted `reproduce` resumes where it
@@ -29,8 +31,13 @@ using RunEnded = std::function<void(const std::string& dir_name, bool ok, std::s
 
 /// Runs every run of `runs` not yet DONE, `jobs` at a time. After each run ends, `on_ended`
 /// hears of it; without one, a line "[ended/total] NAME done" (or FAILED) goes to stdout.
+/// With `ranks` (rank 0 of an MPI job), each of the other ranks runs one run more at a time,
+/// the next one handed to whichever is free first; their runs end here as this process's do
+/// (DONE written here). A SIGINT or SIGTERM on any rank stops the children of every rank. The
+/// ranks are stopped before this returns.
 QueueResult run_all(const std::vector<RunSpec>& runs, const std::string& runs_dir,
-                    const std::string& plcbc_binary, int jobs, const RunEnded& on_ended = {});
+                    const std::string& plcbc_binary, int jobs, const RunEnded& on_ended = {},
+                    RankRunners* ranks = nullptr);
 
 /// Makes the run directories agree with the study's episode budget before the queue runs, so
 /// that no summary mixes budgets. A run whose progress.csv holds more episodes than its
