@@ -1,4 +1,6 @@
 // plcbc reproduce pendulum|quadcopter|quadcopter-mass-error|traffic|all --seeds K --out DIR
+#include <sched.h>
+
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -27,6 +29,14 @@ struct ReproduceArgs {
   bool json = false;
   plcbc::cli::ProgressFlags progress;
 };
+
+// The cores this process may run on (mpirun binds each rank to its own by default).
+int usable_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 nlohmann::json mean_ci_json(const plcbc::exp::MeanCi& m) {
   return {{"mean", m.mean}, {"half_width", m.half_width}, {"n", m.n}};
@@ -79,7 +89,7 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
       if (!dup) runs.push_back(r);
     }
   }
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = usable_cores();
   const int jobs = ranks ? 1 : a.jobs > 0 ? a.jobs : cores;  // runs of this process at a time
   const std::vector<std::string> extended = reconcile_budgets(runs, runs_dir);
   prepare_laws(runs, a.out, ranks ? cores : jobs);  // the other ranks wait meanwhile

@@ -32,14 +32,16 @@ foreach(folder common control mpqp pwa envs experiments cli)
 endforeach()
 plcbc_add_test(test_rl_config rl ${PLCBC_RL_CONFIG_TESTS})
 
-# plcbc under mpirun: with MPI, the solve on 2 and 3 ranks against one process (tests/mpi/);
+# plcbc under mpirun: with MPI, the solve on 2 and 3 ranks against one process and the study
+# grid against the process pool (tests/mpi/);
 # without, the refusal (exit 2), when an mpirun is installed to try it with.
 if(PLCBC_WITH_MPI)
   add_executable(serial_launch_probe mpi/serial_launch_probe.cpp
                                      ${PROJECT_SOURCE_DIR}/apps/mpi_launch_serial.cpp)
   target_include_directories(serial_launch_probe PRIVATE ${PROJECT_SOURCE_DIR}
                                                          ${PROJECT_SOURCE_DIR}/src)
-  plcbc_add_test(test_mpi mpi ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_solve_test.cpp)
+  plcbc_add_test(test_mpi mpi ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_solve_test.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_reproduce_test.cpp)
   target_compile_definitions(test_mpi PRIVATE PLCBC_MPIEXEC="${MPIEXEC_EXECUTABLE}"
                                               PLCBC_SERIAL_PROBE="$<TARGET_FILE:serial_launch_probe>")
   add_dependencies(test_mpi serial_launch_probe)

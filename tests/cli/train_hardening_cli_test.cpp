@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "cli_run.h"
+#include "run_locks.h"
 #include "common/errors.h"
 #include "common/run_lock.h"
 
@@ -25,6 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::CliRun;
 using test::run_cli;
+using test::runs_locked;
 
 struct Scratch {
   fs::path path;
@@ -105,21 +107,6 @@ TEST(TrainHardeningCli, ReproduceLocksItsDirectory) {
   const DirLock held(d.str(), "reproduce");
   expect_failure(run_cli("reproduce pendulum --seeds 1 --episodes 1 --out " + d.str()), 2,
                  "in use by another plcbc reproduce");
-}
-
-/// How many train processes that locked a run directory under `runs` are still alive (read
-/// from the lock files' holder notes; probing with a lock of our own could refuse a child).
-int runs_locked(const fs::path& runs) {
-  if (!fs::exists(runs)) return 0;
-  int alive = 0;
-  for (const auto& e : fs::directory_iterator(runs)) {
-    std::ifstream in(DirLock::lock_file(e.path().string()));
-    std::string word;
-    long pid = 0;
-    if (in >> word >> pid && word == "pid" && pid > 0 && ::kill(static_cast<pid_t>(pid), 0) == 0)
-      ++alive;
-  }
-  return alive;
 }
 
 TEST(TrainHardeningCli, SigintStopsReproduceAndItsChildrenAndAStoppedRunResumes) {

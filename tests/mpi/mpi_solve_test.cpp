@@ -13,19 +13,14 @@
 #include <utility>
 
 #include "../cli/cli_run.h"
+#include "mpirun.h"
 #include "pwa/law_io.h"
 
 namespace {
 
 using Outcome = plcbc::test::CliRun;
+using plcbc::test::mpirun;
 using plcbc::test::run_command;
-
-std::string mpirun(int ranks) {
-  // CI runs as root, which OpenMPI refuses unless told (the user's own setting wins).
-  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
-  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
-  return std::string(PLCBC_MPIEXEC) + " --oversubscribe -np " + std::to_string(ranks) + " ";
-}
 
 std::string config(const std::string& name) {
   return std::string(PLCBC_SOURCE_DIR) + "/configs/" + name + ".yaml";
@@ -129,7 +124,8 @@ TEST(MpiSolveRefusals, AMissingProblemFileIsBadInputSaidOnceByRankZero) {
 TEST(MpiSolveRefusals, OtherCommandsDoNotRunUnderMpirun) {
   const Outcome r = run_command(mpirun(2) + PLCBC_BINARY + " verify law.bin 2>&1");
   EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.out.find("only 'plcbc solve' runs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("only 'plcbc solve' and 'plcbc reproduce' run"), std::string::npos)
+      << r.out;
 }
 
 TEST(MpiSolveRefusals, AProgramBuiltWithoutMpiSaysSoUnderMpirun) {
