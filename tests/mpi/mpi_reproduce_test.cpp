@@ -82,10 +82,14 @@ std::string report_without_wall_time(const fs::path& dir) {
 std::map<std::string, std::string> runs_of(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::directory_iterator(dir / "runs")) {
+    std::string& progress = out[e.path().filename().string()];
+    if (!fs::exists(e.path() / "DONE")) {
+      progress = "(no DONE)";
+      continue;
+    }
     auto rows = rl::read_progress_csv((e.path() / "progress.csv").string());
     for (auto& r : rows) r.seconds = 0.0;
-    out[e.path().filename().string()] =
-        fs::exists(e.path() / "DONE") ? rl::progress_csv(rows) : "(no DONE)";
+    progress = rl::progress_csv(rows);
   }
   return out;
 }
