@@ -121,6 +121,7 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
               << q.failed.size() << " failed" << std::endl;
   if (q.stopped_by_signal != 0) {
     std::cerr << "reproduce: stopped by " << (q.stopped_by_signal == SIGINT ? "SIGINT" : "SIGTERM")
+              << (q.signalled_rank > 0 ? " on rank " + std::to_string(q.signalled_rank) : "")
               << "; " << q.stopped.size()
               << " running train processes were stopped (their last checkpoints are kept); run "
                  "the same command again to resume\n";

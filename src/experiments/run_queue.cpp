@@ -113,7 +113,10 @@ QueueResult run_all(const std::vector<RunSpec>& runs, const std::string& runs_di
           ended(rep->run, rep->ok);
         } else {
           if (!rep->run.empty()) res.stopped.push_back(rep->run);
-          if (rep->signal != 0 && signal_on_a_rank == 0) signal_on_a_rank = rep->signal;
+          if (rep->signal != 0 && signal_on_a_rank == 0 && res.stopped_by_signal == 0) {
+            signal_on_a_rank = rep->signal;
+            res.signalled_rank = rep->rank;
+          }
         }
       }
     }

@@ -21,6 +21,7 @@ struct QueueResult {
   int finished = 0, skipped = 0;
   std::vector<std::string> failed;   // run directory names
   int stopped_by_signal = 0;         // SIGINT / SIGTERM that stopped the queue, else 0
+  int signalled_rank = 0;            // the rank that received it (0: this process)
   std::vector<std::string> stopped;  // runs that were running then
 };
 
