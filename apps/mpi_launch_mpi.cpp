@@ -140,12 +140,9 @@ class MpiRankGroup final : public RankGroup {
 // use tags; this one keeps the queue's messages apart from anything else).
 class MpiQueueLink final : public exp::QueueLink {
  public:
-  MpiQueueLink() {
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-    MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  }
-  int rank() const override { return rank_; }
-  int size() const override { return size_; }
+  explicit MpiQueueLink(const RankGroup& ranks) : ranks_(ranks) {}
+  int rank() const override { return ranks_.rank(); }
+  int size() const override { return ranks_.size(); }
   void send(int to, const std::string& message) override {
     MPI_Send(message.data(), as_count(message.size()), MPI_CHAR, to, kTag, MPI_COMM_WORLD);
   }
@@ -163,7 +160,7 @@ class MpiQueueLink final : public exp::QueueLink {
 
  private:
   static constexpr int kTag = 1;
-  int rank_ = 0, size_ = 1;
+  const RankGroup& ranks_;
 };
 
 std::unique_ptr<MpiRankGroup> g_group;
@@ -220,7 +217,7 @@ const RankGroup* rank_group() { return g_group.get(); }
 
 std::unique_ptr<exp::QueueLink> queue_link() {
   if (!g_group) return nullptr;
-  return std::make_unique<MpiQueueLink>();
+  return std::make_unique<MpiQueueLink>(*g_group);
 }
 
 void abort_ranks(int status) {

@@ -2,10 +2,8 @@
 
 #include <sys/wait.h>
 
-#include <chrono>
 #include <exception>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "experiments/run_process.h"
 
@@ -35,8 +33,6 @@ RunSpec run_from_json(const json& j) {
   return r;
 }
 
-void wait_a_little() { std::this_thread::sleep_for(std::chrono::milliseconds(50)); }
-
 }  // namespace
 
 RankRunners::RankRunners(QueueLink& link)
@@ -50,7 +46,7 @@ RankRunners::~RankRunners() {
   try {
     stop();
     while (!all_stopped()) {
-      if (!poll()) wait_a_little();
+      if (!poll()) poll_pause();
     }
   } catch (const std::exception&) {
     // A rank that cannot be reached is ended with the job by the launcher.
@@ -144,7 +140,7 @@ int serve_runs(QueueLink& link, const std::string& plcbc_binary) {
       child = 0;
       continue;
     }
-    wait_a_little();
+    poll_pause();
   }
 }
 

@@ -6,9 +6,11 @@
 #include <sys/wait.h>
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 #include <vector>
 
 #include "common/errors.h"
@@ -81,6 +83,8 @@ pid_t start_run(const RunSpec& r, const std::string& run_dir, const std::string&
 bool exited_cleanly(int wait_status) {
   return WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0;
 }
+
+void poll_pause() { std::this_thread::sleep_for(std::chrono::milliseconds(50)); }
 
 void stop_run(pid_t pid) {
   ::kill(pid, SIGTERM);

@@ -20,6 +20,10 @@ bool exited_cleanly(int wait_status);
 /// Sends SIGTERM to `pid` and waits for it (its last checkpoint stays: a rerun resumes it).
 void stop_run(pid_t pid);
 
+/// The queues' step while nothing happens: children, signals and messages are looked at every
+/// 50 ms (a run lasts seconds to minutes; the wait costs no CPU).
+void poll_pause();
+
 /// SIGINT and SIGTERM are noted (stop_signal()) while an object of this class lives; the
 /// previous handlers come back afterwards. A queue polls the note to stop its children instead
 /// of leaving them running.

@@ -3,11 +3,9 @@
 #include <sys/wait.h>
 
 #include <cerrno>
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <thread>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
@@ -133,7 +131,7 @@ QueueResult run_all(const std::vector<RunSpec>& runs, const std::string& runs_di
     } else if (pid < 0 && errno != EINTR) {
       break;
     }
-    if (!heard) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!heard) poll_pause();
   }
   return res;
 }

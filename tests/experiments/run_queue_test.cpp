@@ -80,6 +80,28 @@ TEST(RunQueue, EveryRunGetsResumeAndDoneRunsAreSkipped) {
   EXPECT_TRUE(fs::exists(runs_dir / runs[2].dir_name() / "DONE"));
 }
 
+TEST(RunQueue, ARunStartsWithoutTheLaunchersVariables) {
+  // As on a rank of `mpirun plcbc reproduce`: a train child holding OMPI_COMM_WORLD_SIZE or
+  // PMIX_RANK would take itself for a rank (and refuse to train); the user's variables stay.
+  Scratch d;
+  ::setenv("OMPI_COMM_WORLD_SIZE", "2", 1);
+  ::setenv("PMIX_RANK", "1", 1);
+  ::setenv("PLCBC_QUEUE_TEST_KEPT", "yes", 1);
+  const std::vector<RunSpec> one = {three_runs()[0]};
+  const QueueResult q = run_all(one, (d.path / "runs").string(),
+                                fake_binary(d.path, "env > " + (d.path / "env").string()), 1);
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+  ::unsetenv("PMIX_RANK");
+  ::unsetenv("PLCBC_QUEUE_TEST_KEPT");
+  ASSERT_EQ(q.finished, 1);
+  const auto env = lines(d.path / "env");
+  EXPECT_NE(std::find(env.begin(), env.end(), "PLCBC_QUEUE_TEST_KEPT=yes"), env.end());
+  for (const auto& v : env) {
+    EXPECT_NE(v.rfind("OMPI_", 0), 0u) << v;
+    EXPECT_NE(v.rfind("PMIX_", 0), 0u) << v;
+  }
+}
+
 class RunQueueStop : public ::testing::TestWithParam<int> {};
 
 TEST_P(RunQueueStop, ASignalStopsTheRunningChildrenAndStartsNoMore) {
