@@ -48,7 +48,7 @@ bool is_run_rollout(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
-  plcbc::cli::MpiLaunch mpi(argc, argv);  // under mpirun: the ranks of `plcbc solve`
+  plcbc::cli::MpiLaunch mpi(argc, argv);  // under mpirun: the ranks of `solve` or `reproduce`
   if (mpi.refused()) return mpi.refused();
   if (argc >= 2 && (is_learn_command(argv[1]) || is_run_rollout(argc, argv)))
     return become_learn_program(argv);
