@@ -22,10 +22,10 @@ class QueueLink {
   virtual std::optional<std::pair<int, std::string>> receive() = 0;
 };
 
-/// Rank 0's view of ranks 1..K-1, each running one run at a time (the first answer a rank
-/// has, and its last: it ends once it has answered a stop). The destructor stops every rank and
-/// waits for their answers, so that no rank waits for a run that will not come, also when rank
-/// 0 fails before or while its queue runs.
+/// Rank 0's view of ranks 1..K-1, each running one run at a time. Each rank reports the end
+/// of every run it is handed, and once that it has stopped (after which it starts nothing).
+/// The destructor stops every rank and waits for their answers, so that no rank waits for a run
+/// that will not come, also when rank 0 fails before or while its queue runs.
 class RankRunners {
  public:
   /// What a rank reported: a run that ended there (`ok`: train exited 0), or that the rank has
