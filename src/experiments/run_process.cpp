@@ -2,8 +2,9 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
@@ -68,15 +69,27 @@ pid_t start_run(const RunSpec& r, const std::string& run_dir, const std::string&
     if (!is_launcher_variable(*e)) env.push_back(*e);
   env.push_back(nullptr);
 
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
   const std::string log = (fs::path(run_dir) / "train.log").string();
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, binary.c_str(), &fa, nullptr, argv.data(), env.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw InputError("cannot start '" + binary + "' for run " + run_dir);
+  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log_fd < 0 || ::access(binary.c_str(), X_OK) != 0) {
+    if (log_fd >= 0) ::close(log_fd);
+    throw InputError("cannot start '" + binary + "' for run " + run_dir);
+  }
+  // fork rather than posix_spawn, for PR_SET_PDEATHSIG: a rank or a reproduce killed with
+  // SIGKILL (whose children mpirun does not end) takes its train process with it instead of
+  // leaving it running, holding its run. The child makes system calls only, then execve.
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(128 + SIGTERM);  // the parent ended before the prctl
+    ::dup2(log_fd, 1);
+    ::dup2(log_fd, 2);
+    ::execve(binary.c_str(), argv.data(), env.data());
+    ::_exit(127);
+  }
+  ::close(log_fd);
+  if (pid < 0) throw InputError("cannot start '" + binary + "' for run " + run_dir);
   return pid;
 }
 

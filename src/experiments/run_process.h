@@ -10,8 +10,9 @@ namespace plcbc::exp {
 /// Starts `plcbc_binary train ... --resume` for run `r` in `run_dir` (created if needed), its
 /// stdout and stderr appended to run_dir/train.log, and returns its pid. The child runs as a
 /// plain serial process: the launcher's variables (common/mpi_environment.h) are left out of its
-/// environment, so a run started by a rank of an MPI job does not take itself for one. Throws
-/// InputError if the program cannot be started.
+/// environment, so a run started by a rank of an MPI job does not take itself for one. It gets
+/// SIGTERM when the thread that started it ends (with the process, in any way). Throws InputError if the program cannot be
+/// started.
 pid_t start_run(const RunSpec& r, const std::string& run_dir, const std::string& plcbc_binary);
 
 /// True if a child's wait status is a clean exit (status 0).

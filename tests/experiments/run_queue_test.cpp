@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -99,6 +100,35 @@ TEST(RunQueue, ARunStartsWithoutTheLaunchersVariables) {
   for (const auto& v : env) {
     EXPECT_NE(v.rfind("OMPI_", 0), 0u) << v;
     EXPECT_NE(v.rfind("PMIX_", 0), 0u) << v;
+  }
+}
+
+TEST(RunQueue, AQueueKilledWithSigkillTakesItsChildrenWithIt) {
+  // SIGKILL leaves the queue no time to stop its children: they end with it by themselves
+  // (their parent-death signal), rather than running on while holding their runs.
+  Scratch d;
+  const std::string binary = fake_binary(d.path, "exec sleep 60");
+  const pid_t queue = ::fork();
+  if (queue == 0) {
+    run_all(three_runs(), (d.path / "runs").string(), binary, 2);
+    std::_Exit(0);
+  }
+  for (int i = 0; i < 500 && lines(d.path / "args").size() < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const auto args = lines(d.path / "args");
+  ASSERT_EQ(args.size(), 2u);
+  ::kill(queue, SIGKILL);
+  ::waitpid(queue, nullptr, 0);
+  for (const auto& a : args) {
+    const pid_t child = static_cast<pid_t>(std::stol(a.substr(0, a.find(' '))));
+    bool ended = false;  // ended and reaped, or a zombie waiting to be
+    for (int i = 0; i < 200 && !ended; ++i) {
+      std::ifstream stat("/proc/" + std::to_string(child) + "/stat");
+      std::string line;
+      ended = !std::getline(stat, line) || line[line.rfind(')') + 2] == 'Z';
+      if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_TRUE(ended) << "child " << child << " outlived the killed queue";
   }
 }
 

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -141,59 +142,158 @@ TEST(MpiReproduceFaults, AFailedRunIsNamedWhicheverRankRanIt) {
   EXPECT_TRUE(fs::exists(d.path / "runs" / "pendulum__mpc__s0" / "DONE"));
 }
 
-TEST(MpiReproduceFaults, SigintStopsEveryRanksChildrenAndTheRerunSkipsTheDoneRuns) {
-  Scratch d;
-  const std::string out = d.at("study"), log = d.at("interrupted.log");
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::setpgid(0, 0);  // its own group: the signal below reaches mpirun alone
-    const std::string cmd = "exec " + mpirun(2) + PLCBC_BINARY + kStudy + " --out " + out +
-                            " > " + log + " 2>&1";
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    std::_Exit(127);
+// The text of /proc/PID/NAME ("" if it cannot be read).
+std::string proc(pid_t pid, const char* name) {
+  return read(fs::path("/proc") / std::to_string(pid) / name);
+}
+
+// A process whose command line holds `word` and whose environment holds `var`, else 0.
+pid_t find_process(const std::string& word, const std::string& var) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(name));
+    std::string env = proc(pid, "environ");
+    std::replace(env.begin(), env.end(), '\0', '\n');
+    if (proc(pid, "cmdline").find(word) != std::string::npos &&
+        ("\n" + env).find("\n" + var + "\n") != std::string::npos)
+      return pid;
   }
-  // Interrupted once a run is DONE and another one runs.
-  const fs::path runs = fs::path(out) / "runs";
-  auto done = [&] {
+  return 0;
+}
+
+// A child of `parent`, else 0 (the parent pid is the 4th field of /proc/PID/stat).
+pid_t child_of(pid_t parent) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = proc(static_cast<pid_t>(std::stol(name)), "stat");
+    const auto paren = stat.rfind(')');
+    if (paren == std::string::npos) continue;
+    std::istringstream fields(stat.substr(paren + 1));
+    std::string state;
+    long ppid = 0;
+    if (fields >> state >> ppid && ppid == parent) return static_cast<pid_t>(std::stol(name));
+  }
+  return 0;
+}
+
+// The tiny study on 2 ranks, started in the background and interrupted once a run is DONE:
+// nothing of it may be left running or half-written, and the same command must then finish it.
+class InterruptedStudy : public ::testing::Test {
+ protected:
+  void SetUp() override { start(kStudy); }
+  void start(const std::string& study) {
+    out_ = d_.at("study");
+    log_ = d_.at("interrupted.log");
+    mpirun_ = ::fork();
+    if (mpirun_ == 0) {
+      ::setpgid(0, 0);  // its own group: a signal to it reaches mpirun alone
+      const std::string cmd = "exec " + mpirun(2) + PLCBC_BINARY + study + " --out " + out_ +
+                              " > " + log_ + " 2>&1";
+      ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      std::_Exit(127);
+    }
+  }
+  int done() const {
     int n = 0;
-    if (fs::exists(runs))
-      for (const auto& e : fs::directory_iterator(runs)) n += fs::exists(e.path() / "DONE");
+    if (fs::exists(runs()))
+      for (const auto& e : fs::directory_iterator(runs())) n += fs::exists(e.path() / "DONE");
     return n;
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  while ((done() < 1 || runs_locked(runs) < 1) &&
-         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(90))
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_GE(done(), 1) << read(log);
-  ::kill(pid, SIGINT);
-  int st = 0;
-  ::waitpid(pid, &st, 0);
-  ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_NE(WEXITSTATUS(st), 0) << read(log);
-  EXPECT_EQ(runs_locked(runs), 0) << "a train child outlived its rank";
+  }
+  fs::path runs() const { return fs::path(out_) / "runs"; }
+  // Waits (up to 90 s) until a run is DONE and `ready` holds.
+  template <class Ready>
+  bool wait_for(Ready ready) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!(done() >= 1 && ready())) {
+      if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(90)) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
+  // mpirun's exit status once it has ended.
+  int mpirun_status() const {
+    int st = 0;
+    ::waitpid(mpirun_, &st, 0);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  std::string log() const { return read(log_); }
+  // Nothing runs, REPORT.md (written once every run has ended) is not there; the DONE runs are
+  // kept for the rerun to check.
+  void expect_nothing_left_running_or_half_written() {
+    EXPECT_EQ(runs_locked(runs()), 0) << "a train process outlived the job";
+    EXPECT_FALSE(fs::exists(fs::path(out_) / "REPORT.md"));
+    done_before_ = done();
+    for (const auto& [run, progress] : runs_of(out_))
+      if (progress != "(no DONE)") finished_before_[run] = progress;
+  }
+  // The same command finishes the study: the runs DONE before are skipped, untouched.
+  void expect_the_rerun_finishes_it() {
+    const CliRun again = reproduce(mpirun(2), out_);
+    ASSERT_EQ(again.status, 0) << again.out;
+    EXPECT_NE(again.out.find(std::to_string(kStudyRuns - done_before_) + " runs finished, " +
+                             std::to_string(done_before_) + " already done, 0 failed"),
+              std::string::npos)
+        << again.out;
+    const auto after = runs_of(out_);
+    EXPECT_EQ(after.size(), static_cast<std::size_t>(kStudyRuns));
+    for (const auto& [run, progress] : after) {
+      EXPECT_NE(progress, "(no DONE)") << run;
+      if (finished_before_.count(run)) EXPECT_EQ(progress, finished_before_[run]) << run;
+    }
+    EXPECT_TRUE(fs::exists(fs::path(out_) / "REPORT.md"));
+  }
+
+  Scratch d_;
+  std::string out_, log_;
+  pid_t mpirun_ = 0;
+  int done_before_ = 0;
+  std::map<std::string, std::string> finished_before_;
+};
+
+TEST_F(InterruptedStudy, SigintStopsEveryRanksTrainProcessAndTheRerunSkipsTheDoneRuns) {
+  ASSERT_TRUE(wait_for([&] { return runs_locked(runs()) >= 1; })) << log();
+  ::kill(mpirun_, SIGINT);
+  EXPECT_NE(mpirun_status(), 0) << log();
   // mpirun passes SIGINT on to the ranks as SIGTERM (its manual); rank 0 says so, once.
   const std::string said = "reproduce: stopped by SIGTERM";
-  EXPECT_NE(read(log).find(said), std::string::npos) << read(log);
-  EXPECT_EQ(read(log).find(said), read(log).rfind(said)) << read(log);
-  EXPECT_FALSE(fs::exists(fs::path(out) / "REPORT.md"));  // written once every run has ended
-  const int done_before = done();
-  std::map<std::string, std::string> finished_before;
-  for (const auto& [run, progress] : runs_of(out))
-    if (progress != "(no DONE)") finished_before[run] = progress;
+  EXPECT_NE(log().find(said), std::string::npos) << log();
+  EXPECT_EQ(log().find(said), log().rfind(said)) << log();
+  expect_nothing_left_running_or_half_written();
+  expect_the_rerun_finishes_it();
+}
 
-  const CliRun again = reproduce(mpirun(2), out);
-  ASSERT_EQ(again.status, 0) << again.out;
-  EXPECT_NE(again.out.find(std::to_string(kStudyRuns - done_before) + " runs finished, " +
-                           std::to_string(done_before) + " already done, 0 failed"),
-            std::string::npos)
-      << again.out;
-  const auto after = runs_of(out);
-  EXPECT_EQ(after.size(), static_cast<std::size_t>(kStudyRuns));
-  for (const auto& [run, progress] : after) {
-    EXPECT_NE(progress, "(no DONE)") << run;
-    if (finished_before.count(run)) EXPECT_EQ(progress, finished_before[run]) << run;
+// Runs of 2,000 episodes (minutes each): a train process that outlived its rank would still
+// run when it is looked for.
+class KilledRank : public InterruptedStudy {
+ protected:
+  void SetUp() override { start(" reproduce pendulum --seeds 1 --episodes 2000"); }
+};
+
+TEST_F(KilledRank, IsNamedByMpirunAndItsTrainProcessEndsWithIt) {
+  // Rank 1 once its train process trains (holds its run's lock).
+  pid_t rank1 = 0, train = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (train == 0 || runs_locked(runs()) < 2) {
+    ASSERT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(90)) << log();
+    if (rank1 == 0) rank1 = find_process(out_, "OMPI_COMM_WORLD_RANK=1");
+    if (rank1 != 0 && train == 0) train = child_of(rank1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  EXPECT_TRUE(fs::exists(fs::path(out) / "REPORT.md"));
+  ::kill(rank1, SIGKILL);
+  EXPECT_NE(mpirun_status(), 0) << log();
+  EXPECT_NE(log().find("process rank 1"), std::string::npos) << log();
+  EXPECT_NE(log().find("exited on signal 9"), std::string::npos) << log();
+  bool ended = false;
+  for (int i = 0; i < 200 && !ended; ++i) {
+    ended = !test::running(train);
+    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(ended) << "rank 1's train process " << train << " outlived it";
+  EXPECT_EQ(runs_locked(runs()), 0) << "a train process outlived the job";
+  EXPECT_FALSE(fs::exists(fs::path(out_) / "REPORT.md"));
+  EXPECT_EQ(done(), 0);
 }
 
 TEST(MpiReproduceFaults, JobsAboveOneIsRefusedUnderMpirunSaidOnce) {
