@@ -9,8 +9,9 @@ namespace plcbc::cli {
 /// The MPI side of one plcbc process: apps/mpi_launch_mpi.cpp in a build with MPI
 /// (PLCBC_WITH_MPI), apps/mpi_launch_serial.cpp without. A process not started by mpirun
 /// (common/mpi_environment.h) is left alone by both. Started by mpirun, `plcbc solve` and
-/// `plcbc reproduce` run on the ranks in the MPI build; any other command, or any command in the build without MPI, is
-/// refused with a message and exit status 2 (every rank would run the whole command alone).
+/// `plcbc reproduce` run on the ranks in the MPI build; any other command, or any command in
+/// the build without MPI, is refused with a message and exit status 2 (every rank would run the
+/// whole command alone).
 /// On the ranks other than 0, std::cout and std::cerr are silent (they would repeat rank 0's
 /// messages); a failure of their own is printed to stderr directly, with the rank.
 class MpiLaunch {
