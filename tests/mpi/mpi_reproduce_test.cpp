@@ -264,6 +264,21 @@ TEST_F(InterruptedStudy, SigintStopsEveryRanksTrainProcessAndTheRerunSkipsTheDon
   expect_the_rerun_finishes_it();
 }
 
+TEST_F(InterruptedStudy, SigtermToOneRankStopsEveryRankAndNamesIt) {
+  pid_t rank1 = 0;
+  ASSERT_TRUE(wait_for([&] {
+    if (rank1 == 0) rank1 = find_process(out_, "OMPI_COMM_WORLD_RANK=1");
+    return rank1 != 0 && runs_locked(runs()) >= 1;
+  })) << log();
+  ::kill(rank1, SIGTERM);
+  EXPECT_EQ(mpirun_status(), 128 + SIGTERM) << log();  // rank 0's status, the ranks' largest
+  const std::string said = "reproduce: stopped by SIGTERM on rank 1";
+  EXPECT_NE(log().find(said), std::string::npos) << log();
+  EXPECT_EQ(log().find(said), log().rfind(said)) << log();
+  expect_nothing_left_running_or_half_written();
+  expect_the_rerun_finishes_it();
+}
+
 // Runs of 2,000 episodes (minutes each): a train process that outlived its rank would still
 // run when it is looked for.
 class KilledRank : public InterruptedStudy {
