@@ -24,17 +24,71 @@ const ThetaRegion* region_of(const ScaledMpqp& sp, const std::vector<ThetaRegion
   return &regions[it->second];
 }
 
-// Appends the part of the segment [q, p] in the region named `set`; false if it names none.
-bool add_part(const ScaledMpqp& sp, const std::vector<ThetaRegion>& regions,
-              const RegionIndex& index, const std::vector<int>& set, const Eigen::VectorXd& q,
-              const Eigen::VectorXd& p, std::vector<SegmentPart>& parts) {
-  const ThetaRegion* t = region_of(sp, regions, index, set);
-  if (t == nullptr) return false;
-  parts.push_back(segment_part(*t, q, p, sp.tol.containment));
-  return true;
+}  // namespace
+
+FacetCheck::FacetCheck(const ScaledMpqp& sp, const ThetaRegion& reg, Eigen::Index f) {
+  if (reg.tags[static_cast<std::size_t>(f)].kind == RowKind::Box) return;  // Box
+  p_ = step_out_point(reg, static_cast<int>(f), sp.tol);
+  if (p_.cwiseAbs().maxCoeff() > 1.0) return;  // Box: the facet ends at the box
+  q_ = reg.facet_points[static_cast<std::size_t>(f)];
+  near_ = q_ + sp.tol.min_facet_step * reg.A.row(f).transpose();
+  ask(Step::Guess, textbook_neighbour(reg, static_cast<int>(f)), q_, p_);
 }
 
-}  // namespace
+void FacetCheck::ask(Step step, const std::vector<int>& set, const Eigen::VectorXd& a,
+                     const Eigen::VectorXd& b) {
+  step_ = step;
+  question_.set = set;
+  question_.a = a;
+  question_.b = b;
+}
+
+void FacetCheck::finish(FacetCover kind) {
+  report_.kind = kind;
+  step_ = Step::Done;
+}
+
+void FacetCheck::answer(const ScaledMpqp& sp, const std::optional<SegmentPart>& part) {
+  switch (step_) {
+    case Step::Guess: {  // the textbook neighbour's region alone
+      if (part) parts_.push_back(*part);
+      if (covers_segment(parts_)) return finish(FacetCover::Crossed);
+      std::vector<int> at_p;
+      at_p_ = active_set_at(sp, p_, at_p);
+      if (at_p_ == QpAt::Infeasible) return finish(FacetCover::Infeasible);
+      if (at_p_ == QpAt::Failure) return probe_near(sp);
+      return ask(Step::AtP, at_p, q_, p_);
+    }
+    case Step::AtP:  // with the region of the QP's set at p, then those in the gaps between
+      if (part) {
+        parts_.push_back(*part);
+      } else {
+        report_.across.push_back(question_.set);
+      }
+      fill_.emplace(sp, q_, p_, std::move(parts_));
+      break;
+    case Step::Fill:
+      if (!part) report_.across.push_back(question_.set);
+      fill_->answer(sp, part);
+      break;
+    case Step::Near:  // a region thinner than the step may lie between q and p
+      if (part && part->lo <= part->hi) return finish(FacetCover::Crossed);
+      if (!part) report_.across.push_back(question_.set);
+      return finish(FacetCover::Uncovered);
+    case Step::Done:
+      return;
+  }
+  if (fill_->covered()) return finish(FacetCover::Crossed);
+  if (fill_->asking()) return ask(Step::Fill, fill_->asked(), q_, p_);
+  probe_near(sp);
+}
+
+void FacetCheck::probe_near(const ScaledMpqp& sp) {
+  std::vector<int> at_near;
+  const QpAt qn = active_set_at(sp, near_, at_near);
+  if (qn == QpAt::Optimal) return ask(Step::Near, at_near, near_, near_);
+  finish(at_p_ == QpAt::Failure ? FacetCover::QpFailed : FacetCover::Uncovered);
+}
 
 std::vector<FacetReport> check_facets(const ScaledMpqp& sp,
                                       const std::vector<ThetaRegion>& regions,
@@ -42,50 +96,14 @@ std::vector<FacetReport> check_facets(const ScaledMpqp& sp,
   const ThetaRegion& reg = regions[r];
   std::vector<FacetReport> out(static_cast<std::size_t>(reg.A.rows()));
   for (Eigen::Index f = 0; f < reg.A.rows(); ++f) {
-    FacetReport& rep = out[static_cast<std::size_t>(f)];
-    const RowTag tag = reg.tags[static_cast<std::size_t>(f)];
-    if (tag.kind == RowKind::Box) continue;  // Box
-    const Eigen::VectorXd p = step_out_point(reg, static_cast<int>(f), sp.tol);
-    if (p.cwiseAbs().maxCoeff() > 1.0) continue;  // Box: the facet ends at the box
-    const Eigen::VectorXd& q = reg.facet_points[static_cast<std::size_t>(f)];
-    const std::vector<int> guess = textbook_neighbour(reg, static_cast<int>(f));
-    rep.kind = FacetCover::Crossed;
-    // Crossed when regions of the law cover the segment from q to p: the textbook neighbour's
-    // alone, or with that of the QP's set at p, or with those of the QP's sets in the gaps
-    // between (a facet shared by two or more regions across).
-    std::vector<SegmentPart> parts;
-    add_part(sp, regions, index, guess, q, p, parts);
-    if (covers_segment(parts)) continue;
-    std::vector<int> at_p;
-    const QpAt qp = active_set_at(sp, p, at_p);
-    if (qp == QpAt::Infeasible) {
-      rep.kind = FacetCover::Infeasible;
-      continue;
+    FacetCheck check(sp, reg, f);
+    while (const PartQuestion* q = check.question()) {
+      const ThetaRegion* t = region_of(sp, regions, index, q->set);
+      check.answer(sp, t ? std::optional<SegmentPart>(segment_part(*t, q->a, q->b,
+                                                                   sp.tol.containment))
+                         : std::nullopt);
     }
-    if (qp == QpAt::Optimal && !add_part(sp, regions, index, at_p, q, p, parts)) {
-      rep.across.push_back(at_p);
-    }
-    // Sets that name no region of the law go to `across` (explored in turn).
-    const SegmentPartOf part_of = [&](const std::vector<int>& set) -> std::optional<SegmentPart> {
-      const ThetaRegion* t = region_of(sp, regions, index, set);
-      if (t == nullptr) {
-        rep.across.push_back(set);
-        return std::nullopt;
-      }
-      return segment_part(*t, q, p, sp.tol.containment);
-    };
-    if (qp == QpAt::Optimal && fill_segment(sp, q, p, parts, part_of)) continue;
-    // A region thinner than the step may lie between q and p: probe just across q.
-    const Eigen::VectorXd near = q + sp.tol.min_facet_step * reg.A.row(f).transpose();
-    std::vector<int> at_near;
-    const QpAt qn = active_set_at(sp, near, at_near);
-    if (qn == QpAt::Optimal) {
-      const ThetaRegion* t = region_of(sp, regions, index, at_near);
-      if (t != nullptr && (t->A * near - t->b).maxCoeff() <= sp.tol.containment) continue;
-      if (t == nullptr) rep.across.push_back(at_near);
-    }
-    rep.kind = qp == QpAt::Failure && qn != QpAt::Optimal ? FacetCover::QpFailed
-                                                          : FacetCover::Uncovered;
+    out[static_cast<std::size_t>(f)] = check.report();
   }
   return out;
 }

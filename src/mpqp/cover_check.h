@@ -1,8 +1,10 @@
 #pragma once
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <vector>
 
+#include "mpqp/neighbours.h"
 #include "mpqp/region_builder.h"
 #include "mpqp/scaled_mpqp.h"
 
@@ -28,12 +30,47 @@ struct FacetReport {
 /// The regions of a law by active set.
 using RegionIndex = std::map<std::vector<int>, std::size_t>;
 
-/// One report per facet of regions[r]. A facet is checked on the segment from its point q to
-/// its step-out point p (step_out_point): covered by the textbook neighbour's region (the set
-/// with the facet's row dropped or added), or with the region of the QP's optimal set at p and
-/// those of the QP's sets in the gaps left (fill_segment); else a region must hold the probe
-/// q + min_facet_step a_f. A set that is not in `index` is looked up without its weakly
-/// active rows (classify_candidate).
+/// "Which part of the segment from a to b lies in the region of the law that `set` names (the
+/// region of the set, or of its strong rows if it is weakly active)?" A point is a segment
+/// with a == b: its part is [0, 1] if the region holds it, else empty.
+struct PartQuestion {
+  std::vector<int> set;
+  Eigen::VectorXd a, b;
+};
+
+/// The facet rule for facet f of a region, as questions about the regions of the law asked one
+/// at a time, so that the regions may be looked up where they are (in this process, or on the
+/// ranks that own them): while question() is not null its answer is wanted, and answer() takes
+/// it (none: the set names no region of the law) and runs the QPs up to the next question. The
+/// rule, in order: covered by the textbook neighbour's region (the set with the facet's row
+/// dropped or added) on the segment from the facet point q to the step-out point p
+/// (step_out_point); else with the region of the QP's optimal set at p and those of the QP's
+/// sets in the gaps left (SegmentFill); else a region must hold the probe q + min_facet_step
+/// a_f. The optimal sets met that name no region go to the report's `across`.
+class FacetCheck {
+ public:
+  FacetCheck(const ScaledMpqp& sp, const ThetaRegion& region, Eigen::Index facet);
+  const PartQuestion* question() const { return step_ == Step::Done ? nullptr : &question_; }
+  void answer(const ScaledMpqp& sp, const std::optional<SegmentPart>& part);
+  const FacetReport& report() const { return report_; }
+
+ private:
+  enum class Step { Guess, AtP, Fill, Near, Done };
+  void ask(Step step, const std::vector<int>& set, const Eigen::VectorXd& a,
+           const Eigen::VectorXd& b);
+  void probe_near(const ScaledMpqp& sp);  // the last test, or the verdict
+  void finish(FacetCover kind);
+  Eigen::VectorXd q_, p_, near_;
+  std::vector<SegmentPart> parts_;
+  std::optional<SegmentFill> fill_;
+  QpAt at_p_ = QpAt::Failure;
+  PartQuestion question_;
+  Step step_ = Step::Done;
+  FacetReport report_;
+};
+
+/// One report per facet of regions[r] (FacetCheck, the questions answered from `regions`): a
+/// set that is not in `index` is looked up without its weakly active rows (classify_candidate).
 std::vector<FacetReport> check_facets(const ScaledMpqp& sp,
                                       const std::vector<ThetaRegion>& regions,
                                       const RegionIndex& index, std::size_t r);

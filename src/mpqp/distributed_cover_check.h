@@ -9,12 +9,11 @@
 namespace plcbc {
 
 /// check_facets for the regions of one rank of a RankGroup (collective): `regions` and `index`
-/// are the regions this rank owns (owner_of their active set). The same three tests per facet
-/// as check_facets, in the same order, each posed as a question "does the region named S hold
-/// these points?" sent to the owner of S; a set that is no region of its owner is classified
-/// here and, if weakly active, asked again of the owner of its strong rows. So the reports are
-/// those check_facets gives with every rank's regions in one process. One report list per
-/// region of `regions`.
+/// are the regions this rank owns (owner_of their active set). Each facet's FacetCheck, its
+/// questions sent in rounds to the owners of their sets, which answer from their regions; a set
+/// that is no region of its owner is classified here and, if weakly active, asked again of the
+/// owner of its strong rows. So the reports are those check_facets gives with every rank's
+/// regions in one process. One report list per region of `regions`.
 std::vector<std::vector<FacetReport>> check_facets_on_ranks(
     const ScaledMpqp& sp, const std::vector<ThetaRegion>& regions, const RegionIndex& index,
     const RankGroup& group, tbb::task_arena& arena);

@@ -1,6 +1,7 @@
 #include "mpqp/neighbours.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "control/active_set_qp.h"
 
@@ -92,19 +93,39 @@ std::optional<std::pair<double, double>> first_gap(std::vector<SegmentPart> part
   return std::make_pair(reached, 1.0);
 }
 
+SegmentFill::SegmentFill(const ScaledMpqp& sp, const Eigen::VectorXd& q, const Eigen::VectorXd& p,
+                         std::vector<SegmentPart> parts)
+    : q_(q), p_(p), parts_(std::move(parts)) {
+  next_gap(sp);
+}
+
+void SegmentFill::next_gap(const ScaledMpqp& sp) {
+  const auto gap = first_gap(parts_);
+  if (!gap) {
+    state_ = State::Covered;
+    return;
+  }
+  state_ = State::Failed;
+  if (probes_ == kSegmentProbes) return;
+  ++probes_;
+  t_ = 0.5 * (gap->first + gap->second);
+  set_.clear();
+  if (active_set_at(sp, q_ + t_ * (p_ - q_), set_) == QpAt::Optimal) state_ = State::Asking;
+}
+
+void SegmentFill::answer(const ScaledMpqp& sp, const std::optional<SegmentPart>& part) {
+  state_ = State::Failed;
+  if (!part || part->lo > t_ || part->hi < t_) return;
+  parts_.push_back(*part);
+  next_gap(sp);
+}
+
 bool fill_segment(const ScaledMpqp& sp, const Eigen::VectorXd& q, const Eigen::VectorXd& p,
                   std::vector<SegmentPart>& parts, const SegmentPartOf& part_of) {
-  for (int k = 0; k < kSegmentProbes; ++k) {
-    const auto gap = first_gap(parts);
-    if (!gap) return true;
-    const double t = 0.5 * (gap->first + gap->second);
-    std::vector<int> set;
-    if (active_set_at(sp, q + t * (p - q), set) != QpAt::Optimal) return false;
-    const std::optional<SegmentPart> part = part_of(set);
-    if (!part || part->lo > t || part->hi < t) return false;
-    parts.push_back(*part);
-  }
-  return covers_segment(parts);
+  SegmentFill fill(sp, q, p, std::move(parts));
+  while (fill.asking()) fill.answer(sp, part_of(fill.asked()));
+  parts = std::move(fill.parts());
+  return fill.covered();
 }
 
 std::vector<FacetCrossing> cross_facets(const ScaledMpqp& sp, const ThetaRegion& reg,

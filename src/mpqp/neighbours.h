@@ -59,6 +59,31 @@ using SegmentPartOf = std::function<std::optional<SegmentPart>(const std::vector
 /// there fails.
 bool fill_segment(const ScaledMpqp& sp, const Eigen::VectorXd& q, const Eigen::VectorXd& p,
                   std::vector<SegmentPart>& parts, const SegmentPartOf& part_of);
+
+/// fill_segment one question at a time, for a caller that looks the regions up elsewhere (on
+/// the ranks that own them): while asking(), the part of the segment in the region that
+/// asked() names is wanted, and answer() takes it (none: the set names no region).
+class SegmentFill {
+ public:
+  SegmentFill(const ScaledMpqp& sp, const Eigen::VectorXd& q, const Eigen::VectorXd& p,
+              std::vector<SegmentPart> parts);
+  bool asking() const { return state_ == State::Asking; }
+  bool covered() const { return state_ == State::Covered; }
+  /// The set optimal at the midpoint of the first gap (asking() only).
+  const std::vector<int>& asked() const { return set_; }
+  void answer(const ScaledMpqp& sp, const std::optional<SegmentPart>& part);
+  std::vector<SegmentPart>& parts() { return parts_; }
+
+ private:
+  enum class State { Asking, Covered, Failed };
+  void next_gap(const ScaledMpqp& sp);  // the next question, or the end
+  Eigen::VectorXd q_, p_;
+  std::vector<SegmentPart> parts_;
+  std::vector<int> set_;
+  double t_ = 0.0;  // asked(): where on the segment the QP gave it
+  int probes_ = 0;
+  State state_ = State::Failed;
+};
 /// A segment from a facet point to its step-out point (1e-6) crosses few regions: a facet of
 /// random_problem(1, 10, 30, 4, 1.0) (tests/mpqp/general_mpqp_random_test.cpp) has 3 on it,
 /// the most met; the cap only bounds the QPs spent on a facet that is not covered.

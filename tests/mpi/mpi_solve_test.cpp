@@ -8,11 +8,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 
 #include "../cli/cli_run.h"
+#include "../mpqp/random_mpqp_problem.h"
 #include "pwa/law_io.h"
 
 namespace {
@@ -31,7 +34,8 @@ std::string config(const std::string& name) {
   return std::string(PLCBC_SOURCE_DIR) + "/configs/" + name + ".yaml";
 }
 
-class MpiSolve : public ::testing::TestWithParam<const char*> {
+// A scratch folder per test.
+class MpiSolveFiles : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() / ("plcbc_mpi_" + std::to_string(::getpid()));
@@ -41,6 +45,8 @@ class MpiSolve : public ::testing::TestWithParam<const char*> {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   std::filesystem::path dir_;
 };
+
+class MpiSolve : public MpiSolveFiles, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(MpiSolve, SameRegionSetAndLawAsOneProcessOnTwoAndThreeRanks) {
   const std::string problem = config(GetParam());
@@ -99,6 +105,65 @@ TEST_P(MpiSolve, SameRegionSetAndLawAsOneProcessOnTwoAndThreeRanks) {
 INSTANTIATE_TEST_SUITE_P(ShippedConfigs, MpiSolve,
                          ::testing::Values("double_integrator_n5", "pendulum_n3",
                                            "mass_spring_2m_n5"));
+
+// A general mpQP as a problem file (kind: mpqp, docs/mpqp.md), its numbers to 17 digits: read
+// back bit for bit.
+void write_mpqp_file(const plcbc::MpqpProblem& p, const std::string& path) {
+  std::ofstream out(path);
+  out << std::setprecision(17) << "kind: mpqp\nname: " << p.name << "\n";
+  auto row = [&](const Eigen::MatrixXd& m, Eigen::Index i) {
+    out << "[";
+    for (Eigen::Index j = 0; j < m.cols(); ++j) out << (j ? ", " : "") << m(i, j);
+    out << "]";
+  };
+  auto matrix = [&](const char* key, const Eigen::MatrixXd& m) {
+    out << key << ": [";
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      out << (i ? ", " : "");
+      row(m, i);
+    }
+    out << "]\n";
+  };
+  auto vector = [&](const char* key, const Eigen::VectorXd& v) {
+    out << key << ": ";
+    row(v.transpose(), 0);
+    out << "\n";
+  };
+  matrix("H", p.H);
+  vector("f", p.f);
+  matrix("F", p.F);
+  matrix("A", p.A);
+  vector("b", p.b);
+  matrix("B", p.B);
+  vector("theta_min", p.theta_min);
+  vector("theta_max", p.theta_max);
+}
+
+TEST_F(MpiSolveFiles, FacetsSharedByTwoRegionsAcrossAreCrossedOnRanksAsInOneProcess) {
+  // random_problem(2, 6, 20, 3, 1.0) (tests/mpqp/general_mpqp_random_test.cpp): 143 regions,
+  // exactly the brute-force oracle's, with facets whose segment from q to the step-out point p
+  // two regions across cover together, neither alone. The ranks check a facet by the same
+  // rule as one process, the regions asked of their owners: solved, the same facet counts.
+  const std::string problem = path("shared_facets.yaml");
+  write_mpqp_file(plcbc::testing::random_problem(2, 6, 20, 3, 1.0), problem);
+  const Outcome one =
+      run_command(std::string(PLCBC_BINARY) + " solve " + problem + " -o " + path("one.bin") +
+                  " --json --threads 1 --algorithm combinatorial 2>/dev/null");
+  ASSERT_EQ(one.status, 0) << one.out;
+  const nlohmann::json j1 = nlohmann::json::parse(one.out);
+  ASSERT_EQ(j1["status"], "solved");
+  ASSERT_EQ(j1["regions"], 143);
+  for (int ranks : {2, 3}) {
+    SCOPED_TRACE(std::to_string(ranks) + " ranks");
+    const Outcome r = run_command(mpirun(ranks) + PLCBC_BINARY + " solve " + problem + " -o " +
+                                  path("ranks.bin") + " --json --threads 1 2>/dev/null");
+    ASSERT_EQ(r.status, 0) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["status"], "solved");
+    EXPECT_EQ(j["sets_hash"], j1["sets_hash"]);
+    EXPECT_EQ(j["facets"], j1["facets"]);
+  }
+}
 
 std::string refused_law() {
   return (std::filesystem::temp_directory_path() /
