@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <unistd.h>
 
 #include "apps/cli_limits.h"
 #include "apps/command.h"
@@ -74,6 +76,27 @@ class Watchdog {
   std::thread thread_;
 };
 
+// Under mpirun, rank 0's last word when the launcher ends the run before the law is written:
+// when a rank dies, mpirun sends the others SIGTERM (then SIGKILL). The law is written by rank 0
+// alone, after every rank has finished, so nothing partial is left.
+std::string g_terminated_message;
+volatile std::sig_atomic_t g_law_written = 0;
+
+extern "C" void say_terminated(int) {
+  if (!g_law_written) {
+    const ssize_t n = ::write(STDERR_FILENO, g_terminated_message.data(), g_terminated_message.size());
+    (void)n;
+  }
+  ::_exit(128 + SIGTERM);
+}
+
+void report_termination(const std::string& problem, int ranks) {
+  g_terminated_message = "error: " + problem + ": rank 0 of " + std::to_string(ranks) +
+                         " ended by mpirun (SIGTERM: a rank failed or the run was stopped) "
+                         "before the law was complete; no law written\n";
+  std::signal(SIGTERM, say_terminated);
+}
+
 // On ranks: rank 0 checks the output, reads the problem and broadcasts it condensed; the
 // others receive it. Returns false on the ranks other than 0 when rank 0 failed (it throws
 // and reports; they end quietly, the run's exit status is rank 0's).
@@ -123,6 +146,7 @@ void run_solve(const SolveArgs& a) {
                               "default there) splits over the ranks");
     base.algorithm = plcbc::MpqpAlgorithm::Combinatorial;
     base.ranks = ranks;
+    if (root) report_termination(a.problem, ranks->size());
   }
   plcbc::MpqpSolution sol;
   plcbc::ParametricProblem problem;
@@ -222,6 +246,7 @@ void run_solve(const SolveArgs& a) {
       return;
   }
   plcbc::save_law(law, a.out);
+  g_law_written = 1;
   if (!law.info.peak_rss_mb_per_rank.empty())  // rank 0's peak includes writing the law
     law.info.peak_rss_mb_per_rank[0] = plcbc::peak_rss_mb();
   if (a.json) {

@@ -43,6 +43,14 @@ if(PLCBC_WITH_MPI)
   target_compile_definitions(test_mpi PRIVATE PLCBC_MPIEXEC="${MPIEXEC_EXECUTABLE}"
                                               PLCBC_SERIAL_PROBE="$<TARGET_FILE:serial_launch_probe>")
   add_dependencies(test_mpi serial_launch_probe)
+  # A rank killed mid-solve: rank 1 (rank 0 reports it), then rank 0.
+  foreach(victim 1 0)
+    add_test(NAME mpi.rank_${victim}_killed
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/rank_killed.sh ${MPIEXEC_EXECUTABLE}
+                     $<TARGET_FILE:plcbc_cli> ${PROJECT_SOURCE_DIR}/configs/mass_spring_2m_n10.yaml
+                     ${CMAKE_CURRENT_BINARY_DIR}/rank_${victim}_killed ${victim})
+    set_tests_properties(mpi.rank_${victim}_killed PROPERTIES LABELS mpi)
+  endforeach()
 else()
   find_program(PLCBC_MPIRUN NAMES mpirun mpiexec)
   if(PLCBC_MPIRUN)
