@@ -1,9 +1,11 @@
 // The build with MPI: `plcbc solve` started by mpirun runs on MPI_COMM_WORLD's ranks.
 #include <mpi.h>
 
+#include <algorithm>
 #include <climits>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -84,27 +86,35 @@ class MpiRankGroup final : public RankGroup {
     return out;
   }
 
-  std::vector<std::string> gather(const std::string& mine) const override {
-    const Timed timed(seconds_);
-    const int n = as_count(mine.size());
-    std::vector<int> counts(static_cast<std::size_t>(size_), 0);
-    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-    std::vector<int> at;
-    std::string all;
-    if (rank_ == 0) {
-      at = offsets(counts);
-      all.resize(static_cast<std::size_t>(at.back()) + static_cast<std::size_t>(counts.back()));
-    } else {
+  void gather_each(std::string mine,
+                   const std::function<void(std::string& bytes)>& take) const override {
+    if (rank_ != 0) {
+      const Timed timed(seconds_);
+      std::uint64_t n = mine.size();
+      MPI_Send(&n, 1, MPI_UINT64_T, 0, kGatherTag, MPI_COMM_WORLD);
+      for (std::size_t at = 0; at < mine.size(); at += kGatherChunk) {
+        MPI_Send(mine.data() + at, as_count(std::min(kGatherChunk, mine.size() - at)), MPI_CHAR,
+                 0, kGatherTag, MPI_COMM_WORLD);
+      }
       sent_ += mine.size();
+      return;
     }
-    MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), counts.data(), at.data(), MPI_CHAR, 0,
-                MPI_COMM_WORLD);
-    std::vector<std::string> parts;
-    if (rank_ != 0) return parts;
-    for (std::size_t r = 0; r < counts.size(); ++r) {
-      parts.push_back(all.substr(static_cast<std::size_t>(at[r]), static_cast<std::size_t>(counts[r])));
+    take(mine);
+    mine = std::string();
+    for (int from = 1; from < size_; ++from) {
+      std::string part;
+      {
+        const Timed timed(seconds_);
+        std::uint64_t n = 0;
+        MPI_Recv(&n, 1, MPI_UINT64_T, from, kGatherTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        part.resize(static_cast<std::size_t>(n));
+        for (std::size_t at = 0; at < part.size(); at += kGatherChunk) {
+          MPI_Recv(part.data() + at, as_count(std::min(kGatherChunk, part.size() - at)), MPI_CHAR,
+                   from, kGatherTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        }
+      }
+      take(part);
     }
-    return parts;
   }
 
   void broadcast(std::string& bytes) const override {
@@ -128,6 +138,9 @@ class MpiRankGroup final : public RankGroup {
     double t0_;
   };
 
+  // gather_each's messages: in pieces of at most 1 GiB (MPI's counts are ints).
+  static constexpr int kGatherTag = 1;
+  static constexpr std::size_t kGatherChunk = std::size_t{1} << 30;
   int rank_ = 0, size_ = 1;
   mutable std::uint64_t sent_ = 0;
   mutable double seconds_ = 0.0;

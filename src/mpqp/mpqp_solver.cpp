@@ -585,21 +585,23 @@ MpqpStatus solve_combinatorial(const ScaledMpqp& sp, const MpqpSettings& setting
 }
 
 // On ranks: every rank's regions to rank 0, which sorts them into sol (the others keep none);
-// the law's counts, hash and per-rank figures into every rank's info.
+// the law's counts, hash and per-rank figures into every rank's info. Rank 0 keeps its own
+// regions and takes the others' one rank at a time, so it holds the law and one rank's bytes.
 void gather_law(const RankGroup& group, MpqpSolution& sol) {
   const std::size_t mine = sol.regions.size();
   std::string bytes;
-  for (const CriticalRegion& r : sol.regions) append_region(bytes, r);
-  sol.regions.clear();
-  sol.regions.shrink_to_fit();
-  std::vector<std::string> parts = group.gather(bytes);
-  bytes.clear();
-  bytes.shrink_to_fit();
-  for (std::string& part : parts) {
-    read_regions(part, sol.regions);
-    part.clear();
-    part.shrink_to_fit();
+  if (group.rank() != 0) {
+    for (CriticalRegion& r : sol.regions) {
+      append_region(bytes, r);
+      r = CriticalRegion{};  // released as it goes
+    }
+    sol.regions.clear();
+    sol.regions.shrink_to_fit();
   }
+  group.gather_each(std::move(bytes), [&sol](std::string& part) {
+    read_regions(part, sol.regions);
+    part = std::string();
+  });
   std::sort(
       sol.regions.begin(), sol.regions.end(),
       [](const CriticalRegion& a, const CriticalRegion& b) { return a.active_set < b.active_set; });

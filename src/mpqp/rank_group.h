@@ -1,6 +1,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,11 @@ class RankGroup {
   virtual std::vector<std::uint64_t> sum(const std::vector<std::uint64_t>& v) const = 0;
   /// Every rank's value, by rank, on every rank.
   virtual std::vector<double> all_values(double v) const = 0;
-  /// Rank 0 receives every rank's bytes (by rank); the others receive nothing.
-  virtual std::vector<std::string> gather(const std::string& mine) const = 0;
+  /// Rank 0 receives every rank's bytes, rank after rank (its own first), and hands each to
+  /// `take` before it receives the next: it holds one rank's bytes at a time besides what
+  /// `take` keeps. The others send theirs and receive nothing.
+  virtual void gather_each(std::string mine,
+                           const std::function<void(std::string& bytes)>& take) const = 0;
   /// Rank 0's bytes, on every rank.
   virtual void broadcast(std::string& bytes) const = 0;
 
