@@ -161,6 +161,15 @@ std::string raw_payload(const PwaLaw& law) {
       nlohmann::json{{"problem", problem_to_json(law.problem)},
                      {"solver", law_to_json(PwaLaw{law.problem, {}, law.info})["solver"]}}
           .dump();
+  // Its size, reserved: grown by doubling, the old and the new buffer would both be touched
+  // (up to twice the payload).
+  std::size_t doubles = 0, ints = 0;
+  for (const CriticalRegion& r : law.regions) {
+    doubles += static_cast<std::size_t>(r.H.size() + r.k.size() + r.F.size() + r.g.size() +
+                                        r.chebyshev_center.size()) + 1;
+    ints += r.active_set.size();
+  }
+  p.out.reserve(8 + meta.size() + 7 + 8 * law.regions.size() + 7 + 8 * doubles + 4 * ints + 7);
   p.put(static_cast<std::uint64_t>(meta.size()));
   p.append(meta.data(), meta.size());
   p.align8();
@@ -186,13 +195,21 @@ std::string raw_payload(const PwaLaw& law) {
   return std::move(p.out);
 }
 
-std::string compress(const std::string& raw) {
-  std::string out(ZSTD_compressBound(raw.size()), '\0');
-  const std::size_t n = ZSTD_compress(out.data(), out.size(), raw.data(), raw.size(), kZstdLevel);
-  if (ZSTD_isError(n))
+// The compressed payload, in a buffer of zstd's worst case (about the raw size) left
+// uninitialised, so that only the pages zstd writes are touched (on the quadcopter's law 77 of
+// 268 MB).
+struct Compressed {
+  std::unique_ptr<char[]> data;
+  std::size_t size = 0;
+};
+
+Compressed compress(const std::string& raw) {
+  const std::size_t bound = ZSTD_compressBound(raw.size());
+  Compressed out{std::unique_ptr<char[]>(new char[bound]), 0};
+  out.size = ZSTD_compress(out.data.get(), bound, raw.data(), raw.size(), kZstdLevel);
+  if (ZSTD_isError(out.size))
     throw std::runtime_error(std::string("binary law: zstd compression failed: ") +
-                             ZSTD_getErrorName(n));
-  out.resize(n);
+                             ZSTD_getErrorName(out.size));
   return out;
 }
 
@@ -220,18 +237,20 @@ void check_frame(const char* data, std::size_t n, std::uint64_t size, const std:
 std::string law_to_binary(const PwaLaw& law) {
   if (!little_endian()) throw std::logic_error("binary law files are little-endian only");
   const std::string raw = raw_payload(law);
-  const std::string stored = compress(raw);
+  const Compressed stored = compress(raw);
   Writer h;
+  h.out.reserve(kHeaderBytes + stored.size);  // the file in one allocation
   h.append(kLawBinaryMagic, sizeof kLawBinaryMagic);
   h.put(static_cast<std::uint32_t>(kLawBinaryVersion));
   h.put(static_cast<std::uint32_t>(kHeaderBytes));
-  h.put(static_cast<std::uint64_t>(stored.size()));
-  h.put(checksum(stored.data(), stored.size()));
+  h.put(static_cast<std::uint64_t>(stored.size));
+  h.put(checksum(stored.data.get(), stored.size));
   h.put(static_cast<std::uint64_t>(law.regions.size()));
   h.put(static_cast<std::uint32_t>(law.nx()));
   h.put(static_cast<std::uint32_t>(law.problem.n_vars()));
   h.put(static_cast<std::uint64_t>(raw.size()));
-  return h.out + stored;
+  h.append(stored.data.get(), stored.size);
+  return std::move(h.out);
 }
 
 PwaLaw law_from_binary(const std::string& bytes, const std::string& origin) {
