@@ -1,24 +1,16 @@
 // Random small mpQPs (seeded) checked by sampling against the online QP.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "cross_check.h"
 #include "mpqp/mpqp_solver.h"
+#include "random_mpqp_problem.h"
 #include "sampling_check.h"
 
 namespace plcbc {
 namespace {
 
 MpQp random_mpqp(unsigned seed, int nv, int n, int nc) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  auto randn = [&](int r, int c) {
-    Eigen::MatrixXd M(r, c);
-    for (int i = 0; i < r; ++i)
-      for (int j = 0; j < c; ++j) M(i, j) = normal(gen);
-    return M;
-  };
+  testing::NormalMatrices randn(seed);
   MpQp qp;
   const Eigen::MatrixXd M = randn(nv, nv);
   qp.H = M.transpose() * M + Eigen::MatrixXd::Identity(nv, nv);
