@@ -1,6 +1,8 @@
 // plcbc solve PROBLEM.yaml -o LAW.json [--algorithm A] [--threads T] [--time-limit S] [--region-limit R] [--json] [--allow-incomplete]
 // Under mpirun (a build with MPI, apps/mpi_launch.h) on the ranks together: rank 0 reads the
 // problem and broadcasts it, writes the law and prints.
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,15 +15,14 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
-#include <unistd.h>
 
 #include "apps/cli_limits.h"
 #include "apps/command.h"
 #include "apps/mpi_launch.h"
 #include "apps/progress.h"
 #include "common/errors.h"
-#include "common/peak_rss.h"
 #include "common/output_path.h"
+#include "common/peak_rss.h"
 #include "common/tolerances.h"
 #include "control/problem_file.h"
 #include "mpqp/mpqp_solver.h"
@@ -84,7 +85,8 @@ volatile std::sig_atomic_t g_law_written = 0;
 
 extern "C" void say_terminated(int) {
   if (!g_law_written) {
-    const ssize_t n = ::write(STDERR_FILENO, g_terminated_message.data(), g_terminated_message.size());
+    const std::string& m = g_terminated_message;
+    const ssize_t n = ::write(STDERR_FILENO, m.data(), m.size());
     (void)n;
   }
   ::_exit(128 + SIGTERM);

@@ -93,8 +93,8 @@ class MpiRankGroup final : public RankGroup {
       std::uint64_t n = mine.size();
       MPI_Send(&n, 1, MPI_UINT64_T, 0, kGatherTag, MPI_COMM_WORLD);
       for (std::size_t at = 0; at < mine.size(); at += kGatherChunk) {
-        MPI_Send(mine.data() + at, as_count(std::min(kGatherChunk, mine.size() - at)), MPI_CHAR,
-                 0, kGatherTag, MPI_COMM_WORLD);
+        MPI_Send(mine.data() + at, as_count(std::min(kGatherChunk, mine.size() - at)), MPI_CHAR, 0,
+                 kGatherTag, MPI_COMM_WORLD);
       }
       sent_ += mine.size();
       return;

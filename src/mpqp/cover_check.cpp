@@ -99,9 +99,9 @@ std::vector<FacetReport> check_facets(const ScaledMpqp& sp,
     FacetCheck check(sp, reg, f);
     while (const PartQuestion* q = check.question()) {
       const ThetaRegion* t = region_of(sp, regions, index, q->set);
-      check.answer(sp, t ? std::optional<SegmentPart>(segment_part(*t, q->a, q->b,
-                                                                   sp.tol.containment))
-                         : std::nullopt);
+      check.answer(sp,
+                   t ? std::optional<SegmentPart>(segment_part(*t, q->a, q->b, sp.tol.containment))
+                     : std::nullopt);
     }
     out[static_cast<std::size_t>(f)] = check.report();
   }

@@ -86,10 +86,12 @@ std::vector<Reply> ask_owners(const ScaledMpqp& sp, const std::vector<const Part
 // The answers check_facets' region_of gives, from the owners: a set that is no region of its
 // owner is classified here and, if weakly active, its strong rows are asked for in a second
 // round (every rank makes both rounds).
-std::vector<std::optional<SegmentPart>> parts_on_ranks(
-    const ScaledMpqp& sp, const std::vector<const PartQuestion*>& qs,
-    const std::vector<ThetaRegion>& regions, const RegionIndex& index, const RankGroup& group,
-    tbb::task_arena& arena) {
+std::vector<std::optional<SegmentPart>> parts_on_ranks(const ScaledMpqp& sp,
+                                                       const std::vector<const PartQuestion*>& qs,
+                                                       const std::vector<ThetaRegion>& regions,
+                                                       const RegionIndex& index,
+                                                       const RankGroup& group,
+                                                       tbb::task_arena& arena) {
   const std::vector<Reply> first = ask_owners(sp, qs, regions, index, group);
   std::vector<Candidate> verdicts(qs.size());
   arena.execute([&] {

@@ -84,6 +84,7 @@ class SegmentFill {
   int probes_ = 0;
   State state_ = State::Failed;
 };
+
 /// A segment from a facet point to its step-out point (1e-6) crosses few regions: a facet of
 /// random_problem(1, 10, 30, 4, 1.0) (tests/mpqp/general_mpqp_random_test.cpp) has 3 on it,
 /// the most met; the cap only bounds the QPs spent on a facet that is not covered.

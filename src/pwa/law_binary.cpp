@@ -166,7 +166,8 @@ std::string raw_payload(const PwaLaw& law) {
   std::size_t doubles = 0, ints = 0;
   for (const CriticalRegion& r : law.regions) {
     doubles += static_cast<std::size_t>(r.H.size() + r.k.size() + r.F.size() + r.g.size() +
-                                        r.chebyshev_center.size()) + 1;
+                                        r.chebyshev_center.size()) +
+               1;
     ints += r.active_set.size();
   }
   p.out.reserve(8 + meta.size() + 7 + 8 * law.regions.size() + 7 + 8 * doubles + 4 * ints + 7);
