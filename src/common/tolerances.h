@@ -168,6 +168,11 @@ inline constexpr double kRouteMargin = 1e-6;
 /// MPC safety filter (control/safety_filter.h): weight of the rest of the horizon in the
 /// filter's QP (only to make it strictly convex; it does not change which u0 are feasible).
 inline constexpr double kFilterTailWeight = 1e-8;
+/// The safety filter in explicit form (pwa/explicit_filter.h) against the online filter: the
+/// same decision (accepted, projected, outside) and u0 within this. A projected u0 is the
+/// projection law's against the online QP's minimiser of the same QP, each to the solver's
+/// tolerances: the bound `verify --certify` holds a law to against its QP (kLawError).
+inline constexpr double kExplicitFilter = kLawError;
 
 // ---- envs ----
 

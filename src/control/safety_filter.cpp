@@ -130,4 +130,54 @@ bool SafetyFilter::feasible_with_first_input(const Eigen::VectorXd& rhs,
   return s.status == QpStatus::Optimal;
 }
 
+namespace {
+/// The box of theta = (x, u): the MPC's box for x, the input bounds for u.
+void filter_box(const MpQp& qp, const Eigen::VectorXd& u_min, const Eigen::VectorXd& u_max,
+                MpqpProblem& p) {
+  if (!u_min.allFinite() || !u_max.allFinite())
+    throw InputError("safety filter: an input bound is infinite; the explicit filter needs a "
+                     "finite box for the proposal");
+  p.theta_min.resize(qp.nx + qp.nu);
+  p.theta_max.resize(qp.nx + qp.nu);
+  p.theta_min << qp.theta_min, u_min;
+  p.theta_max << qp.theta_max, u_max;
+}
+}  // namespace
+
+MpqpProblem SafetyFilter::accept_problem() const {
+  const int m = qp_.nu, rest = qp_.n_vars() - m, nt = qp_.nx + m;
+  if (rest == 0)
+    throw InputError("safety filter: horizon 1: the acceptance test has no variables");
+  MpqpProblem p;
+  p.name = "safety_filter_accept";
+  filter_box(qp_, u_min_, u_max_, p);
+  p.H = Eigen::MatrixXd::Identity(rest, rest);  // as feasible_with_first_input
+  p.f = Eigen::VectorXd::Zero(rest);
+  p.F = Eigen::MatrixXd::Zero(rest, nt);
+  p.A = qp_.G.rightCols(rest);
+  p.b = qp_.W;
+  p.B.resize(qp_.n_constraints(), nt);
+  p.B << qp_.E, -qp_.G.leftCols(m);
+  p.output = 1;
+  return p;
+}
+
+MpqpProblem SafetyFilter::projection_problem() const {
+  const int m = qp_.nu, nv = qp_.n_vars(), nt = qp_.nx + m;
+  MpqpProblem p;
+  p.name = "safety_filter_projection";
+  filter_box(qp_, u_min_, u_max_, p);
+  p.H = H_;
+  p.f = Eigen::VectorXd::Zero(nv);
+  // The linear term -H_00 u on U_{:m}, as filter()'s `lin`.
+  p.F = Eigen::MatrixXd::Zero(nv, nt);
+  p.F.block(0, qp_.nx, m, m) = -H_.diagonal().head(m).asDiagonal().toDenseMatrix();
+  p.A = qp_.G;
+  p.b = qp_.W;
+  p.B = Eigen::MatrixXd::Zero(qp_.n_constraints(), nt);
+  p.B.leftCols(qp_.nx) = qp_.E;
+  p.output = m;
+  return p;
+}
+
 }  // namespace plcbc

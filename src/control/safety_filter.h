@@ -4,6 +4,7 @@
 
 #include "control/condense.h"
 #include "control/mpc_problem.h"
+#include "control/mpqp_problem.h"
 
 namespace plcbc {
 
@@ -73,6 +74,26 @@ class SafetyFilter {
   }
   int n_inputs() const { return qp_.nu; }
   int n_states() const { return qp_.nx; }
+  FilterOutside outside() const { return outside_; }
+  /// The condensed constraints G U <= W + E x the filter keeps, and its Hessian.
+  const MpQp& condensed() const { return qp_; }
+  const Eigen::MatrixXd& hessian() const { return H_; }
+  const Eigen::VectorXd& u_min() const { return u_min_; }
+  const Eigen::VectorXd& u_max() const { return u_max_; }
+
+  /// The filter's two QPs as general mpQPs in theta = (x, u), u the proposal clipped to the
+  /// input bounds (what filter() works with); the parameter box is the MPC's box for x and the
+  /// input bounds for u. Their explicit laws give filter() without an online QP
+  /// (pwa/explicit_filter.h):
+  ///  accept: the acceptance test, min 1/2 |U_{m:}|^2 s.t. G_{:,m:} U_{m:} <= W + E x - G_{:,:m} u
+  ///    (the same QP as the online test); only its regions are used: their union is the set of
+  ///    (x, u) where the proposal is accepted. Output: U_m (unused).
+  ///  projection: the projection QP with its Hessian (rho included), min 1/2 U'HU - u'H_00 U_{:m}
+  ///    s.t. G U <= W + E x. Output: u0.
+  /// InputError when an input bound is infinite (no finite box for u) or for the accept QP
+  /// when the horizon is 1 (the test has no variables).
+  MpqpProblem accept_problem() const;
+  MpqpProblem projection_problem() const;
 
  private:
   /// True if G U <= rhs has a solution with U's first input fixed to u0.
