@@ -124,8 +124,9 @@ void run_rollout(const RolloutArgs& a) {
     if (header) {
       j["header"] = a.policy.substr(std::string(kHeader).size());
       j["return_from_observation"] = from_obs->total_reward;
-      j["filter"] = compiled->filter_missing() ? "not in the header (the run applied one)"
-                                               : "none";
+      j["filter"] = compiled->has_filter()       ? "in the header"
+                    : compiled->filter_missing() ? "not in the header (the run applied one)"
+                                                 : "none";
     }
     if (a.env == "quadcopter") j["mass_error"] = a.options.mass_error;
     if (a.env == "traffic") j["demand_noise"] = a.options.demand_noise;

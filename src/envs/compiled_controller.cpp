@@ -84,7 +84,8 @@ CompiledController::CompiledController(const std::string& header) {
       << "  return " << P << "_control_state(obs, x, u);\n}\n"
       << "int plcbc_deployed_dims(int which) {\n"
       << "  return which == 0 ? " << U << "_OBS_DIM : which == 1 ? " << U << "_X_DIM : which == 2 ? "
-      << U << "_U_DIM : " << U << "_RUN_FILTER && !" << U << "_HAS_FILTER;\n}\n";
+      << U << "_U_DIM : which == 3 ? " << U << "_RUN_FILTER && !" << U << "_HAS_FILTER : " << U
+      << "_HAS_FILTER;\n}\n";
   }
   const int rc = run_program({"cc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-fPIC",
                               "-shared", "-o", so.string(), wrapper.string(), "-lm"},
@@ -118,6 +119,7 @@ CompiledController::CompiledController(const std::string& header) {
   x_dim_ = dims(1);
   u_dim_ = dims(2);
   filter_missing_ = dims(3) != 0;
+  has_filter_ = dims(4) != 0;
 }
 
 CompiledController::~CompiledController() {

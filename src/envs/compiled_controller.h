@@ -28,6 +28,8 @@ class CompiledController {
   int u_dim() const { return u_dim_; }
   /// The run the header comes from applied a safety filter that the header does not contain.
   bool filter_missing() const { return filter_missing_; }
+  /// The header applies the run's safety filter (PREFIX_filter, in explicit form).
+  bool has_filter() const { return has_filter_; }
 
  private:
   std::string prefix_, dir_;
@@ -35,7 +37,7 @@ class CompiledController {
   int (*control_)(const double*, double*) = nullptr;
   int (*control_state_)(const double*, const double*, double*) = nullptr;
   int obs_dim_ = 0, x_dim_ = 0, u_dim_ = 0;
-  bool filter_missing_ = false;
+  bool filter_missing_ = false, has_filter_ = false;
 };
 
 }  // namespace plcbc

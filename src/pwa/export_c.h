@@ -19,6 +19,9 @@ struct CExportSettings {
 /// InputError for a prefix that is not a C identifier or a law with non-finite data.
 std::string export_c(const PwaLaw& law, const CExportSettings& settings = {});
 
+/// A C identifier: a letter or '_', then letters, digits or '_'.
+bool is_c_identifier(const std::string& s);
+
 /// Replaces each {{KEY}} in `text` by values.at(KEY); an unknown key is a std::logic_error.
 std::string render_template(const std::string& text,
                             const std::vector<std::pair<std::string, std::string>>& values);

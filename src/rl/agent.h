@@ -61,6 +61,8 @@ class Agent {
   /// The off-policy learner behind act() (ddpg, td3, sp-ddpg, plcbc), else nullptr: what
   /// `plcbc deploy` reads the trained actor from.
   virtual OffPolicy* off_policy() { return nullptr; }
+  /// The safety filter act() applies, or nullptr (what `plcbc deploy` exports).
+  const SafetyFilter* safety_filter() const { return rules_.filter.get(); }
 
  protected:
   /// The policy's own deterministic env action (before the filter).
@@ -74,7 +76,6 @@ class Agent {
   /// violations. Filter outcomes are counted by guard().
   void run_training_episode(Env& env, std::uint64_t seed, EpisodeStats& stats,
                             const StepPolicy& policy, const StepHook& after_step = {}) const;
-  const SafetyFilter* safety_filter() const { return rules_.filter.get(); }
   double violation_cost() const { return rules_.violation_cost; }
 
  private:

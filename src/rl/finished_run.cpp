@@ -82,6 +82,9 @@ FinishedRun load_finished_run(const std::string& dir_name, const std::string& la
                      " records " + to_string(opts.algo));
   require_same(config_text, to_yaml(run.config), config_file, "its own values resolved");
 
+  if (!needs_law(opts.algo) && !law_path.empty())
+    throw InputError(law_path + ": not the run's law: " + run_file + " records algorithm " +
+                     to_string(opts.algo) + ", which uses no explicit law");
   if (needs_law(opts.algo)) {
     const std::string cached = (dir / "law.json").string();
     run.law_origin = !law_path.empty() ? law_path : fs::exists(cached) ? cached : "solved";

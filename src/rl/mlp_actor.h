@@ -26,6 +26,9 @@ class MlpActor : public Actor {
   const nn::Vec<float>& gradient(const nn::Mat<double>& du);
   void step(const nn::Mat<double>& du, nn::Adam<float>& opt);
   const nn::Mlp<float>& net() const { return net_; }
+  /// act() is mid + half * tanh(net(obs)), per input.
+  const Eigen::VectorXd& mid() const { return mid_; }
+  const Eigen::VectorXd& half() const { return half_; }
   Eigen::Index n_params() const { return net_.params.size(); }
   /// target <- online (after the pre-training).
   void sync_target() { target_ = net_; }

@@ -1,5 +1,5 @@
-// plcbc deploy and plcbc rollout --policy header:/run: end to end through the binary, on a short
-// pendulum PLCBC run with a residual h and no safety filter.
+// plcbc deploy and plcbc rollout --policy header:/run: end to end through the binary, on short
+// pendulum PLCBC runs with a residual h, without and with the safety filter.
 #ifdef PLCBC_WITH_TORCH
 #include <gtest/gtest.h>
 
@@ -33,9 +33,10 @@ struct Dir {
 };
 
 /// A 2-episode pendulum run of `algo` in d/run.
-void train(const Dir& d, const std::string& algo) {
+void train(const Dir& d, const std::string& algo, bool filter = false) {
   std::ofstream(d / "c.yaml")
-      << "train: {eval_every: 100, eval_episodes: 1, safety_filter: false}\n"
+      << "train: {eval_every: 100, eval_episodes: 1, safety_filter: "
+      << (filter ? "true" : "false") << "}\n"
       << (algo == "plcbc"
               ? "off_policy: {residual_hidden: 16, residual_start: 0, learning_starts: 64}\n"
               : "");
@@ -65,6 +66,10 @@ TEST(DeployCli, HeaderAndRunGiveTheSameReturnAndTheLawFileIsAnOrdinaryLaw) {
   const auto report = nlohmann::json::parse(report_file);
   ASSERT_EQ(report["per_region"].size(), 15u);
   EXPECT_EQ(report["u_within"], j["report"]["u_within"]);
+  EXPECT_EQ(report["max_facet_jump"], j["report"]["max_facet_jump"]);
+  EXPECT_GT(report["facet_jumps"].size(), 0u);  // the 15 regions share facets
+  EXPECT_EQ(j["report"]["h_bound"].size(), 1u);
+  EXPECT_GT(j["report"]["h_bound"][0].get<double>(), 0.0);
 
   // Every law command accepts the fine-tuned law file (verify judges it against the MPC: it
   // is not the MPC's optimum, so verify may fail it, but it reads and checks it).
@@ -91,6 +96,59 @@ TEST(DeployCli, HeaderAndRunGiveTheSameReturnAndTheLawFileIsAnOrdinaryLaw) {
     EXPECT_EQ(jh["filter"], "none");
     EXPECT_EQ(jr["filter"], "none");
   }
+}
+
+/// rollout --policy header: and --policy run: on the same seeds: the same steps and return.
+void expect_same_returns(const Dir& d, const std::string& header, const std::string& filter) {
+  for (const char* seed : {"0", "7"}) {
+    const auto h = run_cli("rollout --env pendulum --policy header:" + header + " --seed " +
+                               seed + " --json",
+                           false);
+    const auto r = run_cli(
+        "rollout --env pendulum --policy run:" + (d / "run") + " --seed " + seed + " --json",
+        false);
+    ASSERT_EQ(h.status, 0) << h.out;
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto jh = nlohmann::json::parse(h.out), jr = nlohmann::json::parse(r.out);
+    EXPECT_EQ(jh["steps"], jr["steps"]);
+    const double rh = jh["return"], rr = jr["return"];
+    EXPECT_NEAR(rh, rr, 1e-6 * std::fabs(rr)) << "seed " << seed;
+    EXPECT_EQ(jh["filter"], filter);
+    EXPECT_EQ(jr["filter"], "applied");
+  }
+}
+
+TEST(DeployCli, TheRunsFilterGoesIntoTheHeaderCertifiedOrAsItsDenseQp) {
+  Dir d;
+  train(d, "plcbc", true);
+  const auto dep = run_cli("deploy " + (d / "run") + " -o " + (d / "pend.h") +
+                               " --prefix pend --json",
+                           false);
+  ASSERT_EQ(dep.status, 0) << dep.out;
+  const auto j = nlohmann::json::parse(dep.out);
+  EXPECT_EQ(j["filter"], "explicit");
+  for (const char* law : {"accept", "projection"}) {
+    const auto& rec = j["filter_report"]["laws"][law];
+    EXPECT_EQ(rec["status"], "solved") << law;
+    EXPECT_EQ(rec["certificate"]["holes"], 0) << law;
+    EXPECT_EQ(rec["certificate"]["passed"], true) << law;
+    // The law file beside the header is certified by verify --certify like any law.
+    const auto v = run_cli("verify " + rec["output"].get<std::string>() + " --certify --json",
+                           false);
+    EXPECT_EQ(v.status, 0) << v.out;
+    EXPECT_EQ(nlohmann::json::parse(v.out)["kkt"]["passed"], true) << law;
+  }
+  std::ifstream report_file(d / "pend.report.json");
+  EXPECT_EQ(nlohmann::json::parse(report_file)["filter"]["route"], "explicit");
+  expect_same_returns(d, d / "pend.h", "in the header");
+
+  const auto dense = run_cli("deploy " + (d / "run") + " -o " + (d / "dense.h") +
+                                 " --prefix pend --filter-route dense --json",
+                             false);
+  ASSERT_EQ(dense.status, 0) << dense.out;
+  EXPECT_EQ(nlohmann::json::parse(dense.out)["filter"], "dense qp");
+  EXPECT_FALSE(fs::exists(d / "dense.filter_accept.law.json"));
+  expect_same_returns(d, d / "dense.h", "in the header");
 }
 
 TEST(DeployCli, BadRunsAreExitTwoNamingTheFile) {

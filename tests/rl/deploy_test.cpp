@@ -57,6 +57,15 @@ void train(const TempDir& dir, const std::string& yaml, Algo algo = Algo::Plcbc,
   std::filesystem::remove(dir.file("c.yaml"));
 }
 
+std::string input_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
 /// The header of the run in `dir`, written to dir/controller.h and compiled.
 std::unique_ptr<CompiledController> compile(const TempDir& dir, const DeployedPolicy& p) {
   write_file_atomic(dir.file("controller.h"), deploy_header(p, "pend", dir.str()));
@@ -132,7 +141,11 @@ TEST(Deploy, ResidualRunMatchesWithinFloatPrecision) {
   ASSERT_TRUE(p.residual.has_value());
   const auto cc = compile(dir, p);
   auto env = run.env->clone();
-  double worst = 0.0, largest_h = 0.0;
+  // The bound on |h| over the box: every state inside it (|thetadot| <= 8) has |h| within it;
+  // the applied h is |clip(base + h) - base| <= |h| for base in the clip box.
+  const RetunedLawReport report = retuned_law_report(*run.law, p.law);
+  const double h_bound = residual_bound(p, *run.env, report).magnitude()[0];
+  double worst = 0.0, largest_h = 0.0, largest_h_in_box = 0.0;
   for (const Eigen::Vector2d& s : states()) {
     const Eigen::VectorXd obs = env->reset_to(s);
     const Eigen::VectorXd x = env->mpc_parameter();
@@ -144,7 +157,12 @@ TEST(Deploy, ResidualRunMatchesWithinFloatPrecision) {
     // What h adds: the header's action against the clipped affine part alone.
     const Eigen::VectorXd lin = p.box.clip(region_u0(p.law, static_cast<int>(ref.region), x));
     largest_h = std::max(largest_h, std::fabs(u - lin[0]));
+    if (std::fabs(s[1]) <= 8.0)
+      largest_h_in_box = std::max(largest_h_in_box, std::fabs(u - lin[0]));
   }
+  EXPECT_LE(largest_h_in_box, h_bound + tol::kDeployFloat);
+  std::cout << "residual: |h| <= " << h_bound << " over the box (interval), largest seen "
+            << largest_h_in_box << "\n";
   EXPECT_LE(worst, tol::kDeployFloat);
   EXPECT_GT(largest_h, 1e-4);  // h is trained and in the header
   std::cout << "residual: max |du| " << worst << ", largest |h| effect " << largest_h << "\n";
@@ -186,15 +204,122 @@ TEST(Deploy, NanObservationGivesMinusOneAndLeavesUUntouched) {
   EXPECT_EQ(u, 123.0);
 }
 
-TEST(Deploy, TheFilterOfTheRunIsDeclaredMissing) {
-  TempDir dir("deploy_filter");
-  train(dir, "train: {eval_every: 100, eval_episodes: 1, safety_filter: true}\n", Algo::Plcbc, 1);
+// A residual run trained with the safety filter (configs/rl/pendulum/plcbc.yaml's setting).
+constexpr const char* kFiltered =
+    "train: {eval_every: 100, eval_episodes: 1, safety_filter: true}\n"
+    "off_policy: {residual_hidden: 16, residual_start: 0, learning_starts: 64}\n";
+
+TEST(Deploy, WithoutItsExplicitFormTheFilterIsDeclaredMissing) {
+  TempDir dir("deploy_filter_missing");
+  train(dir, kFiltered, Algo::Plcbc, 1);
   FinishedRun run = load_finished_run(dir.str());
   const DeployedPolicy p = deployed_policy(run);
   EXPECT_TRUE(p.safety_filter);
   const std::string header = deploy_header(p, "pend", dir.str());
   EXPECT_NE(header.find("Safety filter: NOT INCLUDED"), std::string::npos);
-  EXPECT_TRUE(compile(dir, p)->filter_missing());
+  const auto cc = compile(dir, p);
+  EXPECT_TRUE(cc->filter_missing());
+  EXPECT_FALSE(cc->has_filter());
+}
+
+/// 10,000 states for the filter: half of states(), half near the speed bound (|thetadot| in
+/// [7, 9]), where the filter acts.
+std::vector<Eigen::Vector2d> filter_states() {
+  std::vector<Eigen::Vector2d> out = states();
+  out.resize(5000);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> th(-2 * M_PI, 2 * M_PI), thd(7.0, 9.0);
+  std::bernoulli_distribution sign(0.5);
+  for (int i = 0; i < 5000; ++i) out.emplace_back(th(rng), sign(rng) ? thd(rng) : -thd(rng));
+  return out;
+}
+
+/// The header of `p` against Agent::act (the run's h, clip and online filter) on the 10,000
+/// filter_states (speeds beyond the box too: there the explicit route's dense QP filters): the same
+/// region, and the action within `tolerance`; then the closed loop, whose episodes return what
+/// the evaluation episodes return.
+void expect_filtered_evaluation(const TempDir& dir, FinishedRun& run, const DeployedPolicy& p,
+                                double tolerance) {
+  const auto cc = compile(dir, p);
+  EXPECT_TRUE(cc->has_filter());
+  EXPECT_FALSE(cc->filter_missing());
+  auto env = run.env->clone();
+  double worst = 0.0;
+  int outcomes[3] = {0, 0, 0};  // what the run's filter did: accepted, projected, outside
+  for (const Eigen::Vector2d& s : filter_states()) {
+    const Eigen::VectorXd obs = env->reset_to(s);
+    const Eigen::VectorXd x = env->mpc_parameter();
+    const Eigen::VectorXd a = run.agent->act(*env, obs);  // filtered
+    const ActorAction ref = actor_action(run, *env, obs);  // before the filter
+    double u = NAN;
+    ASSERT_EQ(cc->control_state(obs.data(), x.data(), &u), ref.region) << s.transpose();
+    worst = std::max(worst, std::fabs(u - a[0]));
+    ++outcomes[static_cast<int>(run.agent->safety_filter()->filter(x, ref.u).outcome)];
+  }
+  EXPECT_LE(worst, tolerance);
+  // Each of the filter's answers was compared.
+  for (int o : outcomes) EXPECT_GT(o, 0);
+  std::cout << (p.filter_laws ? "explicit" : "dense QP") << " filter: max |du| " << worst
+            << " (the run's filter accepted " << outcomes[0] << ", projected " << outcomes[1]
+            << ", outside " << outcomes[2] << " of 10000)\n";
+  for (std::uint64_t seed : {0u, 1000000u}) {
+    const RolloutResult ev = evaluation_episode(*run.agent, *run.env, seed);
+    auto e = run.env->clone();
+    const RolloutResult h = run_episode(*e, e->reset(seed), [&](const Env& en,
+                                                                const Eigen::VectorXd& obs) {
+      const Eigen::VectorXd x = en.mpc_parameter();
+      Eigen::VectorXd u(1);
+      EXPECT_GE(cc->control_state(obs.data(), x.data(), u.data()), 0);
+      return u;
+    });
+    ASSERT_EQ(h.steps(), ev.steps());
+    EXPECT_NEAR(h.total_reward, ev.total_reward, 1e-6 * std::fabs(ev.total_reward))
+        << "seed " << seed;
+  }
+}
+
+// Both routes of the filter on one run. The explicit filter: h's float precision plus its
+// agreement with the online filter (the filter moves its answer no more than its input). The
+// dense QP is the online filter's algorithm: h's float precision alone.
+TEST(Deploy, TheFilterInTheHeaderGivesTheFilteredEvaluationActionOn10000States) {
+  TempDir dir("deploy_filter");
+  train(dir, kFiltered);
+  FinishedRun run = load_finished_run(dir.str());
+  DeployedPolicy p = deployed_policy(run);
+  ASSERT_TRUE(p.safety_filter);
+  p.filter_qp = *run.agent->safety_filter();
+  p.filter_laws = solve_run_filter(run, MpqpSettings{});
+  ASSERT_EQ(p.filter_laws->accept.info.status, MpqpStatus::Solved);
+  ASSERT_EQ(p.filter_laws->projection.info.status, MpqpStatus::Solved);
+  expect_filtered_evaluation(dir, run, p, tol::kDeployFloat + tol::kExplicitFilter);
+  p.filter_laws.reset();
+  expect_filtered_evaluation(dir, run, p, tol::kDeployFloat);
+}
+
+// DDPG and TD3: the MLP actor in float and tanh in double, then the filter (explicit), against
+// Agent::act; the header returns region 0, as Observation::region of the MLP actor is.
+TEST(Deploy, DdpgAndTd3ActorsGiveTheFilteredEvaluationActionOn10000States) {
+  for (Algo algo : {Algo::Ddpg, Algo::Td3}) {
+    SCOPED_TRACE(to_string(algo));
+    TempDir dir("deploy_mlp");
+    train(dir,
+          "train: {eval_every: 100, eval_episodes: 1, safety_filter: true}\n"
+          "off_policy: {learning_starts: 64}\n",
+          algo, 2);
+    FinishedRun run = load_finished_run(dir.str());
+    DeployedPolicy p = deployed_policy(run);
+    ASSERT_TRUE(p.actor.has_value());
+    EXPECT_EQ(p.actor->in(), 3);  // the pendulum's observation
+    const std::string header = deploy_header(p, "pend", dir.str());
+    EXPECT_EQ(header.find("pend_law_"), std::string::npos);  // no law in it
+    p.filter_qp = *run.agent->safety_filter();
+    p.filter_laws = solve_run_filter(run, MpqpSettings{});
+    expect_filtered_evaluation(dir, run, p, tol::kDeployFloat + tol::kExplicitFilter);
+    // A law given for a run that has none is not the run's.
+    EXPECT_NE(input_error([&] { load_finished_run(dir.str(), dir.file("any.json")); })
+                  .find("any.json: not the run's law"),
+              std::string::npos);
+  }
 }
 
 TEST(Deploy, TheLawFileIsAnOrdinaryLawWithTheTrainedU0) {
@@ -246,14 +371,6 @@ TEST(Deploy, TheRegionReportBoundsEveryAppliedUnclippedInput) {
   EXPECT_GT(checked, 1000);
 }
 
-std::string input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 TEST(Deploy, BadRunDirectoriesAreRefusedNamingTheFile) {
   TempDir dir("deploy_bad");
