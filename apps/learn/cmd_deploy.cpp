@@ -28,6 +28,7 @@ namespace {
 struct DeployArgs {
   std::string run, out, prefix = "plcbc", law;
   std::string filter_route = "explicit";
+  bool facet_jumps = true;
   double filter_time_limit_s = 600;
   bool json = false;
 };
@@ -133,7 +134,7 @@ void run_deploy(const DeployArgs& a) {
   nlohmann::json report_json =
       laws ? plcbc::to_json(report, true) : nlohmann::json::object();
   nlohmann::json summary = laws ? plcbc::to_json(report, false) : nlohmann::json(nullptr);
-  if (laws) {
+  if (laws && a.facet_jumps) {
     // The largest jump of u across each shared facet (LP over the facet), in the summary only
     // the largest.
     const plcbc::FacetJumps jumps = plcbc::facet_jumps(p.law);
@@ -185,7 +186,7 @@ void run_deploy(const DeployArgs& a) {
               << ", x+ = A x + B u0 within the state bounds in " << report.x_within
               << "; largest change from the MPC |dF| " << report.max_dF << ", |dg| "
               << report.max_dg << "; largest jump across a shared facet "
-              << summary["max_facet_jump"].get<double>() << "\n";
+              << (a.facet_jumps ? summary["max_facet_jump"].dump() : "not computed") << "\n";
     if (p.residual)
       std::cout << "  |h| over the box (interval arithmetic) <= " << summary["h_bound"].dump()
                 << "\n";
@@ -225,6 +226,9 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   s->add_option("--filter-time-limit", args->filter_time_limit_s,
                  "Seconds for each of the explicit filter's two mpQP solves (default 600)")
       ->check(CLI::PositiveNumber);
+  s->add_flag("--no-facet-jumps{false}", args->facet_jumps,
+              "Leave the jumps across shared facets out of the report (about 10 LPs per facet: "
+              "the quadcopter law has 1.6 M)");
   s->add_flag("--json", args->json, "Print the summary as one JSON object");
   s->callback([args] { run_deploy(*args); });
 });

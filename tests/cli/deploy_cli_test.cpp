@@ -46,6 +46,28 @@ void train(const Dir& d, const std::string& algo, bool filter = false) {
   ASSERT_EQ(r.status, 0) << r.out;
 }
 
+/// rollout --policy header: and --policy run: on the same seeds: the same steps, the same
+/// return within `rel` (relative), and the `filter` fields given.
+void expect_same_returns(const Dir& d, const std::string& header, double rel,
+                         const std::string& header_filter, const std::string& run_filter) {
+  for (const char* seed : {"0", "7"}) {
+    const auto h = run_cli("rollout --env pendulum --policy header:" + header + " --seed " +
+                               seed + " --json",
+                           false);
+    const auto r = run_cli(
+        "rollout --env pendulum --policy run:" + (d / "run") + " --seed " + seed + " --json",
+        false);
+    ASSERT_EQ(h.status, 0) << h.out;
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto jh = nlohmann::json::parse(h.out), jr = nlohmann::json::parse(r.out);
+    EXPECT_EQ(jh["steps"], jr["steps"]);
+    const double rh = jh["return"], rr = jr["return"];
+    EXPECT_NEAR(rh, rr, rel * std::fabs(rr)) << "seed " << seed;
+    EXPECT_EQ(jh["filter"], header_filter);
+    EXPECT_EQ(jr["filter"], run_filter);
+  }
+}
+
 TEST(DeployCli, HeaderAndRunGiveTheSameReturnAndTheLawFileIsAnOrdinaryLaw) {
   Dir d;
   train(d, "plcbc");
@@ -80,42 +102,7 @@ TEST(DeployCli, HeaderAndRunGiveTheSameReturnAndTheLawFileIsAnOrdinaryLaw) {
   EXPECT_EQ(run_cli("export " + (d / "pend.law.json") + " --format c -o " + (d / "l.h")).status,
             0);
 
-  for (const char* seed : {"0", "7"}) {
-    const auto h = run_cli("rollout --env pendulum --policy header:" + (d / "pend.h") +
-                               " --seed " + seed + " --json",
-                           false);
-    const auto r = run_cli(
-        "rollout --env pendulum --policy run:" + (d / "run") + " --seed " + seed + " --json",
-        false);
-    ASSERT_EQ(h.status, 0) << h.out;
-    ASSERT_EQ(r.status, 0) << r.out;
-    const auto jh = nlohmann::json::parse(h.out), jr = nlohmann::json::parse(r.out);
-    EXPECT_EQ(jh["steps"], jr["steps"]);
-    const double rh = jh["return"], rr = jr["return"];
-    EXPECT_NEAR(rh, rr, 1e-9 * std::fabs(rr)) << "seed " << seed;
-    EXPECT_EQ(jh["filter"], "none");
-    EXPECT_EQ(jr["filter"], "none");
-  }
-}
-
-/// rollout --policy header: and --policy run: on the same seeds: the same steps and return.
-void expect_same_returns(const Dir& d, const std::string& header, const std::string& filter) {
-  for (const char* seed : {"0", "7"}) {
-    const auto h = run_cli("rollout --env pendulum --policy header:" + header + " --seed " +
-                               seed + " --json",
-                           false);
-    const auto r = run_cli(
-        "rollout --env pendulum --policy run:" + (d / "run") + " --seed " + seed + " --json",
-        false);
-    ASSERT_EQ(h.status, 0) << h.out;
-    ASSERT_EQ(r.status, 0) << r.out;
-    const auto jh = nlohmann::json::parse(h.out), jr = nlohmann::json::parse(r.out);
-    EXPECT_EQ(jh["steps"], jr["steps"]);
-    const double rh = jh["return"], rr = jr["return"];
-    EXPECT_NEAR(rh, rr, 1e-6 * std::fabs(rr)) << "seed " << seed;
-    EXPECT_EQ(jh["filter"], filter);
-    EXPECT_EQ(jr["filter"], "applied");
-  }
+  expect_same_returns(d, d / "pend.h", 1e-9, "none", "none");
 }
 
 TEST(DeployCli, TheRunsFilterGoesIntoTheHeaderCertifiedOrAsItsDenseQp) {
@@ -140,15 +127,18 @@ TEST(DeployCli, TheRunsFilterGoesIntoTheHeaderCertifiedOrAsItsDenseQp) {
   }
   std::ifstream report_file(d / "pend.report.json");
   EXPECT_EQ(nlohmann::json::parse(report_file)["filter"]["route"], "explicit");
-  expect_same_returns(d, d / "pend.h", "in the header");
+  expect_same_returns(d, d / "pend.h", 1e-6, "in the header", "applied");
 
   const auto dense = run_cli("deploy " + (d / "run") + " -o " + (d / "dense.h") +
-                                 " --prefix pend --filter-route dense --json",
+                                 " --prefix pend --filter-route dense --no-facet-jumps --json",
                              false);
   ASSERT_EQ(dense.status, 0) << dense.out;
-  EXPECT_EQ(nlohmann::json::parse(dense.out)["filter"], "dense qp");
+  const auto jd = nlohmann::json::parse(dense.out);
+  EXPECT_EQ(jd["filter"], "dense qp");
+  EXPECT_FALSE(jd["report"].contains("max_facet_jump"));
+  EXPECT_TRUE(j["report"].contains("max_facet_jump"));
   EXPECT_FALSE(fs::exists(d / "dense.filter_accept.law.json"));
-  expect_same_returns(d, d / "dense.h", "in the header");
+  expect_same_returns(d, d / "dense.h", 1e-6, "in the header", "applied");
 }
 
 TEST(DeployCli, BadRunsAreExitTwoNamingTheFile) {

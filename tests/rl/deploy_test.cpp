@@ -93,6 +93,27 @@ ActorAction actor_action(FinishedRun& run, const Env& env, const Eigen::VectorXd
   return {actor.to_env(env, actor.act(o)), o.region};
 }
 
+/// The header's closed-loop episodes (P_control_state on the env's observation and MPC state)
+/// against the run's evaluation episodes from the same seeds: the same steps, the same return
+/// within `rel` (relative).
+void expect_same_episodes(FinishedRun& run, const CompiledController& cc,
+                          const std::vector<std::uint64_t>& seeds, double rel) {
+  for (std::uint64_t seed : seeds) {
+    const RolloutResult ev = evaluation_episode(*run.agent, *run.env, seed);
+    auto env = run.env->clone();
+    const Eigen::VectorXd first = env->reset(seed);
+    const RolloutResult h = run_episode(*env, first, [&](const Env& e, const Eigen::VectorXd& obs) {
+      const Eigen::VectorXd x = e.mpc_parameter();
+      Eigen::VectorXd u(1);
+      EXPECT_GE(cc.control_state(obs.data(), x.data(), u.data()), 0);
+      return u;
+    });
+    ASSERT_EQ(h.steps(), ev.steps());
+    EXPECT_NEAR(h.total_reward, ev.total_reward, rel * std::fabs(ev.total_reward))
+        << "seed " << seed;
+  }
+}
+
 TEST(Deploy, AffineLawsGiveTheEvaluationActionOn10000States) {
   TempDir dir("deploy_affine");
   train(dir, kNoResidual);
@@ -174,21 +195,7 @@ TEST(Deploy, ClosedLoopReturnsOfTheHeaderEqualTheEvaluationEpisodes) {
     train(dir, yaml);
     FinishedRun run = load_finished_run(dir.str());
     const auto cc = compile(dir, deployed_policy(run));
-    for (std::uint64_t seed : {0u, 1u, 1000000u}) {
-      const RolloutResult ev = evaluation_episode(*run.agent, *run.env, seed);
-      auto env = run.env->clone();
-      const Eigen::VectorXd first = env->reset(seed);
-      const RolloutResult h =
-          run_episode(*env, first, [&](const Env& e, const Eigen::VectorXd& obs) {
-            const Eigen::VectorXd x = e.mpc_parameter();
-            Eigen::VectorXd u(1);
-            EXPECT_GE(cc->control_state(obs.data(), x.data(), u.data()), 0);
-            return u;
-          });
-      ASSERT_EQ(h.steps(), ev.steps());
-      EXPECT_NEAR(h.total_reward, ev.total_reward, 1e-9 * std::fabs(ev.total_reward))
-          << "seed " << seed;
-    }
+    expect_same_episodes(run, *cc, {0u, 1u, 1000000u}, 1e-9);
   }
 }
 
@@ -262,20 +269,7 @@ void expect_filtered_evaluation(const TempDir& dir, FinishedRun& run, const Depl
   std::cout << (p.filter_laws ? "explicit" : "dense QP") << " filter: max |du| " << worst
             << " (the run's filter accepted " << outcomes[0] << ", projected " << outcomes[1]
             << ", outside " << outcomes[2] << " of 10000)\n";
-  for (std::uint64_t seed : {0u, 1000000u}) {
-    const RolloutResult ev = evaluation_episode(*run.agent, *run.env, seed);
-    auto e = run.env->clone();
-    const RolloutResult h = run_episode(*e, e->reset(seed), [&](const Env& en,
-                                                                const Eigen::VectorXd& obs) {
-      const Eigen::VectorXd x = en.mpc_parameter();
-      Eigen::VectorXd u(1);
-      EXPECT_GE(cc->control_state(obs.data(), x.data(), u.data()), 0);
-      return u;
-    });
-    ASSERT_EQ(h.steps(), ev.steps());
-    EXPECT_NEAR(h.total_reward, ev.total_reward, 1e-6 * std::fabs(ev.total_reward))
-        << "seed " << seed;
-  }
+  expect_same_episodes(run, *cc, {0u, 1000000u}, 1e-6);
 }
 
 // Both routes of the filter on one run. The explicit filter: h's float precision plus its
