@@ -148,9 +148,14 @@ void run_deploy(const DeployArgs& a) {
     }
   }
   if (p.residual) {
-    const Eigen::VectorXd bound = plcbc::rl::residual_bound(p, *run.env, report).magnitude();
-    for (nlohmann::json* j : {&report_json, &summary})
-      (*j)["h_bound"] = std::vector<double>(bound.data(), bound.data() + bound.size());
+    // null when h's inputs have no finite box (an unbounded observation).
+    const auto bound = plcbc::rl::residual_bound(p, *run.env, report);
+    nlohmann::json h_bound = nullptr;
+    if (bound) {
+      const Eigen::VectorXd b = bound->magnitude();
+      h_bound = std::vector<double>(b.data(), b.data() + b.size());
+    }
+    for (nlohmann::json* j : {&report_json, &summary}) (*j)["h_bound"] = h_bound;
   }
   report_json["filter"] = filter_record;
   plcbc::write_file_atomic(report_out, report_json.dump(1) + "\n");

@@ -179,7 +179,7 @@ DeployedPolicy deployed_policy(const FinishedRun& run) {
   return p;
 }
 
-OutputInterval residual_bound(const DeployedPolicy& p, const Env& env,
+std::optional<OutputInterval> residual_bound(const DeployedPolicy& p, const Env& env,
                               const RetunedLawReport& report) {
   if (!p.residual) throw std::logic_error("residual_bound: the policy has no h");
   const bool obs = p.critic_input == CriticInput::Observation;
@@ -198,6 +198,7 @@ OutputInterval residual_bound(const DeployedPolicy& p, const Env& env,
   Eigen::VectorXd lo(s_lo.size() + m), hi(s_hi.size() + m);
   lo << s_lo, b_lo;
   hi << s_hi, b_hi;
+  if (!lo.allFinite() || !hi.allFinite()) return std::nullopt;
   return interval_bound(*p.residual, lo, hi);
 }
 

@@ -51,8 +51,9 @@ ExplicitFilterLaws solve_run_filter(const FinishedRun& run, const MpqpSettings& 
 /// The bound on h over the box its inputs take in the header (interval_bound): the state part over
 /// the law's parameter box (critic_input mpc_parameter) or the env's observation box
 /// (observation), the base action over the clip box (residual_base applied) or over the range of
-/// the unclipped laws in `report` (affine). std::logic_error for a policy without h.
-OutputInterval residual_bound(const DeployedPolicy& p, const Env& env,
+/// the unclipped laws in `report` (affine); nullopt when that box is not finite (an unbounded
+/// observation). std::logic_error for a policy without h.
+std::optional<OutputInterval> residual_bound(const DeployedPolicy& p, const Env& env,
                               const RetunedLawReport& report);
 
 /// The self-contained C99 header (see docs/rl.md, "Deploying a run"): tables of the law (the

@@ -11,6 +11,8 @@ OutputInterval interval_bound(const nn::Mlp<float>& net, const Eigen::VectorXd& 
   if (in_lo.size() != net.in() || in_hi.size() != net.in())
     throw InputError("interval bound: the input box must have " + std::to_string(net.in()) +
                      " entries");
+  if (!in_lo.allFinite() || !in_hi.allFinite())
+    throw InputError("interval bound: the input box is not finite");
   if (!(in_lo.array() <= in_hi.array()).all())
     throw InputError("interval bound: the input box has a lower end above its upper end");
   Eigen::VectorXd c = 0.5 * (in_lo + in_hi), r = 0.5 * (in_hi - in_lo);

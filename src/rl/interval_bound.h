@@ -17,7 +17,7 @@ struct OutputInterval {
 /// W x + b as centre W c + b and radius |W| r, ReLU clamping both ends at 0. It contains the
 /// network's outputs in exact arithmetic over the box (the float network's own round-off, a few
 /// 1e-7 relative, is not included); it is tight for one layer and may be loose after more.
-/// InputError for a box of the wrong size or with in_lo > in_hi.
+/// InputError for a box of the wrong size, not finite, or with in_lo > in_hi.
 OutputInterval interval_bound(const nn::Mlp<float>& net, const Eigen::VectorXd& in_lo,
                               const Eigen::VectorXd& in_hi);
 

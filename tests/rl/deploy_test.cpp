@@ -165,7 +165,7 @@ TEST(Deploy, ResidualRunMatchesWithinFloatPrecision) {
   // The bound on |h| over the box: every state inside it (|thetadot| <= 8) has |h| within it;
   // the applied h is |clip(base + h) - base| <= |h| for base in the clip box.
   const RetunedLawReport report = retuned_law_report(*run.law, p.law);
-  const double h_bound = residual_bound(p, *run.env, report).magnitude()[0];
+  const double h_bound = residual_bound(p, *run.env, report).value().magnitude()[0];
   double worst = 0.0, largest_h = 0.0, largest_h_in_box = 0.0;
   for (const Eigen::Vector2d& s : states()) {
     const Eigen::VectorXd obs = env->reset_to(s);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "common/errors.h"
@@ -56,11 +57,13 @@ TEST(IntervalBound, ContainsEveryOutputOfARandomNetworkOverTheBox) {
   }
 }
 
-TEST(IntervalBound, RefusesABoxOfTheWrongSize) {
+TEST(IntervalBound, RefusesABoxOfTheWrongSizeOrNotFinite) {
   const auto net = network({2, 1}, {1.0f, 1.0f, 0.0f});
   EXPECT_THROW(interval_bound(net, Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3)),
                InputError);
   EXPECT_THROW(interval_bound(net, Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)), InputError);
+  EXPECT_THROW(interval_bound(net, Eigen::Vector2d(0, -INFINITY), Eigen::Vector2d(1, 1)),
+               InputError);
 }
 
 }  // namespace
