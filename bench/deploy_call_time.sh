@@ -7,8 +7,8 @@
 # than the header's work).
 # Usage: bench/deploy_call_time.sh HEADER PREFIX pendulum|quadcopter [CALLS=200000]
 # Observations: pendulum (cos th, sin th, thdot), th uniform over two turns, thdot uniform in
-# [-8, 8] (what the env reaches); quadcopter 12 tracking errors uniform in +-0.5 (positions,
-# velocities; the header clips to the law's box beyond it) and +-0.3 rad (angles, rates).
+# [-8, 8] (what the env reaches); quadcopter: the 12 tracking errors uniform in +-0.5
+# (components 0-2 and 6-8) and +-0.3 (3-5 and 9-11), inside the law's parameter box.
 set -e
 header=$(realpath "$1"); prefix=$2; env=$3; calls=${4:-200000}
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
