@@ -57,9 +57,24 @@ target_compile_options(plcbc_empc PRIVATE -Wall -Wextra)
 
 # --- Environments (no libtorch) ---
 plcbc_folder_sources(ENVS_SRC envs)
+# The env traffic-sumo runs SUMO in this process through libsumo (Debian package sumo, which
+# scripts/setup.sh installs); without it the env is absent and make_env says so.
+find_path(SUMO_INCLUDE_DIR libsumo/libsumo.h)
+find_library(SUMO_LIBRARY sumocpp)
+if(SUMO_INCLUDE_DIR AND SUMO_LIBRARY)
+  message(STATUS "libsumo: ${SUMO_LIBRARY} (env traffic-sumo)")
+else()
+  message(STATUS "libsumo not found: no env traffic-sumo (install the package sumo)")
+  list(REMOVE_ITEM ENVS_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src/envs/sumo_env.cpp)
+endif()
 add_library(plcbc_envs STATIC ${ENVS_SRC} src/envs/env.h)
 set_target_properties(plcbc_envs PROPERTIES LINKER_LANGUAGE CXX)
 target_link_libraries(plcbc_envs PUBLIC plcbc_empc)
+if(SUMO_INCLUDE_DIR AND SUMO_LIBRARY)
+  target_include_directories(plcbc_envs SYSTEM PRIVATE ${SUMO_INCLUDE_DIR})
+  target_link_libraries(plcbc_envs PUBLIC ${SUMO_LIBRARY})
+  target_compile_definitions(plcbc_envs PUBLIC PLCBC_WITH_SUMO=1)
+endif()
 target_compile_options(plcbc_envs PRIVATE -Wall -Wextra)
 
 # --- The training config and the progress.csv format: the torch-free part of rl/, which

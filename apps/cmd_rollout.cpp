@@ -1,7 +1,8 @@
-// plcbc rollout --env pendulum|quadcopter|traffic
+// plcbc rollout --env pendulum|quadcopter|traffic|traffic-sumo
 //   [--init "x1,x2,..."] (--actions FILE | --policy mpc|zero [--law LAW.json | --problem P.yaml]
 //                         | --policy header:CONTROLLER.h | --policy run:RUN_DIR)
-//   [--seed S] [--steps N] [--mass-error EPS] [--demand-noise SIGMA] [--out TRAJ.csv] [--json]
+//   [--seed S] [--steps N] [--mass-error EPS] [--demand-noise SIGMA]
+//   [--demand-factor F] [--out TRAJ.csv] [--json]
 // plcbc rollout --env NAME --write-problem FILE   (the env's MPC problem as a YAML file)
 // (--policy run:DIR runs in plcbc-learn: apps/learn/cmd_rollout_run.cpp.)
 #include <iostream>
@@ -19,6 +20,7 @@
 #include "envs/make_env.h"
 #include "envs/problem_yaml_export.h"
 #include "envs/rollout.h"
+#include "envs/traffic_env.h"
 
 namespace {
 
@@ -128,7 +130,16 @@ void run_rollout(const RolloutArgs& a) {
                                                : "none";
     }
     if (a.env == "quadcopter") j["mass_error"] = a.options.mass_error;
-    if (a.env == "traffic") j["demand_noise"] = a.options.demand_noise;
+    if (const auto* traffic = dynamic_cast<const plcbc::TrafficEnv*>(env.get())) {
+      const plcbc::TrafficCounters& c = traffic->counters();
+      j["demand_noise"] = a.options.demand_noise;
+      j["demand_factor"] = traffic->params().demand_factor;
+      j["vehicles_initial"] = c.initial;
+      j["vehicles_in"] = c.entered;
+      j["vehicles_out"] = c.exited();
+      j["max_queue"] = c.max_waiting;
+      if (a.env == "traffic-sumo") j["teleported"] = c.teleported;
+    }
     const auto names = env->info_names();
     const Eigen::VectorXd info = env->info();
     nlohmann::json final_info = nlohmann::json::object();
@@ -153,7 +164,7 @@ void run_rollout(const RolloutArgs& a) {
 plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<RolloutArgs>();
   CLI::App* s = root.add_subcommand("rollout", "Run one episode of an env and record it");
-  s->add_option("--env", args->env, "pendulum | quadcopter | traffic")->required();
+  s->add_option("--env", args->env, "pendulum | quadcopter | traffic | traffic-sumo")->required();
   s->add_option("--init", args->init,
                 "Initial true state, comma-separated (pendulum: theta,thetadot)");
   s->add_option("--actions", args->actions, "File of actions, one per line");
@@ -172,6 +183,9 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
                 "quadcopter: true mass = (1 - EPS) x model mass (0, 0.1, 0.4)");
   s->add_option("--demand-noise", args->options.demand_noise,
                 "traffic: relative std of the per-cycle demand");
+  s->add_option("--demand-factor", args->options.demand_factor,
+                "traffic, traffic-sumo: the table's demand times this (default: the env's, "
+                "docs/envs.md)");
   s->add_option("--out", args->out, "Trajectory CSV to write (atomic)");
   s->add_option("--write-problem", args->write_problem,
                 "Write the env's MPC problem (YAML problem file) and exit");

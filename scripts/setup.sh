@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Installs plcbc's Debian packages (idempotent: apt only runs when one is missing),
 # then configures and builds into build/, with MPI (OpenMPI: `mpirun -np K plcbc solve`, and
-# its tests). Usage: bash scripts/setup.sh
+# its tests) and SUMO (netconvert and libsumo: the env traffic-sumo). Usage: bash scripts/setup.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libtorch-dev coinor-libclp-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libtbb-dev libgtest-dev libzstd-dev
   python3-matplotlib python3-numpy python3-scipy libopenblas0-pthread libopenblas-dev
-  python3-dev python3-pybind11 python3-pytest libopenmpi-dev openmpi-bin)
+  python3-dev python3-pybind11 python3-pytest libopenmpi-dev openmpi-bin sumo)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

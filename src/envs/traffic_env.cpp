@@ -9,10 +9,19 @@
 
 namespace plcbc {
 
+TrafficParams sumo_traffic_params() {
+  TrafficParams p;
+  return p;
+}
+
 TrafficEnv::TrafficEnv(TrafficParams params) : params_(params), net_(five_junction_network()) {
   if (!(params_.demand_noise >= 0.0) || !std::isfinite(params_.demand_noise)) {
     throw InputError("traffic: demand noise must be a finite number >= 0");
   }
+  if (!(params_.demand_factor >= 0.0) || !std::isfinite(params_.demand_factor)) {
+    throw InputError("traffic: demand factor must be a finite number >= 0");
+  }
+  net_.demand *= params_.demand_factor;
   if (!(params_.initial_spread >= 0.0 && params_.initial_spread <= 1.0)) {
     throw InputError("traffic: initial spread must be in [0, 1]");
   }
@@ -34,6 +43,7 @@ Eigen::VectorXd TrafficEnv::reset(std::uint64_t seed) {
   }
   waiting_.setZero();
   counters_ = {};
+  counters_.initial = x_.sum();
   steps_ = 0;
   last_violations_ = 0;
   return x_;
@@ -53,6 +63,7 @@ Eigen::VectorXd TrafficEnv::reset_to(const Eigen::VectorXd& state) {
   waiting_ = state.size() == 2 * L ? Eigen::VectorXd(state.tail(L).cwiseMax(0.0))
                                    : Eigen::VectorXd::Zero(L);
   counters_ = {};
+  counters_.initial = x_.sum();
   steps_ = 0;
   last_violations_ = 0;
   return x_;
@@ -128,14 +139,19 @@ void TrafficEnv::substep(const Eigen::VectorXd& greens, const Eigen::VectorXd& d
   }
 }
 
-StepResult TrafficEnv::step(const Eigen::VectorXd& action) {
-  const Eigen::VectorXd greens = stage_greens(action);
+Eigen::VectorXd TrafficEnv::cycle_demand(SeededRng& rng) const {
   Eigen::VectorXd demand = net_.demand;
   if (params_.demand_noise > 0) {
     for (int z = 0; z < net_.n_links(); ++z) {
-      if (demand[z] > 0) demand[z] *= std::max(0.0, 1.0 + params_.demand_noise * rng_.normal());
+      if (demand[z] > 0) demand[z] *= std::max(0.0, 1.0 + params_.demand_noise * rng.normal());
     }
   }
+  return demand;
+}
+
+StepResult TrafficEnv::step(const Eigen::VectorXd& action) {
+  const Eigen::VectorXd greens = stage_greens(action);
+  const Eigen::VectorXd demand = cycle_demand(rng_);
   double vehicle_hours = 0;
   const int substeps = static_cast<int>(std::lround(net_.cycle / net_.sim_step));
   for (int i = 0; i < substeps; ++i) {
@@ -143,10 +159,8 @@ StepResult TrafficEnv::step(const Eigen::VectorXd& action) {
     vehicle_hours += net_.sim_step * (x_.sum() + waiting_.sum()) / 3600.0;
   }
   ++steps_;
-  last_violations_ = 0;
-  for (int z = 0; z < net_.n_links(); ++z) {
-    if (x_[z] > net_.jam * net_.x_max[z]) ++last_violations_;
-  }
+  counters_.max_waiting = std::max(counters_.max_waiting, waiting_.sum());
+  last_violations_ = net_.links_above_jam(x_);
   StepResult r;
   r.observation = x_;
   r.reward = -vehicle_hours;

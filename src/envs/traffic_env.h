@@ -7,6 +7,8 @@ namespace plcbc {
 
 /// Settings of the traffic simulation.
 struct TrafficParams {
+  /// Every entry's demand is the table's times this factor (docs/envs.md, "Demand factor").
+  double demand_factor = 1.0;
   /// Relative std of the demand: each cycle, each entry link's demand is multiplied by
   /// max(0, 1 + demand_noise * N(0, 1)). 0 = deterministic demand (the default).
   double demand_noise = 0.0;
@@ -20,12 +22,19 @@ struct TrafficParams {
   bool whole_link_gating = false;
 };
 
+/// The settings of traffic-sumo (SumoTrafficEnv): TrafficParams' with its own demand factor
+/// and episode length (docs/envs.md).
+TrafficParams sumo_traffic_params();
+
 /// Cumulative vehicle counts since reset (for the conservation check and reports).
 struct TrafficCounters {
   double arrived = 0;          // demand that arrived at the entries
   double entered = 0;          // vehicles that entered a link from outside
   double exited_junction = 0;  // left the network at a junction (share not turning anywhere)
   double exited_inside = 0;    // left inside a link (its exit rate)
+  double initial = 0;          // on the links at reset
+  double teleported = 0;       // traffic-sumo: moved past a gridlock by SUMO (kSumoTeleportAfter)
+  double max_waiting = 0;      // the largest total of the entry queues at the end of a cycle
   double exited() const { return exited_junction + exited_inside; }
 };
 
@@ -76,8 +85,15 @@ class TrafficEnv : public Env {
   /// All 9 stage greens (s) for an action (after clipping).
   Eigen::VectorXd stage_greens(const Eigen::VectorXd& action) const;
   Eigen::VectorXd occupancy() const { return x_.cwiseQuotient(net_.x_max); }
-  const TrafficCounters& counters() const { return counters_; }
+  virtual const TrafficCounters& counters() const { return counters_; }
+  /// The network with the demand times params.demand_factor (what the MPC's model uses).
   const TrafficNetwork& network() const { return net_; }
+  const TrafficParams& params() const { return params_; }
+
+ protected:
+  /// This cycle's demand (veh/s): the network's, each entry times max(0, 1 + demand_noise *
+  /// N(0, 1)) when params.demand_noise > 0.
+  Eigen::VectorXd cycle_demand(SeededRng& rng) const;
 
  private:
   void substep(const Eigen::VectorXd& greens, const Eigen::VectorXd& demand);

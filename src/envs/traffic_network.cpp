@@ -24,6 +24,10 @@ Eigen::MatrixXd TrafficNetwork::sfm_B() const {
   return routing * saturation.asDiagonal() * stage_matrix;
 }
 
+int TrafficNetwork::links_above_jam(const Eigen::VectorXd& x) const {
+  return static_cast<int>((x.array() > jam * x_max.array()).count());
+}
+
 namespace {
 TrafficNetwork build() {
   TrafficNetwork n;
@@ -38,11 +42,13 @@ TrafficNetwork build() {
       {60, 3300, 2, 10, 100},  {40, 600, 2, 10, 300}, {60, 3600, 2, 10, 200}};
   n.x_max.resize(11);
   n.saturation.resize(11);
+  n.lanes.resize(11);
   n.x0.resize(11);
   n.demand.resize(11);
   for (int z = 0; z < 11; ++z) {
     n.x_max[z] = links[z][0];
     n.saturation[z] = links[z][1] / 3600.0;
+    n.lanes[z] = links[z][2];
     n.x0[z] = links[z][3];
     n.demand[z] = links[z][4] / 3600.0;
   }

@@ -19,6 +19,7 @@ struct TrafficNetwork {
   // Links
   Eigen::VectorXd x_max;          // capacity, vehicles
   Eigen::VectorXd saturation;     // S_z, veh/s
+  Eigen::VectorXd lanes;          // lanes of link z
   Eigen::VectorXd x0;             // initial vehicles
   Eigen::VectorXd demand;         // d_z, veh/s
   Eigen::VectorXi stage_of_link;  // the stage that gives link z right of way
@@ -40,6 +41,8 @@ struct TrafficNetwork {
   /// The SFM input matrix per cycle, B = (diag(1 - exit) split - I) diag(S) StageMatrix
   /// (L x stg): x(k+1) = x(k) + B g(k) + C d.
   Eigen::MatrixXd sfm_B() const;
+  /// The safety count of the traffic envs: links holding more than jam * x_max vehicles.
+  int links_above_jam(const Eigen::VectorXd& x) const;
 };
 
 const TrafficNetwork& five_junction_network();
