@@ -138,7 +138,6 @@ void run_rollout(const RolloutArgs& a) {
       j["vehicles_in"] = c.entered;
       j["vehicles_out"] = c.exited();
       j["max_queue"] = c.max_waiting;
-      if (a.env == "traffic-sumo") j["teleported"] = c.teleported;
     }
     const auto names = env->info_names();
     const Eigen::VectorXd info = env->info();

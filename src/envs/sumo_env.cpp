@@ -121,8 +121,8 @@ void SumoTrafficEnv::start(std::uint64_t seed) {
   try {
     libsumo::Simulation::load({"--net-file", files_->net, "--route-files", files_->routes,
                                "--seed", std::to_string(seed % 2147483647ULL), "--step-length",
-                               std::to_string(kSumoStepLength), "--time-to-teleport",
-                               std::to_string(kSumoTeleportAfter),
+                               std::to_string(kSumoStepLength), "--mesosim", "true",
+                               "--meso-junction-control", "true", "--time-to-teleport", "-1",
                                "--no-step-log", "true", "--no-warnings", "true",
                                "--duration-log.disable", "true", "--xml-validation", "never"});
   } catch (const std::exception& e) {
@@ -226,7 +226,6 @@ void SumoTrafficEnv::second(const Eigen::VectorXd& demand, double& vehicle_hours
     (it->second ? counters_.exited_junction : counters_.exited_inside) += 1;
     leaves_by_exit_.erase(it);
   }
-  counters_.teleported += libsumo::Simulation::getStartingTeleportNumber();
   for (int z = 0; z < L; ++z) {
     int n = 0;
     for (const std::string& e : layout_.link_edges[static_cast<std::size_t>(z)])

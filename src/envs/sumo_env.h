@@ -14,31 +14,35 @@ namespace plcbc {
 
 /// SUMO's step, s.
 inline constexpr double kSumoStepLength = 1.0;
-/// SUMO's gridlock rule (its default): a vehicle that has not moved for this long is moved
-/// ahead along its route ("teleported"). The short links of the loop 2 -> 4 -> 6 -> 8 -> 2
-/// hold 6 to 10 vehicles per lane, and once they fill, the loop locks for good without it.
-inline constexpr double kSumoTeleportAfter = 300.0;
 
-/// The network of sumo_network.h in SUMO, one control step = one cycle of C = 100 s (100 SUMO
-/// steps). Per step the action's greens become each junction's programme for the cycle
-/// (sumo_phases). Each second every entry link z with demand receives a vehicle with
-/// probability d_z (the env's seeded draw; InputError at construction when d_z > 1 veh/s); it
-/// waits in the entry queue until SUMO can insert it on the link (at most one vehicle per lane
-/// handed to SUMO at a time). Its route is SUMO's draw from the link's route distribution
-/// (SUMO's --seed is the episode's seed). reset(seed) also places x_z(0) = table value *
-/// U(1 - s, 1 + s) vehicles (rounded) on each link, as `traffic` does.
+/// The network of sumo_network.h in SUMO's mesoscopic model (--mesosim, with traffic lights and
+/// right of way at the junctions: --meso-junction-control; each edge a queue per turn, so a
+/// full link holds up only the vehicles bound for it, as in `traffic`), no teleporting (a
+/// gridlock stays one, and every vehicle is always on an edge, in an entry queue or gone). The
+/// microscopic model locked the short links of the loop 2 -> 4 -> 6 -> 8 -> 2 (50 m, 6 to 10
+/// vehicles a lane) at every demand from 0.5 of the table's (docs/envs.md).
+/// One control step = one cycle of C = 100 s (100 SUMO steps); per step the action's greens
+/// become each junction's programme for the cycle (sumo_phases), shown second by second.
+/// Each second every entry link z with demand receives a vehicle with probability d_z (the
+/// env's seeded draw; InputError at construction when d_z > 1 veh/s); it waits in the entry
+/// queue until SUMO can insert it on the link (at most one vehicle per lane handed to SUMO at a
+/// time), on a route drawn by the route probabilities (sumo_routes). SUMO's --seed is the
+/// episode's seed. reset(seed) also places x_z(0) = table value * U(1 - s, 1 + s) vehicles
+/// (rounded) on each link, as `traffic` does.
 /// Observation and MPC parameter: the vehicles on each link's edges (SUMO's count at the end of
 /// the cycle). Reward: minus the vehicle-hours in the links and entry queues (each second).
 /// Violations: links above jam * x_max. info: per-link occupancy x / x_max, then the entry
-/// queues' total. The MPC problem is `traffic`'s (the store-and-forward model).
+/// queues' total. The MPC problem is `traffic`'s (the store-and-forward model) at this env's
+/// demand factor.
 ///
 /// libsumo runs one simulation per process. An env holds it from reset until its episode is
 /// truncated (or the env is destroyed); another env's reset waits for it on another thread
 /// (DPPO's workers run their traffic-sumo episodes one at a time) and is an InputError on the
-/// same thread, which would otherwise wait for itself.
+/// same thread, which would otherwise wait for itself. clone() copies the settings and the
+/// network but not a running simulation: the copy must be reset before it steps.
 class SumoTrafficEnv : public TrafficEnv {
  public:
-  explicit SumoTrafficEnv(TrafficParams params = {});
+  explicit SumoTrafficEnv(TrafficParams params = sumo_traffic_params());
   SumoTrafficEnv(const SumoTrafficEnv& other);
   SumoTrafficEnv& operator=(const SumoTrafficEnv&) = delete;
   ~SumoTrafficEnv() override;

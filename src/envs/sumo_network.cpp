@@ -286,7 +286,7 @@ std::string sumo_tls_xml(const TrafficNetwork& net, const SumoLayout& layout) {
 
 std::string sumo_routes_xml(const TrafficNetwork& net, const SumoLayout& layout) {
   std::ostringstream o;
-  o << "<routes>\n  <vType id=\"car\" length=\"5\" minGap=\"2.5\"/>\n";
+  o << "<routes>\n  <vType id=\"car\" length=\"5\" minGap=\"2.5\" impatience=\"1\"/>\n";
   for (int z = 0; z < net.n_links(); ++z) {
     int k = 0;
     for (const SumoRoute& r : sumo_routes(net, layout, z)) {

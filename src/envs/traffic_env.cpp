@@ -11,6 +11,9 @@ namespace plcbc {
 
 TrafficParams sumo_traffic_params() {
   TrafficParams p;
+  // The measured sweep of docs/envs.md ("Demand factor"): at 0.62 the MPC keeps the entry
+  // queues bounded on seeds 0-9 while the equal split lets them grow.
+  p.demand_factor = 0.62;
   return p;
 }
 
@@ -239,7 +242,7 @@ MpcProblem TrafficEnv::mpc_problem() const {
   const int m = static_cast<int>(free_stages_.size());
   const double inf = std::numeric_limits<double>::infinity();
   MpcProblem p;
-  p.name = "traffic_n3";
+  p.name = name() + "_n3";  // traffic_n3, traffic-sumo_n3
   p.A = Eigen::MatrixXd::Identity(L, L);
   p.B.resize(L, m);
   for (int i = 0; i < m; ++i) {

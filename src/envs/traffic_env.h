@@ -33,7 +33,6 @@ struct TrafficCounters {
   double exited_junction = 0;  // left the network at a junction (share not turning anywhere)
   double exited_inside = 0;    // left inside a link (its exit rate)
   double initial = 0;          // on the links at reset
-  double teleported = 0;       // traffic-sumo: moved past a gridlock by SUMO (kSumoTeleportAfter)
   double max_waiting = 0;      // the largest total of the entry queues at the end of a cycle
   double exited() const { return exited_junction + exited_inside; }
 };

@@ -73,12 +73,17 @@ TEST(Envs, ContractHoldsForEveryEnv) {
     EXPECT_EQ(env->mpc_parameter().size(), env->mpc_problem().nx());
     auto copy = env->clone();
     const Eigen::VectorXd a = 0.5 * (env->action_low() + env->action_high());
-    const StepResult r1 = env->step(a), r2 = copy->step(a);
+    // libsumo's one simulation cannot be copied: traffic-sumo's copy is reset to the same seed
+    // after the original's step (envs/sumo_env.h).
+    const bool sumo = name == "traffic-sumo";
+    const StepResult r1 = env->step(a);
+    if (sumo) env.reset(), copy->reset(1);
+    const StepResult r2 = copy->step(a);
     EXPECT_EQ(r1.observation, r2.observation);
     EXPECT_EQ(r1.reward, r2.reward);
     Eigen::VectorXd bad = a;
     bad[0] = NAN;
-    EXPECT_THROW(env->step(bad), InputError);
+    EXPECT_THROW((sumo ? copy : env)->step(bad), InputError);
   }
 }
 
