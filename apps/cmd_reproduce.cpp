@@ -1,4 +1,4 @@
-// plcbc reproduce pendulum|quadcopter|quadcopter-mass-error|traffic|all --seeds K --out DIR
+// plcbc reproduce pendulum|quadcopter|quadcopter-mass-error|traffic|traffic-sumo|all --seeds K --out DIR
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -140,7 +140,7 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<ReproduceArgs>();
   CLI::App* s = root.add_subcommand("reproduce", "Run the paper's experiments and report");
   s->add_option("experiment", args->experiment,
-                "pendulum | pendulum-ablation | quadcopter | quadcopter-ablation | quadcopter-mass-error | traffic | all")
+                "pendulum | pendulum-ablation | quadcopter | quadcopter-ablation | quadcopter-mass-error | traffic | traffic-sumo | all")
       ->required();
   s->add_option("--seeds", args->seeds, "Seeds per learner (default 5)")
       ->check(CLI::Range(1, 1000));

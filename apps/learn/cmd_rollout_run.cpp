@@ -63,7 +63,7 @@ plcbc::cli::Registrar reg([](CLI::App& root) {
   auto args = std::make_shared<RunRolloutArgs>();
   CLI::App* s = root.add_subcommand(
       "rollout", "Run one episode of a finished run's evaluation policy (--policy run:DIR)");
-  s->add_option("--env", args->env, "The run's env: pendulum | quadcopter | traffic")->required();
+  s->add_option("--env", args->env, "The run's env: pendulum | quadcopter | traffic | traffic-sumo")->required();
   s->add_option("--policy", args->policy, "run:DIR (a finished plcbc train run)")->required();
   s->add_option("--law", args->law, "The run's law (default: DIR/law.json, else solved)");
   plcbc::cli::add_seed_option(s, args->seed, "Episode seed (default 0)");

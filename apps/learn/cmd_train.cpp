@@ -41,7 +41,7 @@ static plcbc::cli::Registrar reg([](CLI::App& root) {
     plcbc::cli::ProgressFlags progress;
   };
   auto a = std::make_shared<Args>();
-  s->add_option("--env", a->env, "pendulum | quadcopter | traffic")->required();
+  s->add_option("--env", a->env, "pendulum | quadcopter | traffic | traffic-sumo")->required();
   s->add_option("--algo", a->algo, "plcbc | ddpg | td3 | sp-ddpg | dppo | mpc")->required();
   s->add_option("--episodes", a->episodes, "training episodes M")
       ->required()

@@ -1,5 +1,7 @@
 #include "experiments/report.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -66,6 +68,64 @@ ClaimCheck claim(std::string text, bool testable, bool ok, std::string evidence)
           : ok      ? "supported"
                     : "not supported",
           std::move(evidence)};
+}
+
+bool is_traffic(const StudySpec& spec) {
+  return spec.name == "traffic" || spec.name == "traffic-sumo";
+}
+
+/// The occupancy spread of a traffic trajectory (rollout_csv's columns occ1..occL): per step
+/// the standard deviation of the link occupancies x_z / x_max,z, averaged over the steps
+/// (docs/envs.md, "Balance"). NaN when the file has no occupancy columns or rows.
+double occupancy_spread(const std::string& path) {
+  std::istringstream in(read_file(path));
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  std::string line;
+  if (!std::getline(in, line)) return NAN;
+  std::vector<std::size_t> occ;
+  const std::vector<std::string> header = split(line);
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i].size() > 3 && header[i].rfind("occ", 0) == 0 &&
+        std::isdigit(static_cast<unsigned char>(header[i][3])))
+      occ.push_back(i);
+  double total = 0;
+  int steps = 0;
+  while (std::getline(in, line) && !occ.empty()) {
+    const std::vector<std::string> cells = split(line);
+    double sum = 0, sq = 0;
+    for (std::size_t i : occ) {
+      const double v = i < cells.size() ? std::strtod(cells[i].c_str(), nullptr) : NAN;
+      sum += v;
+      sq += v * v;
+    }
+    const double n = static_cast<double>(occ.size()), mean = sum / n;
+    total += std::sqrt(std::max(0.0, sq / n - mean * mean));
+    ++steps;
+  }
+  return steps > 0 ? total / steps : NAN;
+}
+
+/// "Balances the occupancy": PLCBC's final episodes have a smaller occupancy spread than the
+/// MPC's, over the seeds (intervals separated).
+ClaimCheck balance_claim(const StudySpec& spec, const std::string& runs_dir) {
+  std::vector<double> plcbc, mpc;
+  for (const RunSpec& r : spec.runs) {
+    if (!r.variant.empty() || (r.algo != "plcbc" && r.algo != "mpc")) continue;
+    const fs::path csv = fs::path(runs_dir) / r.dir_name() / "final_episode.csv";
+    if (fs::exists(csv)) (r.algo == "plcbc" ? plcbc : mpc).push_back(occupancy_spread(csv.string()));
+  }
+  const MeanCi p = mean_ci95(plcbc), m = mean_ci95(mpc);
+  return claim("PLCBC balances the occupancy: a smaller spread of the link occupancies than the "
+               "MPC in the final evaluation episode (intervals separated)",
+               p.n > 0 && m.n > 0, clearly_above(m, p),
+               "occupancy spread (per cycle, std of x_z / x_max over the links, averaged): PLCBC " +
+                   fmt_ci(p, 3) + ", MPC " + fmt_ci(m, 3) + " (" + std::to_string(p.n) + " and " +
+                   std::to_string(m.n) + " seeds)");
 }
 
 }  // namespace
@@ -240,7 +300,18 @@ std::vector<ClaimCheck> judge_claims(const StudySpec& spec, const std::vector<Se
                             fmt_ci(p->early_terminations) + ", MPC " +
                             fmt_ci(m->early_terminations)));
   }
-  if (p && m && spec.name == "traffic") {
+  if (p && m && is_traffic(spec)) {
+    out.push_back(claim("PLCBC is safer than the MPC: fewer jam violations (links above the jam "
+                        "density) per episode in the last noise-free evaluation (intervals "
+                        "separated)",
+                        true, clearly_above(m->last_eval_violations, p->last_eval_violations),
+                        with_reasons("jam violations per episode: PLCBC " +
+                                         fmt_ci(p->last_eval_violations, 2) + ", MPC " +
+                                         fmt_ci(m->last_eval_violations, 2),
+                                     why_not_above("the MPC's count", m->last_eval_violations,
+                                                   "PLCBC's", p->last_eval_violations))));
+  }
+  if (p && m && is_traffic(spec)) {
     out.push_back(claim("PLCBC ends above the MPC (final return, intervals separated)", true,
                         clearly_above(p->final_return, m->final_return),
                         with_reasons("final return: PLCBC " + fmt_ci(p->final_return) + ", MPC " +
@@ -328,10 +399,12 @@ StudyResult analyse_study(const StudySpec& spec, const std::string& out_dir,
                           "' > '" + (dir / "plot.log").string() + "' 2>&1";
   if (std::system(cmd.c_str()) == 0) res.figures.push_back(spec.name + "/" + spec.figure);
 
-  // Fig. 6 (traffic): link occupancy of seed 0's final evaluation episode, MPC vs PLCBC.
-  if (spec.name == "traffic") {
-    const fs::path mpc_csv = fs::path(runs_dir) / "traffic__mpc__s0" / "final_episode.csv";
-    const fs::path plcbc_csv = fs::path(runs_dir) / "traffic__plcbc__s0" / "final_episode.csv";
+  // Fig. 6 (traffic): link occupancy of seed 0's final evaluation episode, MPC vs PLCBC; and
+  // the balance of the occupancies over every seed's final episode.
+  if (is_traffic(spec)) {
+    res.claims.push_back(balance_claim(spec, runs_dir));
+    const fs::path mpc_csv = fs::path(runs_dir) / (spec.name + "__mpc__s0") / "final_episode.csv";
+    const fs::path plcbc_csv = fs::path(runs_dir) / (spec.name + "__plcbc__s0") / "final_episode.csv";
     if (fs::exists(mpc_csv) && fs::exists(plcbc_csv)) {
       const std::string occ = "/usr/bin/python3 '" + source_dir + "/scripts/plot_occupancy.py' '" +
                               mpc_csv.string() + "' '" + plcbc_csv.string() + "' '" +

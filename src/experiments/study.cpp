@@ -78,6 +78,14 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
     out.back().figure = "fig5b_traffic.png";
     out.back().title = "Fig. 5b: 5-junction traffic network";
   }
+  if (name == "traffic-sumo") {
+    // The same study on SUMO (env traffic-sumo, docs/envs.md): the MPC's store-and-forward
+    // model is no longer the plant. Not in "all": it needs a build with libsumo.
+    out.push_back(study("traffic-sumo", "traffic-sumo", m(300),
+                        {"ddpg", "td3", "mpc", "plcbc", "dppo"}, {0.0}, seeds));
+    out.back().figure = "fig5b_traffic_sumo.png";
+    out.back().title = "Fig. 5b on SUMO: 5-junction traffic network (mesoscopic SUMO)";
+  }
   if (want("pendulum-ablation")) {
     // What each part contributes: PLCBC as recommended against its variants (each differs from
     // configs/rl/pendulum/plcbc.yaml in one setting), and the baselines with the safety filter
@@ -108,7 +116,7 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
   if (out.empty()) {
     throw InputError("unknown experiment '" + name +
                      "' (pendulum, pendulum-ablation, quadcopter, quadcopter-ablation, "
-                     "quadcopter-mass-error, traffic, "
+                     "quadcopter-mass-error, traffic, traffic-sumo, "
                      "all)");
   }
   return out;

@@ -17,6 +17,16 @@
 namespace plcbc::exp {
 namespace {
 
+TEST(Study, TrafficOnSumoByNameOnly) {
+  const auto s = make_studies("traffic-sumo", 2);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].runs.size(), 5u * 2);  // ddpg, td3, mpc, plcbc, dppo x 2 seeds
+  EXPECT_EQ(s[0].runs[0].env, "traffic-sumo");
+  EXPECT_EQ(s[0].runs[0].episodes, 300);
+  EXPECT_EQ(s[0].runs[2 * 2].dir_name(), "traffic-sumo__mpc__s0");
+  for (const auto& study : make_studies("all", 1)) EXPECT_NE(study.name, "traffic-sumo");
+}
+
 TEST(Study, PaperSettings) {
   const auto s = make_studies("all", 2);
   ASSERT_EQ(s.size(), 6u);
@@ -113,6 +123,24 @@ TEST(Study, ManyMoreEpisodesNeedsSeparatedIntervals) {
   EXPECT_EQ(verdict({37.0, 17.5, 5}, {40.2, 8.4, 5}, 5), "not supported");  // overlapping
   EXPECT_EQ(verdict({12.0, 2.0, 5}, {40.2, 8.4, 5}, 5), "supported");
   EXPECT_EQ(verdict({37.0, 17.5, 5}, {40.2, 8.4, 3}, 3), "supported");  // DDPG fails 2 seeds
+}
+
+TEST(Study, TrafficSaferMeansFewerJamViolationsThanTheMpc) {
+  for (const char* name : {"traffic", "traffic-sumo"}) {
+    StudySpec spec = make_studies(name, 1)[0];
+    auto verdict = [&](MeanCi plcbc, MeanCi mpc) {
+      SeriesStats p, m;
+      p.series = "plcbc";
+      m.series = "mpc";
+      p.last_eval_violations = plcbc;
+      m.last_eval_violations = mpc;
+      for (const auto& c : judge_claims(spec, {p, m}))
+        if (c.claim.rfind("PLCBC is safer than the MPC", 0) == 0) return c.verdict;
+      return std::string("missing");
+    };
+    EXPECT_EQ(verdict({20.0, 3.0, 5}, {42.0, 5.0, 5}), "supported") << name;
+    EXPECT_EQ(verdict({40.0, 3.0, 5}, {42.0, 5.0, 5}), "not supported") << name;  // overlapping
+  }
 }
 
 // A separation claim that fails says why in figures: the 5-seed pendulum report's episode-20
