@@ -114,7 +114,8 @@ class Env:
 
 
 def make_env(name, **options):
-    """A built-in environment by name ("pendulum", "quadcopter", "traffic"), with the Gymnasium API.
+    """A built-in environment by name ("pendulum", "quadcopter", "traffic", "traffic-sumo" in a
+    build with libsumo), with the Gymnasium API.
 
     Options: mass_error (quadcopter), demand_noise (traffic).
     """
