@@ -3,8 +3,10 @@
 #include <libsumo/libsumo.h>
 #include <stdlib.h>
 
+#include <cmath>
 #include <condition_variable>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <thread>
 
