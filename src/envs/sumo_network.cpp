@@ -286,6 +286,8 @@ std::string sumo_tls_xml(const TrafficNetwork& net, const SumoLayout& layout) {
 
 std::string sumo_routes_xml(const TrafficNetwork& net, const SumoLayout& layout) {
   std::ostringstream o;
+  // impatience 1: a vehicle that has waited at a minor green accepts smaller gaps (SUMO's
+  // junction model), so merging minor streams are not starved.
   o << "<routes>\n  <vType id=\"car\" length=\"5\" minGap=\"2.5\" impatience=\"1\"/>\n";
   for (int z = 0; z < net.n_links(); ++z) {
     int k = 0;
