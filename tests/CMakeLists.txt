@@ -30,6 +30,9 @@ endfunction()
 foreach(folder common control mpqp pwa envs experiments cli)
   plcbc_add_test_folder(${folder})
 endforeach()
+if(PLCBC_WITH_SUMO)  # tests/envs/test_sumo_env.cpp: traffic-sumo's tests, else its absence
+  target_compile_definitions(test_envs PRIVATE PLCBC_WITH_SUMO=1)
+endif()
 plcbc_add_test(test_rl_config rl ${PLCBC_RL_CONFIG_TESTS})
 
 # plcbc under mpirun: with MPI, the solve on 2 and 3 ranks against one process (tests/mpi/);

@@ -28,6 +28,9 @@ const std::string& generated_net() {
 }
 
 TEST(SumoNetwork, LanesAndLengthsFollowTheLinkTable) {
+#ifndef PLCBC_WITH_SUMO
+  GTEST_SKIP() << "no SUMO in this build: no netconvert to run";
+#endif
   // links_table.txt, column 3 (lanes), and the length rule x_max / lanes * 7.5 m.
   const int lanes[11] = {2, 3, 2, 3, 2, 3, 2, 3, 2, 2, 2};
   const TrafficNetwork& net = five_junction_network();
@@ -45,6 +48,9 @@ TEST(SumoNetwork, LanesAndLengthsFollowTheLinkTable) {
 }
 
 TEST(SumoNetwork, EachProgrammeFillsTheCycleWithItsLostTimeAndMinimumGreens) {
+#ifndef PLCBC_WITH_SUMO
+  GTEST_SKIP() << "no SUMO in this build: no netconvert to run";
+#endif
   // general.txt: C = 100 s; junctions_table.txt: L_j = 20 s, g_min = 5 s.
   const TrafficNetwork& net = five_junction_network();
   const SumoLayout layout = sumo_layout(net);
