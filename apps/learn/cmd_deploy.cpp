@@ -41,37 +41,40 @@ struct FilterExport {
 };
 
 /// The explicit route: both laws solved within the time limit and certified (sampled check and
-/// KKT certificate) set p.filter_laws; otherwise `reason` says why not.
-void try_explicit(const plcbc::rl::FinishedRun& run, plcbc::rl::DeployedPolicy& p,
+/// KKT certificate) set p.filter_laws; otherwise `reason` says why not. The acceptance law is
+/// solved first and the projection only when it passed: one failure rules the route out.
+void try_explicit(const plcbc::SafetyFilter& filter, plcbc::rl::DeployedPolicy& p,
                   double time_limit_s, FilterExport& out) {
   plcbc::MpqpSettings settings;
   settings.time_limit_s = time_limit_s;
+  // Solves one of the filter's laws and records it; true when it is solved and certified.
+  auto solve_certified = [&](const plcbc::MpqpProblem& problem, const char* name,
+                             plcbc::PwaLaw& law) {
+    law = plcbc::solve_law(problem, settings);
+    nlohmann::json j = plcbc::solve_info_json(law.problem.name(), law.info);
+    bool passed = false;
+    if (law.info.status == plcbc::MpqpStatus::Solved) {
+      const plcbc::KktCertificate kkt = plcbc::certify_kkt(law);
+      const plcbc::Certificate c = plcbc::certify(law);
+      j["certificate"] = plcbc::certificate_json(law.problem.name(), law.regions.size(),
+                                                 plcbc::CertifySettings{}.seed, c, &kkt);
+      passed = c.passed() && kkt.passed();
+    }
+    out.record[name] = j;
+    return passed;
+  };
   plcbc::ExplicitFilterLaws laws;
   try {
-    laws = plcbc::rl::solve_run_filter(run, settings);
+    if (!solve_certified(filter.accept_problem(), "accept", laws.accept) ||
+        !solve_certified(filter.projection_problem(), "projection", laws.projection)) {
+      std::ostringstream why;
+      why << "the explicit filter was not solved and certified within " << time_limit_s
+          << " s per law";
+      out.reason = why.str();
+      return;
+    }
   } catch (const plcbc::InputError& e) {
     out.reason = e.what();
-    return;
-  }
-  bool passed = true;
-  for (const plcbc::PwaLaw* law : {&laws.accept, &laws.projection}) {
-    nlohmann::json j = plcbc::solve_info_json(law->problem.name(), law->info);
-    if (law->info.status == plcbc::MpqpStatus::Solved) {
-      const plcbc::KktCertificate kkt = plcbc::certify_kkt(*law);
-      const plcbc::Certificate c = plcbc::certify(*law);
-      j["certificate"] = plcbc::certificate_json(law->problem.name(), law->regions.size(),
-                                                 plcbc::CertifySettings{}.seed, c, &kkt);
-      passed = passed && c.passed() && kkt.passed();
-    } else {
-      passed = false;
-    }
-    out.record[law == &laws.accept ? "accept" : "projection"] = j;
-  }
-  if (!passed) {
-    std::ostringstream why;
-    why << "the explicit filter was not solved and certified within " << time_limit_s
-        << " s per law";
-    out.reason = why.str();
     return;
   }
   out.route = "explicit";
@@ -91,7 +94,7 @@ FilterExport export_filter(const plcbc::rl::FinishedRun& run, plcbc::rl::Deploye
     return out;
   }
   p.filter_qp = filter;  // the dense QP: the route, or beyond the explicit laws' box
-  if (route == "explicit") try_explicit(run, p, time_limit_s, out);
+  if (route == "explicit") try_explicit(filter, p, time_limit_s, out);
   if (p.filter_laws) return out;
   if (route == "dense") out.reason = "--filter-route dense";
   out.route = "dense qp";
