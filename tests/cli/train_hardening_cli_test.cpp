@@ -118,16 +118,23 @@ TEST(TrainHardeningCli, SigintStopsReproduceAndItsChildrenAndAStoppedRunResumes)
     const std::string log = out + "/reproduce.log";
     std::freopen(log.c_str(), "w", stdout);
     std::freopen(log.c_str(), "a", stderr);
-    ::execl(PLCBC_BINARY, PLCBC_BINARY, "reproduce", "pendulum", "--seeds", "1", "--episodes", "2",
+    ::execl(PLCBC_BINARY, PLCBC_BINARY, "reproduce", "pendulum", "--seeds", "1", "--episodes", "40",
             "--jobs", "2", "--out", out.c_str(), static_cast<char*>(nullptr));
     std::_Exit(127);
   }
   const fs::path runs = d.path / "runs";
   const auto t0 = std::chrono::steady_clock::now();
   // --jobs 2: the first two runs (ddpg, td3) start together; wait until both hold their locks.
+  // 40 episodes keep them running for seconds after they lock, so they overlap under load.
   while (runs_locked(runs) < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(90))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_EQ(runs_locked(runs), 2) << "the train children did not start";
+  if (runs_locked(runs) != 2) {
+    std::ifstream log(out + "/reproduce.log");
+    const std::string said((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    FAIL() << "the train children did not start; reproduce said:\n" << said;
+  }
   ::kill(pid, SIGINT);
   int st = 0;
   ::waitpid(pid, &st, 0);
