@@ -80,7 +80,7 @@ std::vector<StudySpec> make_studies(const std::string& name, int seeds, int epis
   }
   if (name == "traffic-sumo") {
     // The same study on SUMO (env traffic-sumo, docs/envs.md): the MPC's store-and-forward
-    // model is no longer the plant. Not in "all": it needs a build with libsumo.
+    // model is not the plant. Not in "all": it needs a build with libsumo.
     out.push_back(study("traffic-sumo", "traffic-sumo", m(300),
                         {"ddpg", "td3", "mpc", "plcbc", "dppo"}, {0.0}, seeds));
     out.back().figure = "fig5b_traffic_sumo.png";
