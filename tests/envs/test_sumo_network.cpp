@@ -15,6 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// netconvert's output exists only in a build with SUMO; the layout and routes below are checked
+// in every build.
+#ifdef PLCBC_WITH_SUMO
 /// One generated network per test binary (netconvert takes a fraction of a second).
 const std::string& generated_net() {
   static const std::string text = [] {
@@ -28,9 +31,6 @@ const std::string& generated_net() {
 }
 
 TEST(SumoNetwork, LanesAndLengthsFollowTheLinkTable) {
-#ifndef PLCBC_WITH_SUMO
-  GTEST_SKIP() << "no SUMO in this build: no netconvert to run";
-#endif
   // links_table.txt, column 3 (lanes), and the length rule x_max / lanes * 7.5 m.
   const int lanes[11] = {2, 3, 2, 3, 2, 3, 2, 3, 2, 2, 2};
   const TrafficNetwork& net = five_junction_network();
@@ -48,9 +48,6 @@ TEST(SumoNetwork, LanesAndLengthsFollowTheLinkTable) {
 }
 
 TEST(SumoNetwork, EachProgrammeFillsTheCycleWithItsLostTimeAndMinimumGreens) {
-#ifndef PLCBC_WITH_SUMO
-  GTEST_SKIP() << "no SUMO in this build: no netconvert to run";
-#endif
   // general.txt: C = 100 s; junctions_table.txt: L_j = 20 s, g_min = 5 s.
   const TrafficNetwork& net = five_junction_network();
   const SumoLayout layout = sumo_layout(net);
@@ -87,6 +84,8 @@ TEST(SumoNetwork, EachProgrammeFillsTheCycleWithItsLostTimeAndMinimumGreens) {
     EXPECT_EQ(phases.front().duration, g1);
   }
 }
+
+#endif  // PLCBC_WITH_SUMO
 
 TEST(SumoNetwork, EveryLinkIsGreenInItsOwnStageOnly) {
   const TrafficNetwork& net = five_junction_network();

@@ -26,15 +26,17 @@ def test_regions_plot(tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-@pytest.mark.skipif(plcbc.Clone is None, reason="plcbc built without libtorch")
-def test_own_environment_fine_tuning(tmp_path):
-    out = run("own_env.py", tmp_path)
-    evals = {algo: [float(v) for v in re.findall(r"\d+:(-?[\d.]+)", line)]
-             for algo, line in (l.split(" ", 1) for l in out.splitlines()
-                                if l.startswith(("plcbc ", "ddpg ")))}
-    assert len(evals["plcbc"]) == len(evals["ddpg"]) == 8
-    # PLCBC starts at the MPC; DDPG starts from a random network, far worse.
-    assert evals["plcbc"][0] > evals["ddpg"][0]
-    for algo in ("plcbc", "ddpg"):
-        assert (tmp_path / algo / "progress.csv").exists()
-    assert (tmp_path / "progress.png").read_bytes()[:4] == b"\x89PNG"
+# Only a plcbc built with libtorch trains (plcbc.Clone is None without it).
+if plcbc.Clone is not None:
+    def test_own_environment_fine_tuning(tmp_path):
+        out = run("own_env.py", tmp_path)
+        evals = {algo: [float(v) for v in re.findall(r"\d+:(-?[\d.]+)", line)]
+                 for algo, line in (l.split(" ", 1) for l in out.splitlines()
+                                    if l.startswith(("plcbc ", "ddpg ")))}
+        assert len(evals["plcbc"]) == len(evals["ddpg"]) == 8
+        # PLCBC starts at the MPC; DDPG starts from a random network, far worse.
+        assert evals["plcbc"][0] > evals["ddpg"][0]
+        for algo in ("plcbc", "ddpg"):
+            assert (tmp_path / algo / "progress.csv").exists()
+        assert (tmp_path / "progress.png").read_bytes()[:4] == b"\x89PNG"
+

@@ -9,8 +9,6 @@ import pytest
 
 import plcbc
 
-pytestmark = pytest.mark.skipif(plcbc.Clone is None,
-                                reason="plcbc built without libtorch (-DPLCBC_WITH_TORCH=OFF)")
 SOURCE = os.environ.get("PLCBC_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 PENDULUM_CONFIG = os.path.join(SOURCE, "configs", "rl", "pendulum", "plcbc.yaml")
 
