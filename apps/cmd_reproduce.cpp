@@ -163,7 +163,9 @@ void run_reproduce(const ReproduceArgs& a, const std::string& command_line) {
     std::cout << "\nreport: " << report << std::endl;
   }
   if (!q.failed.empty()) {
-    for (const auto& f : q.failed) std::cerr << "failed run: " << f << "\n";
+    // One write per line: under mpirun stderr and stdout are forwarded apart, and a line
+    // written in pieces can be split by the other stream.
+    for (const auto& f : q.failed) std::cerr << ("failed run: " + f + "\n");
     plcbc::cli::set_exit_status(1);
   }
 }
